@@ -1,0 +1,33 @@
+#pragma once
+// Seeded random worlds for training and evaluation: a room with static cylinders, boxes
+// and convex polygons, walking people, and a start and goal that are clear of them.
+
+#include <cstdint>
+
+#include "activeslam/sim/world_spec.hpp"
+
+namespace activeslam::sim {
+
+struct RandomWorldParams {
+  double room_min_m = 5.0;            ///< room sides are drawn in [room_min_m, room_max_m]
+  double room_max_m = 9.0;
+  int static_min = 2;                 ///< static obstacles, inclusive range
+  int static_max = 7;
+  int people_min = 0;                 ///< walking people, inclusive range
+  int people_max = 1;
+  double obstacle_min_m = 0.15;       ///< cylinder radius / half box side / polygon radius
+  double obstacle_max_m = 0.45;
+  double person_radius_m = 0.25;
+  double person_speed_min_mps = 0.3;
+  double person_speed_max_mps = 0.9;
+  double gap_m = 0.45;                ///< free space kept between static obstacles
+  double start_goal_clearance_m = 0.35;  ///< beyond the robot's radius
+  double min_start_goal_distance_m = 3.0;
+};
+
+/// The same (params, seed) always gives the same world; every result passes validate_world.
+/// Throws std::runtime_error if no valid world is found in a bounded number of tries
+/// (only with params that leave no room).
+WorldSpec generate_random_world(const RandomWorldParams& params, std::uint64_t seed);
+
+}  // namespace activeslam::sim

@@ -1,0 +1,96 @@
+#pragma once
+// The description of a world as read from a world file (docs/worlds.md documents every key).
+// Plain data: no physics-engine types, so loaders, generators and planners can share it.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "activeslam/common/pose2.hpp"
+#include "activeslam/sensors/lidar.hpp"
+#include "activeslam/sensors/odometry.hpp"
+
+namespace activeslam::sim {
+
+/// Axis-aligned room with its interior spanning [0, width] x [0, height]; the walls stand
+/// outside the interior.
+struct RoomSpec {
+  double width_m = 6.0;
+  double height_m = 6.0;
+  double wall_thickness_m = 0.1;
+};
+
+/// A straight wall: a rectangle of the given thickness centred on the segment from-to.
+struct WallSpec {
+  Vec2 from;
+  Vec2 to;
+  double thickness_m = 0.1;
+};
+
+enum class ObstacleType { kCylinder, kBox, kPolygon, kPerson };
+enum class PathMode { kPingPong, kLoop };
+
+const char* to_string(ObstacleType t);
+const char* to_string(PathMode m);
+
+struct ObstacleSpec {
+  ObstacleType type = ObstacleType::kCylinder;
+  Vec2 center;                 ///< cylinder, box
+  double radius_m = 0.25;      ///< cylinder, person
+  Vec2 size_m{0.5, 0.5};       ///< box: full extent along its own x and y
+  double yaw_rad = 0.0;        ///< box
+  std::vector<Vec2> points;    ///< polygon: convex, 3-8 vertices, world frame
+  // Person: walks `path` at speed_mps, back and forth (ping-pong) or round (loop),
+  // starting start_offset_m along the path.
+  double speed_mps = 0.8;
+  std::vector<Vec2> path;
+  PathMode mode = PathMode::kPingPong;
+  double start_offset_m = 0.0;
+};
+
+/// Turtlebot2 (Kobuki base) differential drive.
+struct RobotSpec {
+  std::string model = "turtlebot2";
+  Pose2 start{0.8, 0.8, 0.0};          ///< X_WR at step 0
+  double radius_m = 0.177;
+  double mass_kg = 6.3;                ///< Kobuki base with the Turtlebot2 payload
+  double max_speed_mps = 0.7;
+  double max_yaw_rate_radps = 3.14;
+  double max_accel_mps2 = 0.0;         ///< 0: no limit
+  double max_yaw_accel_radps2 = 0.0;   ///< 0: no limit
+};
+
+struct GoalSpec {
+  Vec2 position{5.2, 5.2};
+  double tolerance_m = 0.3;            ///< reached when the robot centre is this close
+};
+
+struct WorldSpec {
+  std::string name;
+  std::string description;
+  std::string source;                  ///< file it was read from, for messages
+  double dt_s = 0.2;                   ///< control period
+  int substeps = 4;                    ///< physics steps per control period
+  int max_steps = 500;
+  RoomSpec room;
+  std::vector<WallSpec> walls;
+  RobotSpec robot;
+  GoalSpec goal;
+  sensors::LidarParams lidar;
+  sensors::OdometryParams odometry;
+  std::vector<ObstacleSpec> obstacles;
+};
+
+/// A world that cannot be used. what() reads "<file>: <field>: <problem>, got <value>".
+class WorldError : public std::runtime_error {
+ public:
+  WorldError(const std::string& file, const std::string& field, const std::string& problem);
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string file_, field_;
+};
+
+}  // namespace activeslam::sim

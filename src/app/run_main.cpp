@@ -1,0 +1,135 @@
+// activeslam_run: the main job. Loads a world, drives the simulated Turtlebot2 to the goal
+// and reports the outcome. SLAM and the learned policy join this loop in later issues.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <unistd.h>
+
+#include "activeslam/app/episode.hpp"
+#include "activeslam/sim/world_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace activeslam;
+
+namespace {
+
+// TUM trajectory format (timestamp x y z qx qy qz qw), as read by evo.
+void write_tum(const fs::path& file, const std::vector<std::int64_t>& utime,
+               const std::vector<Pose2>& poses) {
+  std::ofstream out(file);
+  out << std::fixed << std::setprecision(6);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const auto& p = poses[i];
+    out << utime[i] * 1e-6 << ' ' << p.x << ' ' << p.y << " 0 0 0 " << std::sin(p.yaw / 2) << ' '
+        << std::cos(p.yaw / 2) << '\n';
+  }
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+std::string default_out_dir(const std::string& world, std::uint64_t seed) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/" + world + "-seed" + std::to_string(seed) + "-" + stamp;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"activeslam_run: drive a simulated Turtlebot2 to the goal of a world"};
+  std::string world_arg, out_dir;
+  std::uint64_t seed = 1;
+  int max_steps = 0;
+  bool validate = false, quiet = false;
+  cli.add_option("--world", world_arg,
+                 "world file, or a name in the project's worlds/ folder (four_static.yaml)")
+      ->required();
+  cli.add_flag("--validate", validate, "check the world file and exit (0 when valid)");
+  cli.add_option("--seed", seed, "seed of every random source of the run")->capture_default_str();
+  cli.add_option("--max-steps", max_steps, "override the world's max_steps")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
+  cli.add_flag("--quiet", quiet, "no progress line or summary");
+  CLI11_PARSE(cli, argc, argv);
+
+  sim::WorldSpec world;
+  try {
+    world = sim::load_world_file(sim::resolve_world_path(world_arg));
+  } catch (const sim::WorldError& e) {
+    std::cerr << "activeslam_run: invalid world: " << e.what() << '\n';
+    return 2;
+  }
+  if (validate) {
+    if (!quiet)
+      std::cout << world.source << ": valid (" << world.obstacles.size() << " obstacles, room "
+                << world.room.width_m << " x " << world.room.height_m << " m)\n";
+    return 0;
+  }
+  if (max_steps > 0) world.max_steps = max_steps;
+
+  const bool tty = isatty(STDERR_FILENO);
+  auto progress = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {
+    if (quiet || (!tty && r.steps % 50 != 0)) return;
+    const auto& p = s.ground_truth().X_WR;
+    std::fprintf(stderr, "%sstep %4d  t %6.1f s  to goal %5.2f m  mode goal_seeker%s",
+                 tty ? "\r" : "", r.steps, s.last_result().t_s,
+                 distance({p.x, p.y}, world.goal.position), tty ? "" : "\n");
+  };
+
+  app::EpisodeRecord rec;
+  try {
+    rec = app::run_goal_seeker_episode(world, seed, progress);
+  } catch (const std::exception& e) {
+    std::cerr << "\nactiveslam_run: " << e.what() << '\n';
+    return 1;
+  }
+  if (!quiet && tty) std::fprintf(stderr, "\n");
+
+  if (out_dir.empty()) out_dir = default_out_dir(world.name, seed);
+  try {
+    fs::create_directories(out_dir);
+    write_tum(fs::path(out_dir) / "trajectory_gt.tum", rec.utime, rec.X_WR_true);
+    write_tum(fs::path(out_dir) / "trajectory_odom.tum", rec.utime, rec.X_WR_odom);
+    nlohmann::json m = {
+        {"world", world.name},
+        {"world_file", world.source},
+        {"seed", seed},
+        {"mode", "goal_seeker"},
+        {"outcome", sim::to_string(rec.outcome)},
+        {"collided_with", rec.collided_with},
+        {"steps", rec.steps},
+        {"sim_time_s", rec.sim_time_s},
+        {"wall_time_s", rec.wall_time_s},
+        {"real_time_factor", rec.wall_time_s > 0 ? rec.sim_time_s / rec.wall_time_s : 0.0},
+        {"path_length_m", rec.path_length_m},
+        {"min_clearance_m", rec.min_clearance_m},
+        {"final_goal_distance_m", rec.final_goal_distance_m},
+        {"odom_final_error_m", rec.odom_final_error_m},
+        {"trajectory_hash", rec.trajectory_hash},
+    };
+    std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_run: cannot write outputs to " << out_dir << ": " << e.what() << '\n';
+    return 1;
+  }
+
+  if (!quiet) {
+    std::cout << world.name << " seed " << seed << ": " << sim::to_string(rec.outcome);
+    if (!rec.collided_with.empty()) std::cout << " with " << rec.collided_with;
+    std::cout << std::fixed << std::setprecision(2) << " after " << rec.steps << " steps ("
+              << rec.sim_time_s << " s simulated, " << std::setprecision(3) << rec.wall_time_s
+              << " s wall), path " << std::setprecision(2) << rec.path_length_m
+              << " m, min clearance " << rec.min_clearance_m << " m, odometry drift "
+              << rec.odom_final_error_m << " m\n"
+              << "outputs: " << out_dir << '\n';
+  }
+  return 0;
+}

@@ -1,0 +1,160 @@
+#include "activeslam/sim/random_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "activeslam/common/rng.hpp"
+#include "activeslam/sim/world_validate.hpp"
+#include "shapes.hpp"
+
+namespace activeslam::sim {
+
+namespace {
+
+double min_distance(const WorldSpec& w, const Vec2& p, double radius) {
+  b2Transform id;
+  id.SetIdentity();
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : detail::static_shapes(w))
+    best = std::min(best, detail::disc_distance(p, radius, s.shape(), id));
+  return best;
+}
+
+ObstacleSpec random_static(const RandomWorldParams& P, const WorldSpec& w, Rng& rng) {
+  ObstacleSpec o;
+  const double size = rng.uniform(P.obstacle_min_m, P.obstacle_max_m);
+  const double margin = size * 1.5 + 0.2;
+  const Vec2 c{rng.uniform(margin, w.room.width_m - margin),
+               rng.uniform(margin, w.room.height_m - margin)};
+  switch (rng.uniform_int(0, 2)) {
+    case 0:
+      o.type = ObstacleType::kCylinder;
+      o.center = c;
+      o.radius_m = size;
+      break;
+    case 1:
+      o.type = ObstacleType::kBox;
+      o.center = c;
+      o.size_m = {2 * size, 2 * size * rng.uniform(0.5, 1.5)};
+      o.yaw_rad = rng.uniform(-kPi / 2, kPi / 2);
+      break;
+    default: {
+      o.type = ObstacleType::kPolygon;
+      const int n = rng.uniform_int(3, 6);
+      const double phase = rng.uniform(0, 2 * kPi);
+      for (int k = 0; k < n; ++k) {
+        // Jittered regular polygon: stays convex while jitter < half the vertex spacing.
+        const double a = phase + 2 * kPi * (k + rng.uniform(-0.2, 0.2)) / n;
+        const double r = size * rng.uniform(0.8, 1.0);
+        o.points.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+      }
+      break;
+    }
+  }
+  return o;
+}
+
+std::optional<WorldSpec> try_generate(const RandomWorldParams& P, Rng& rng,
+                                      std::uint64_t seed) {
+  WorldSpec w;
+  w.name = "random_" + std::to_string(seed);
+  w.description = "Random world from seed " + std::to_string(seed);
+  w.source = "<random world " + std::to_string(seed) + ">";
+  w.room.width_m = rng.uniform(P.room_min_m, P.room_max_m);
+  w.room.height_m = rng.uniform(P.room_min_m, P.room_max_m);
+  const double r = w.robot.radius_m;
+
+  const int n_static = rng.uniform_int(P.static_min, P.static_max);
+  for (int i = 0, tries = 0; i < n_static && tries < 200; ++tries) {
+    ObstacleSpec o = random_static(P, w, rng);
+    if (o.type == ObstacleType::kPolygon && !detail::check_polygon(o.points).empty()) continue;
+    WorldSpec with = w;
+    with.obstacles.push_back(o);
+    // Keep a gap to everything placed before, so that random worlds stay passable.
+    b2Transform id;
+    id.SetIdentity();
+    const auto shapes = detail::static_shapes(with);
+    const auto& mine = shapes.back();
+    bool ok = true;
+    for (size_t k = 0; k + 1 < shapes.size() && ok; ++k)
+      ok = detail::surface_distance(mine.shape(), id, shapes[k].shape(), id) > P.gap_m;
+    if (!ok) continue;
+    w = std::move(with);
+    ++i;
+  }
+
+  auto free_point = [&](double clearance) -> std::optional<Vec2> {
+    for (int t = 0; t < 500; ++t) {
+      const Vec2 p{rng.uniform(r + clearance, w.room.width_m - r - clearance),
+                   rng.uniform(r + clearance, w.room.height_m - r - clearance)};
+      if (min_distance(w, p, r) > clearance) return p;
+    }
+    return std::nullopt;
+  };
+  std::optional<Vec2> start, goal;
+  for (int t = 0; t < 200 && !goal; ++t) {
+    start = free_point(P.start_goal_clearance_m);
+    goal = free_point(P.start_goal_clearance_m);
+    if (!start || !goal) return std::nullopt;
+    if (distance(*start, *goal) < P.min_start_goal_distance_m) goal.reset();
+  }
+  if (!goal) return std::nullopt;
+  w.robot.start = {start->x, start->y,
+                   wrap_angle(std::atan2(goal->y - start->y, goal->x - start->x) +
+                              rng.uniform(-kPi / 2, kPi / 2))};
+  w.goal.position = *goal;
+
+  // People cross the straight line from start to goal, so that they get in the way.
+  const int n_people = rng.uniform_int(P.people_min, P.people_max);
+  for (int i = 0, tries = 0; i < n_people && tries < 100; ++tries) {
+    const double f = rng.uniform(0.3, 0.7);
+    const Vec2 mid{start->x + f * (goal->x - start->x), start->y + f * (goal->y - start->y)};
+    const double ang = std::atan2(goal->y - start->y, goal->x - start->x) + kPi / 2 +
+                       rng.uniform(-0.5, 0.5);
+    const double half = rng.uniform(1.0, 2.5);
+    ObstacleSpec p;
+    p.type = ObstacleType::kPerson;
+    p.radius_m = P.person_radius_m;
+    p.speed_mps = rng.uniform(P.person_speed_min_mps, P.person_speed_max_mps);
+    p.mode = PathMode::kPingPong;
+    p.path = {{mid.x - half * std::cos(ang), mid.y - half * std::sin(ang)},
+              {mid.x + half * std::cos(ang), mid.y + half * std::sin(ang)}};
+    p.start_offset_m = rng.uniform(0.0, 2 * half);
+    // People walk through static shapes in Box2D (they are kinematic): keep paths clear.
+    bool ok = true;
+    for (int k = 0; k <= 20 && ok; ++k) {
+      const double g = k / 20.0;
+      const Vec2 q{p.path[0].x + g * (p.path[1].x - p.path[0].x),
+                   p.path[0].y + g * (p.path[1].y - p.path[0].y)};
+      ok = q.x > p.radius_m && q.y > p.radius_m && q.x < w.room.width_m - p.radius_m &&
+           q.y < w.room.height_m - p.radius_m && min_distance(w, q, p.radius_m) > 0.05;
+    }
+    if (!ok) continue;
+    const Vec2 p0 = person_position_at(p, 0.0);
+    if (distance(p0, *start) < p.radius_m + r + 0.5) continue;
+    p.center = p.path.front();
+    w.obstacles.push_back(p);
+    ++i;
+  }
+  try {
+    validate_world(w);
+  } catch (const WorldError&) {
+    return std::nullopt;
+  }
+  return w;
+}
+
+}  // namespace
+
+WorldSpec generate_random_world(const RandomWorldParams& P, std::uint64_t seed) {
+  Rng rng(seed, RngStream::kWorldGenerator);
+  for (int attempt = 0; attempt < 50; ++attempt)
+    if (auto w = try_generate(P, rng, seed)) return *w;
+  throw std::runtime_error("generate_random_world: no valid world for seed " +
+                           std::to_string(seed) + " with these parameters");
+}
+
+}  // namespace activeslam::sim

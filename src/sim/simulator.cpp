@@ -1,0 +1,301 @@
+#include "activeslam/sim/simulator.hpp"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "activeslam/common/rng.hpp"
+#include "activeslam/sim/world_validate.hpp"
+#include "shapes.hpp"
+
+namespace activeslam::sim {
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kRunning: return "running";
+    case Outcome::kGoal: return "goal";
+    case Outcome::kCollision: return "collision";
+    case Outcome::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr uintptr_t kRobotTag = 1;
+constexpr int32 kVelocityIterations = 8;
+constexpr int32 kPositionIterations = 3;
+
+// Closest hit: returning the fraction clips the ray there, so later callbacks are nearer.
+class ClosestHit : public b2RayCastCallback {
+ public:
+  float fraction = 1.0f;
+  bool hit = false;
+  float ReportFixture(b2Fixture* f, const b2Vec2&, const b2Vec2&, float fr) override {
+    if (f->GetUserData().pointer == kRobotTag) return -1.0f;  // own body: ignore
+    hit = true;
+    fraction = fr;
+    return fr;
+  }
+};
+
+double step_toward(double current, double target, double max_delta) {
+  if (max_delta <= 0.0) return target;
+  return current + std::clamp(target - current, -max_delta, max_delta);
+}
+
+}  // namespace
+
+struct Simulator::Impl {
+  WorldSpec world;
+  std::vector<detail::StaticShape> shapes;
+  sensors::Lidar lidar;
+  sensors::WheelOdometry odometry;
+  Rng lidar_rng, odom_rng;
+
+  std::unique_ptr<b2World> b2;
+  b2Body* robot = nullptr;
+  b2Fixture* robot_fixture = nullptr;
+  std::vector<std::pair<int, b2Body*>> people;   // obstacle index, body
+  std::vector<std::string> fixture_labels;        // by fixture user data - 2
+
+  StepResult result;
+  GroundTruth truth;
+  sensors::LaserScan scan;
+  double v_applied = 0.0, omega_applied = 0.0;
+
+  Impl(const WorldSpec& w)
+      : world(w), lidar(w.lidar), odometry(w.odometry) {
+    validate_world(world);
+    shapes = detail::static_shapes(world);
+  }
+
+  Pose2 robot_pose() const {
+    const b2Vec2 p = robot->GetPosition();
+    return {p.x, p.y, wrap_angle(robot->GetAngle())};
+  }
+
+  void build(std::uint64_t seed) {
+    lidar_rng = Rng(seed, RngStream::kLidar);
+    odom_rng = Rng(seed, RngStream::kOdometry);
+    b2 = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+    b2->SetAllowSleeping(false);
+    fixture_labels.clear();
+    people.clear();
+
+    b2BodyDef ground_def;
+    b2Body* ground = b2->CreateBody(&ground_def);
+    for (const auto& s : shapes) {
+      b2FixtureDef fd;
+      fd.shape = &s.shape();
+      fd.userData.pointer = 2 + fixture_labels.size();
+      fixture_labels.push_back(s.label);
+      ground->CreateFixture(&fd);
+    }
+
+    const auto& rb = world.robot;
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position.Set(static_cast<float>(rb.start.x), static_cast<float>(rb.start.y));
+    bd.angle = static_cast<float>(rb.start.yaw);
+    bd.allowSleep = false;
+    robot = b2->CreateBody(&bd);
+    b2CircleShape disc;
+    disc.m_radius = static_cast<float>(rb.radius_m);
+    b2FixtureDef fd;
+    fd.shape = &disc;
+    fd.density = static_cast<float>(rb.mass_kg / (kPi * rb.radius_m * rb.radius_m));
+    fd.friction = 0.3f;
+    fd.userData.pointer = kRobotTag;
+    robot_fixture = robot->CreateFixture(&fd);
+
+    for (size_t i = 0; i < world.obstacles.size(); ++i) {
+      const auto& o = world.obstacles[i];
+      if (o.type != ObstacleType::kPerson) continue;
+      b2BodyDef pd;
+      pd.type = b2_kinematicBody;
+      const Vec2 p0 = person_position_at(o, 0.0);
+      pd.position.Set(static_cast<float>(p0.x), static_cast<float>(p0.y));
+      pd.allowSleep = false;
+      b2Body* body = b2->CreateBody(&pd);
+      b2CircleShape c;
+      c.m_radius = static_cast<float>(o.radius_m);
+      b2FixtureDef pf;
+      pf.shape = &c;
+      pf.userData.pointer = 2 + fixture_labels.size();
+      fixture_labels.push_back("obstacles[" + std::to_string(i) + "] (person)");
+      body->CreateFixture(&pf);
+      people.emplace_back(static_cast<int>(i), body);
+    }
+
+    result = StepResult{};
+    v_applied = omega_applied = 0.0;
+    odometry.reset();
+    truth.obstacles.clear();
+    for (size_t i = 0; i < world.obstacles.size(); ++i) {
+      const auto& o = world.obstacles[i];
+      ObstaclePose op;
+      op.index = static_cast<int>(i);
+      op.type = o.type;
+      if (o.type == ObstacleType::kPolygon) {
+        Vec2 c{};
+        for (const auto& p : o.points) c = {c.x + p.x / o.points.size(), c.y + p.y / o.points.size()};
+        op.X_WO = {c.x, c.y, 0.0};
+      } else {
+        op.X_WO = {o.center.x, o.center.y, o.type == ObstacleType::kBox ? o.yaw_rad : 0.0};
+      }
+      truth.obstacles.push_back(op);
+    }
+    observe(0);
+  }
+
+  void observe(std::int64_t utime) {
+    truth.utime = utime;
+    truth.X_WR = robot_pose();
+    truth.v_mps = v_applied;
+    truth.omega_radps = omega_applied;
+    for (const auto& [index, body] : people) {
+      const b2Vec2 p = body->GetPosition();
+      truth.obstacles[index].X_WO = {p.x, p.y, wrap_angle(std::atan2(body->GetLinearVelocity().y,
+                                                                     body->GetLinearVelocity().x))};
+    }
+  }
+
+  // The first fixture the robot is within kContactMargin_m of, or nullptr. Checked after
+  // every physics step: Box2D's own contact callbacks lag one step behind the motion.
+  b2Fixture* touching() const {
+    struct Query : b2QueryCallback {
+      const Impl* self;
+      b2Fixture* hit = nullptr;
+      bool ReportFixture(b2Fixture* f) override {
+        if (f == self->robot_fixture) return true;
+        const b2Vec2 c = self->robot->GetPosition();
+        if (detail::disc_distance({c.x, c.y}, self->world.robot.radius_m, *f->GetShape(),
+                                  f->GetBody()->GetTransform()) < kContactMargin_m) {
+          hit = f;
+          return false;
+        }
+        return true;
+      }
+    } q;
+    q.self = this;
+    b2AABB box = robot_fixture->GetAABB(0);
+    const float m = static_cast<float>(kContactMargin_m) + b2_polygonRadius;
+    box.lowerBound -= b2Vec2(m, m);
+    box.upperBound += b2Vec2(m, m);
+    b2->QueryAABB(&q, box);
+    return q.hit;
+  }
+
+  double clearance() const {
+    const b2Vec2 c = robot->GetPosition();
+    double best = std::numeric_limits<double>::infinity();
+    for (const b2Body* b = b2->GetBodyList(); b; b = b->GetNext())
+      for (const b2Fixture* f = b->GetFixtureList(); f; f = f->GetNext()) {
+        if (f == robot_fixture) continue;
+        best = std::min(best, detail::disc_distance({c.x, c.y}, world.robot.radius_m,
+                                                    *f->GetShape(), b->GetTransform()));
+      }
+    return best;
+  }
+
+  void step(const VelocityCommand& cmd) {
+    if (!std::isfinite(cmd.v_mps) || !std::isfinite(cmd.omega_radps))
+      throw std::invalid_argument("velocity command must be finite, got v=" +
+                                  std::to_string(cmd.v_mps) +
+                                  " omega=" + std::to_string(cmd.omega_radps));
+    if (result.done())
+      throw std::logic_error(std::string("Simulator::step: the episode is over (") +
+                             to_string(result.outcome) + "); call reset()");
+    const auto& rb = world.robot;
+    const double v_target = std::clamp(cmd.v_mps, -rb.max_speed_mps, rb.max_speed_mps);
+    const double w_target =
+        std::clamp(cmd.omega_radps, -rb.max_yaw_rate_radps, rb.max_yaw_rate_radps);
+    const double h = world.dt_s / world.substeps;
+    const Pose2 before = robot_pose();
+
+    b2Fixture* hit = nullptr;
+    for (int k = 0; k < world.substeps && !hit; ++k) {
+      v_applied = step_toward(v_applied, v_target, rb.max_accel_mps2 * h);
+      omega_applied = step_toward(omega_applied, w_target, rb.max_yaw_accel_radps2 * h);
+      // Box2D moves the body along its velocity and then turns it. Aiming the velocity
+      // at the chord of the arc (mid-step heading, length shortened by sinc) makes each
+      // physics step land exactly on the differential-drive arc.
+      const double half = 0.5 * omega_applied * h;
+      const double sinc = std::fabs(half) < 1e-9 ? 1.0 : std::sin(half) / half;
+      const double heading = robot->GetAngle() + half;
+      robot->SetLinearVelocity(b2Vec2(static_cast<float>(v_applied * sinc * std::cos(heading)),
+                                      static_cast<float>(v_applied * sinc * std::sin(heading))));
+      robot->SetAngularVelocity(static_cast<float>(omega_applied));
+      const double t_next = result.t_s + (k + 1) * h;
+      for (const auto& [index, body] : people) {
+        const Vec2 target = person_position_at(world.obstacles[index], t_next);
+        const b2Vec2 p = body->GetPosition();
+        body->SetLinearVelocity(b2Vec2(static_cast<float>((target.x - p.x) / h),
+                                       static_cast<float>((target.y - p.y) / h)));
+      }
+      b2->Step(static_cast<float>(h), kVelocityIterations, kPositionIterations);
+      hit = touching();
+    }
+
+    result.step += 1;
+    result.t_s = result.step * world.dt_s;
+    const auto utime = static_cast<std::int64_t>(std::llround(result.t_s * 1e6));
+    observe(utime);
+    odometry.update(before, truth.X_WR, world.dt_s, utime, odom_rng);
+    lidar.scan_into(truth.X_WR, *owner, lidar_rng, utime, scan);
+
+    const double to_goal = distance({truth.X_WR.x, truth.X_WR.y}, world.goal.position);
+    if (hit) {
+      result.outcome = Outcome::kCollision;
+      result.collided_with = fixture_labels.at(hit->GetUserData().pointer - 2);
+    } else if (to_goal <= world.goal.tolerance_m) {
+      result.outcome = Outcome::kGoal;
+    } else if (result.step >= world.max_steps) {
+      result.outcome = Outcome::kTimeout;
+    }
+  }
+
+  const Simulator* owner = nullptr;
+};
+
+Simulator::Simulator(const WorldSpec& world, std::uint64_t seed)
+    : impl_(std::make_unique<Impl>(world)) {
+  impl_->owner = this;
+  reset(seed);
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::reset(std::uint64_t seed) {
+  impl_->build(seed);
+  impl_->lidar.scan_into(impl_->truth.X_WR, *this, impl_->lidar_rng, 0, impl_->scan);
+}
+
+const StepResult& Simulator::step(const VelocityCommand& cmd) {
+  impl_->step(cmd);
+  return impl_->result;
+}
+
+const WorldSpec& Simulator::world() const { return impl_->world; }
+const StepResult& Simulator::last_result() const { return impl_->result; }
+const GroundTruth& Simulator::ground_truth() const { return impl_->truth; }
+const sensors::LaserScan& Simulator::scan() const { return impl_->scan; }
+const sensors::OdometryReading& Simulator::odometry() const { return impl_->odometry.reading(); }
+double Simulator::clearance_m() const { return impl_->clearance(); }
+
+double Simulator::cast_ray(const Vec2& origin, double dir_x, double dir_y,
+                           double max_range_m) const {
+  ClosestHit cb;
+  const b2Vec2 p1(static_cast<float>(origin.x), static_cast<float>(origin.y));
+  const b2Vec2 p2(static_cast<float>(origin.x + dir_x * max_range_m),
+                  static_cast<float>(origin.y + dir_y * max_range_m));
+  impl_->b2->RayCast(&cb, p1, p2);
+  if (!cb.hit) return std::numeric_limits<double>::infinity();
+  return cb.fraction * static_cast<double>((p2 - p1).Length());
+}
+
+}  // namespace activeslam::sim

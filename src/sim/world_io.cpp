@@ -1,0 +1,457 @@
+#include "activeslam/sim/world_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <algorithm>
+#include <sstream>
+
+#include "activeslam/sim/world_validate.hpp"
+
+#ifndef ACTIVESLAM_WORLDS_DIR
+#define ACTIVESLAM_WORLDS_DIR "worlds"
+#endif
+
+namespace activeslam::sim {
+
+const char* to_string(ObstacleType t) {
+  switch (t) {
+    case ObstacleType::kCylinder: return "cylinder";
+    case ObstacleType::kBox: return "box";
+    case ObstacleType::kPolygon: return "polygon";
+    case ObstacleType::kPerson: return "person";
+  }
+  return "?";
+}
+
+const char* to_string(PathMode m) { return m == PathMode::kLoop ? "loop" : "pingpong"; }
+
+WorldError::WorldError(const std::string& file, const std::string& field,
+                       const std::string& problem)
+    : std::runtime_error(file + ": " + (field.empty() ? "" : field + ": ") + problem),
+      file_(file),
+      field_(field) {}
+
+namespace {
+
+std::string show(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "null";
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  std::string s = e.c_str();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return "'" + s + "'";
+}
+
+// A YAML map read strictly: expect_keys() rejects keys the block does not know.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, const std::string& file)
+      : node_(node), path_(std::move(path)), file_(file) {
+    if (!node.IsMap()) fail(path_, "expected a map", node);
+  }
+
+  [[noreturn]] void fail(const std::string& field, const std::string& problem,
+                         const YAML::Node& value) const {
+    std::string where = file_;
+    if (value.IsDefined() && value.Mark().line >= 0)
+      where += ":" + std::to_string(value.Mark().line + 1);
+    throw WorldError(where, field, problem + ", got " + show(value));
+  }
+  [[noreturn]] void fail_missing(const std::string& key) const {
+    std::string where = file_;
+    if (node_.Mark().line >= 0) where += ":" + std::to_string(node_.Mark().line + 1);
+    throw WorldError(where, field(key), "missing required key '" + key + "'");
+  }
+
+  std::string field(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+  YAML::Node get(const std::string& key) {
+    YAML::Node n = node_[key];
+    if (!n) fail_missing(key);
+    return n;
+  }
+
+  double number(const YAML::Node& n, const std::string& f) const {
+    if (!n.IsScalar()) fail(f, "expected a number", n);
+    double v;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(f, "expected a number", n);
+    }
+    if (!std::isfinite(v)) fail(f, "expected a finite number", n);
+    return v;
+  }
+  double number(const std::string& key) { return number(get(key), field(key)); }
+  double number(const std::string& key, double dflt) { return has(key) ? number(key) : dflt; }
+  double positive(const std::string& key, double dflt) {
+    const double v = number(key, dflt);
+    if (!(v > 0.0)) fail(field(key), "must be > 0", node_[key]);
+    return v;
+  }
+  double positive(const std::string& key) {
+    const double v = number(key);
+    if (!(v > 0.0)) fail(field(key), "must be > 0", node_[key]);
+    return v;
+  }
+  double non_negative(const std::string& key, double dflt) {
+    const double v = number(key, dflt);
+    if (!(v >= 0.0)) fail(field(key), "must be >= 0", node_[key]);
+    return v;
+  }
+
+  int integer(const std::string& key, int dflt, int min_value) {
+    if (!has(key)) return dflt;
+    YAML::Node n = get(key);
+    int v;
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      v = n.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(field(key), "expected an integer", n);
+    }
+    if (v < min_value) fail(field(key), "must be >= " + std::to_string(min_value), n);
+    return v;
+  }
+
+  std::string string(const std::string& key, const std::string& dflt) {
+    return has(key) ? string(key) : dflt;
+  }
+  std::string string(const std::string& key) {
+    YAML::Node n = get(key);
+    if (!n.IsScalar()) fail(field(key), "expected a string", n);
+    return n.as<std::string>();
+  }
+
+  std::vector<double> numbers(const YAML::Node& n, const std::string& f, size_t count) const {
+    if (!n.IsSequence() || n.size() != count)
+      fail(f, "expected a list of " + std::to_string(count) + " numbers", n);
+    std::vector<double> out;
+    for (size_t i = 0; i < count; ++i)
+      out.push_back(number(n[i], f + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+  Vec2 vec2(const YAML::Node& n, const std::string& f) const {
+    const auto v = numbers(n, f, 2);
+    return {v[0], v[1]};
+  }
+  Vec2 vec2(const std::string& key) { return vec2(get(key), field(key)); }
+
+  std::vector<Vec2> points(const std::string& key, size_t min_count) {
+    YAML::Node n = get(key);
+    if (!n.IsSequence() || n.size() < min_count)
+      fail(field(key), "expected a list of at least " + std::to_string(min_count) +
+                           " [x, y] points", n);
+    std::vector<Vec2> out;
+    for (size_t i = 0; i < n.size(); ++i)
+      out.push_back(vec2(n[i], field(key) + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  MapReader map(const std::string& key) { return MapReader(get(key), field(key), file_); }
+
+  // Unknown keys are errors: a misspelt optional key would otherwise be silently ignored.
+  // Checked before any field is read, so a misspelt required key is reported as what it is.
+  void expect_keys(const std::vector<std::string>& allowed) const {
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+      std::string list, hint;
+      for (const auto& a : allowed) {
+        list += (list.empty() ? "" : ", ") + a;
+        if (hint.empty() && !k.empty() && (a.rfind(k, 0) == 0 || k.rfind(a, 0) == 0))
+          hint = " - did you mean '" + a + "'?";
+      }
+      fail(field(k), "unknown key '" + k + "'" + hint + " (known: " + list + ")", kv.first);
+    }
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  const std::string& file_;
+};
+
+void read_room(MapReader r, RoomSpec& room) {
+  r.expect_keys({"width_m", "height_m", "wall_thickness_m"});
+  room.width_m = r.positive("width_m");
+  room.height_m = r.positive("height_m");
+  room.wall_thickness_m = r.positive("wall_thickness_m", room.wall_thickness_m);
+}
+
+void read_robot(MapReader r, RobotSpec& robot) {
+  r.expect_keys({"model", "start", "radius_m", "mass_kg", "max_speed_mps", "max_yaw_rate_radps",
+                 "max_accel_mps2", "max_yaw_accel_radps2"});
+  robot.model = r.string("model", robot.model);
+  if (robot.model != "turtlebot2")
+    r.fail(r.field("model"), "unknown robot model (known: turtlebot2)", r.get("model"));
+  const auto s = r.numbers(r.get("start"), r.field("start"), 3);
+  robot.start = {s[0], s[1], wrap_angle(s[2])};
+  robot.radius_m = r.positive("radius_m", robot.radius_m);
+  robot.mass_kg = r.positive("mass_kg", robot.mass_kg);
+  robot.max_speed_mps = r.positive("max_speed_mps", robot.max_speed_mps);
+  robot.max_yaw_rate_radps = r.positive("max_yaw_rate_radps", robot.max_yaw_rate_radps);
+  robot.max_accel_mps2 = r.non_negative("max_accel_mps2", robot.max_accel_mps2);
+  robot.max_yaw_accel_radps2 = r.non_negative("max_yaw_accel_radps2", robot.max_yaw_accel_radps2);
+}
+
+void read_lidar(MapReader r, sensors::LidarParams& l) {
+  r.expect_keys({"beams", "range_min_m", "range_max_m", "noise_std_m", "dropout_prob", "mount"});
+  l.beams = r.integer("beams", l.beams, 1);
+  l.range_min_m = r.non_negative("range_min_m", l.range_min_m);
+  l.range_max_m = r.positive("range_max_m", l.range_max_m);
+  if (l.range_min_m >= l.range_max_m)
+    r.fail(r.field("range_min_m"),
+           "must be < range_max_m (" + std::to_string(l.range_max_m) + ")",
+           r.has("range_min_m") ? r.get("range_min_m") : r.get("range_max_m"));
+  l.noise_std_m = r.non_negative("noise_std_m", l.noise_std_m);
+  l.dropout_prob = r.non_negative("dropout_prob", l.dropout_prob);
+  if (l.dropout_prob > 1.0) r.fail(r.field("dropout_prob"), "must be <= 1", r.get("dropout_prob"));
+  if (r.has("mount")) {
+    const auto m = r.numbers(r.get("mount"), r.field("mount"), 3);
+    l.X_RL = {m[0], m[1], wrap_angle(m[2])};
+  }
+}
+
+void read_odometry(MapReader r, sensors::OdometryParams& o) {
+  r.expect_keys({"alpha"});
+  const auto a = r.numbers(r.get("alpha"), r.field("alpha"), 4);
+  for (int i = 0; i < 4; ++i) {
+    if (a[i] < 0.0)
+      r.fail(r.field("alpha") + "[" + std::to_string(i) + "]", "must be >= 0", r.get("alpha")[i]);
+    o.alpha[i] = a[i];
+  }
+}
+
+ObstacleSpec read_obstacle(MapReader r) {
+  ObstacleSpec o;
+  const std::string type = r.string("type");
+  if (type == "cylinder") {
+    r.expect_keys({"type", "center", "radius_m"});
+    o.type = ObstacleType::kCylinder;
+    o.center = r.vec2("center");
+    o.radius_m = r.positive("radius_m");
+  } else if (type == "box") {
+    r.expect_keys({"type", "center", "size_m", "yaw_rad"});
+    o.type = ObstacleType::kBox;
+    o.center = r.vec2("center");
+    o.size_m = r.vec2("size_m");
+    if (!(o.size_m.x > 0 && o.size_m.y > 0))
+      r.fail(r.field("size_m"), "both sides must be > 0", r.get("size_m"));
+    o.yaw_rad = r.number("yaw_rad", 0.0);
+  } else if (type == "polygon") {
+    r.expect_keys({"type", "points"});
+    o.type = ObstacleType::kPolygon;
+    o.points = r.points("points", 3);
+  } else if (type == "person") {
+    r.expect_keys({"type", "radius_m", "speed_mps", "path", "mode", "start_offset_m"});
+    o.type = ObstacleType::kPerson;
+    o.radius_m = r.positive("radius_m", o.radius_m);
+    o.speed_mps = r.non_negative("speed_mps", o.speed_mps);
+    o.path = r.points("path", 1);
+    const std::string mode = r.string("mode", "pingpong");
+    if (mode == "pingpong") o.mode = PathMode::kPingPong;
+    else if (mode == "loop") o.mode = PathMode::kLoop;
+    else r.fail(r.field("mode"), "expected 'pingpong' or 'loop'", r.get("mode"));
+    o.start_offset_m = r.non_negative("start_offset_m", 0.0);
+    o.center = o.path.front();
+  } else {
+    r.fail(r.field("type"), "unknown obstacle type (known: cylinder, box, polygon, person)",
+           r.get("type"));
+  }
+  return o;
+}
+
+}  // namespace
+
+WorldSpec parse_world_yaml(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw WorldError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                         std::to_string(e.mark.column + 1),
+                     "", "malformed YAML: " + e.msg);
+  }
+  if (!root || root.IsNull()) throw WorldError(source, "", "the file is empty");
+  MapReader r(root, "", source);
+  r.expect_keys({"name", "description", "dt_s", "substeps", "max_steps", "room", "walls", "robot",
+                 "goal", "lidar", "odometry", "obstacles"});
+
+  WorldSpec w;
+  w.source = source;
+  w.name = r.string("name");
+  w.description = r.string("description", "");
+  w.dt_s = r.positive("dt_s", w.dt_s);
+  w.substeps = r.integer("substeps", w.substeps, 1);
+  w.max_steps = r.integer("max_steps", w.max_steps, 1);
+  read_room(r.map("room"), w.room);
+  if (r.has("walls")) {
+    YAML::Node walls = r.get("walls");
+    if (!walls.IsSequence()) r.fail("walls", "expected a list of walls", walls);
+    for (size_t i = 0; i < walls.size(); ++i) {
+      MapReader wr(walls[i], "walls[" + std::to_string(i) + "]", source);
+      wr.expect_keys({"from", "to", "thickness_m"});
+      WallSpec ws;
+      ws.from = wr.vec2("from");
+      ws.to = wr.vec2("to");
+      ws.thickness_m = wr.positive("thickness_m", ws.thickness_m);
+      if (distance(ws.from, ws.to) <= 0.0)
+        wr.fail(wr.field("to"), "must differ from 'from' (zero-length wall)", wr.get("to"));
+      w.walls.push_back(ws);
+    }
+  }
+  read_robot(r.map("robot"), w.robot);
+  {
+    MapReader g = r.map("goal");
+    g.expect_keys({"position", "tolerance_m"});
+    w.goal.position = g.vec2("position");
+    w.goal.tolerance_m = g.positive("tolerance_m", w.goal.tolerance_m);
+  }
+  if (r.has("lidar")) read_lidar(r.map("lidar"), w.lidar);
+  if (r.has("odometry")) read_odometry(r.map("odometry"), w.odometry);
+  if (r.has("obstacles")) {
+    YAML::Node obs = r.get("obstacles");
+    if (!obs.IsSequence()) r.fail("obstacles", "expected a list of obstacles", obs);
+    for (size_t i = 0; i < obs.size(); ++i)
+      w.obstacles.push_back(
+          read_obstacle(MapReader(obs[i], "obstacles[" + std::to_string(i) + "]", source)));
+  }
+  return w;
+}
+
+WorldSpec load_world_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw WorldError(path, "", "cannot open the world file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  WorldSpec w = parse_world_yaml(ss.str(), path);
+  validate_world(w);
+  return w;
+}
+
+namespace {
+void emit_vec2(YAML::Emitter& e, const Vec2& v) {
+  e << YAML::Flow << YAML::BeginSeq << v.x << v.y << YAML::EndSeq;
+}
+void emit_points(YAML::Emitter& e, const std::vector<Vec2>& pts) {
+  e << YAML::Flow << YAML::BeginSeq;
+  for (const auto& p : pts) emit_vec2(e, p);
+  e << YAML::EndSeq;
+}
+}  // namespace
+
+std::string world_to_yaml(const WorldSpec& w) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << w.name;
+  e << YAML::Key << "description" << YAML::Value << w.description;
+  e << YAML::Key << "dt_s" << YAML::Value << w.dt_s;
+  e << YAML::Key << "substeps" << YAML::Value << w.substeps;
+  e << YAML::Key << "max_steps" << YAML::Value << w.max_steps;
+  e << YAML::Key << "room" << YAML::Value << YAML::Flow << YAML::BeginMap
+    << YAML::Key << "width_m" << YAML::Value << w.room.width_m
+    << YAML::Key << "height_m" << YAML::Value << w.room.height_m
+    << YAML::Key << "wall_thickness_m" << YAML::Value << w.room.wall_thickness_m << YAML::EndMap;
+  if (!w.walls.empty()) {
+    e << YAML::Key << "walls" << YAML::Value << YAML::BeginSeq;
+    for (const auto& wall : w.walls) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "from" << YAML::Value;
+      emit_vec2(e, wall.from);
+      e << YAML::Key << "to" << YAML::Value;
+      emit_vec2(e, wall.to);
+      e << YAML::Key << "thickness_m" << YAML::Value << wall.thickness_m << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  const auto& rb = w.robot;
+  e << YAML::Key << "robot" << YAML::Value << YAML::Flow << YAML::BeginMap
+    << YAML::Key << "model" << YAML::Value << rb.model << YAML::Key << "start" << YAML::Value
+    << YAML::Flow << YAML::BeginSeq << rb.start.x << rb.start.y << rb.start.yaw << YAML::EndSeq
+    << YAML::Key << "radius_m" << YAML::Value << rb.radius_m
+    << YAML::Key << "mass_kg" << YAML::Value << rb.mass_kg
+    << YAML::Key << "max_speed_mps" << YAML::Value << rb.max_speed_mps
+    << YAML::Key << "max_yaw_rate_radps" << YAML::Value << rb.max_yaw_rate_radps
+    << YAML::Key << "max_accel_mps2" << YAML::Value << rb.max_accel_mps2
+    << YAML::Key << "max_yaw_accel_radps2" << YAML::Value << rb.max_yaw_accel_radps2
+    << YAML::EndMap;
+  e << YAML::Key << "goal" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+    << "position" << YAML::Value;
+  emit_vec2(e, w.goal.position);
+  e << YAML::Key << "tolerance_m" << YAML::Value << w.goal.tolerance_m << YAML::EndMap;
+  const auto& l = w.lidar;
+  e << YAML::Key << "lidar" << YAML::Value << YAML::Flow << YAML::BeginMap
+    << YAML::Key << "beams" << YAML::Value << l.beams
+    << YAML::Key << "range_min_m" << YAML::Value << l.range_min_m
+    << YAML::Key << "range_max_m" << YAML::Value << l.range_max_m
+    << YAML::Key << "noise_std_m" << YAML::Value << l.noise_std_m
+    << YAML::Key << "dropout_prob" << YAML::Value << l.dropout_prob
+    << YAML::Key << "mount" << YAML::Value << YAML::Flow << YAML::BeginSeq << l.X_RL.x
+    << l.X_RL.y << l.X_RL.yaw << YAML::EndSeq << YAML::EndMap;
+  e << YAML::Key << "odometry" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+    << "alpha" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double a : w.odometry.alpha) e << a;
+  e << YAML::EndSeq << YAML::EndMap;
+  if (!w.obstacles.empty()) {
+    e << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+    for (const auto& o : w.obstacles) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value << to_string(o.type);
+      switch (o.type) {
+        case ObstacleType::kCylinder:
+          e << YAML::Key << "center" << YAML::Value;
+          emit_vec2(e, o.center);
+          e << YAML::Key << "radius_m" << YAML::Value << o.radius_m;
+          break;
+        case ObstacleType::kBox:
+          e << YAML::Key << "center" << YAML::Value;
+          emit_vec2(e, o.center);
+          e << YAML::Key << "size_m" << YAML::Value;
+          emit_vec2(e, o.size_m);
+          e << YAML::Key << "yaw_rad" << YAML::Value << o.yaw_rad;
+          break;
+        case ObstacleType::kPolygon:
+          e << YAML::Key << "points" << YAML::Value;
+          emit_points(e, o.points);
+          break;
+        case ObstacleType::kPerson:
+          e << YAML::Key << "radius_m" << YAML::Value << o.radius_m << YAML::Key << "speed_mps"
+            << YAML::Value << o.speed_mps << YAML::Key << "path" << YAML::Value;
+          emit_points(e, o.path);
+          e << YAML::Key << "mode" << YAML::Value << to_string(o.mode) << YAML::Key
+            << "start_offset_m" << YAML::Value << o.start_offset_m;
+          break;
+      }
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string resolve_world_path(const std::string& arg) {
+  namespace fs = std::filesystem;
+  if (fs::exists(arg)) return arg;
+  const bool bare = arg.find('/') == std::string::npos;
+  if (bare) {
+    const char* env = std::getenv("ACTIVESLAM_WORLDS_DIR");
+    const std::string dir = env && *env ? env : ACTIVESLAM_WORLDS_DIR;
+    for (const std::string& cand : {arg, arg + ".yaml"}) {
+      const fs::path p = fs::path(dir) / cand;
+      if (fs::exists(p)) return p.string();
+    }
+    throw WorldError(arg, "", "no such world file here or in " + dir);
+  }
+  throw WorldError(arg, "", "no such world file");
+}
+
+}  // namespace activeslam::sim

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(activeslam_tests
+  common/pose2_test.cpp
+  common/rng_test.cpp
+  sensors/lidar_test.cpp
+  sensors/odometry_test.cpp
+  sim/raycast_test.cpp
+  sim/simulator_test.cpp
+  sim/world_io_test.cpp
+  sim/random_world_test.cpp
+  nav/goal_seeker_test.cpp
+  app/episode_test.cpp
+)
+target_link_libraries(activeslam_tests PRIVATE activeslam_core GTest::gtest_main)
+target_compile_definitions(activeslam_tests PRIVATE
+  ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+  ACTIVESLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(activeslam_tests DISCOVERY_TIMEOUT 60)
+
+# The command line, as a user runs it.
+foreach(w two_static four_static dynamic)
+  add_test(NAME cli.validate.${w} COMMAND activeslam_run --world ${w}.yaml --validate)
+  set_tests_properties(cli.validate.${w} PROPERTIES PASS_REGULAR_EXPRESSION "valid")
+endforeach()
+add_test(NAME cli.run.four_static
+  COMMAND activeslam_run --world four_static.yaml --seed 3 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
+file(GLOB bad_worlds ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/bad_*.yaml)
+foreach(f ${bad_worlds})
+  get_filename_component(n ${f} NAME_WE)
+  # Each bad file says in its first line which field the error must name.
+  file(STRINGS ${f} first LIMIT_COUNT 1)
+  string(REGEX REPLACE "^# expect: " "" expect "${first}")
+  add_test(NAME cli.reject.${n}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/expect_rejected.sh "${expect}"
+            $<TARGET_FILE:activeslam_run> --world ${f} --validate)
+endforeach()

@@ -1,0 +1,54 @@
+// Benchmarks (not run as tests). BM_LidarScan/<beams>: one scan; BM_SimStep/<beams>: one
+// control step on four_static (physics, people, odometry and a scan).
+#include <benchmark/benchmark.h>
+
+#include "activeslam/sim/simulator.hpp"
+#include "activeslam/sim/world_io.hpp"
+
+using namespace activeslam;
+
+namespace {
+
+sim::WorldSpec four_static(int beams) {
+  sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
+  w.lidar.beams = beams;
+  w.max_steps = 1 << 30;
+  return w;
+}
+
+void BM_LidarScan(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(static_cast<int>(state.range(0)));
+  sim::Simulator sim(w, 1);
+  const sensors::Lidar lidar(w.lidar);
+  Rng rng(1);
+  sensors::LaserScan scan;
+  for (auto _ : state) {
+    lidar.scan_into(w.robot.start, sim, rng, 0, scan);
+    benchmark::DoNotOptimize(scan.ranges_m.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_LidarScan)->Arg(90)->Arg(180)->Arg(360)->Arg(720);
+
+void BM_SimStep(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(static_cast<int>(state.range(0)));
+  sim::Simulator sim(w, 1);
+  int k = 0;
+  for (auto _ : state) {
+    // A slow weave that stays clear of the obstacles for long stretches.
+    const auto& r = sim.step({0.2, 0.6 * std::sin(0.05 * k++)});
+    if (r.done()) {
+      state.PauseTiming();
+      sim.reset(static_cast<std::uint64_t>(k));
+      state.ResumeTiming();
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SimStep)->Arg(90)->Arg(180)->Arg(360)->Arg(720);
+
+}  // namespace
+
+BENCHMARK_MAIN();

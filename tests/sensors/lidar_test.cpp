@@ -1,0 +1,95 @@
+// The lidar's noise model on a caster with known geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "activeslam/sensors/lidar.hpp"
+
+namespace activeslam::sensors {
+namespace {
+
+// Everything is a circle of radius 2 m around the origin.
+class Ring : public RayCaster {
+ public:
+  double cast_ray(const Vec2& o, double dx, double dy, double max_range) const override {
+    const double b = o.x * dx + o.y * dy, c = o.x * o.x + o.y * o.y - 4.0;
+    const double t = -b + std::sqrt(b * b - c);
+    return t <= max_range ? t : std::numeric_limits<double>::infinity();
+  }
+};
+
+TEST(Lidar, BeamLayoutIsAFullRevolutionFromMinusPi) {
+  LidarParams p;
+  p.beams = 8;
+  Lidar l(p);
+  EXPECT_DOUBLE_EQ(l.beam_angle_rad(0), -kPi);
+  EXPECT_DOUBLE_EQ(l.beam_angle_rad(4), 0.0);
+  Rng rng(1);
+  const LaserScan s = l.scan({}, Ring{}, rng, 42);
+  EXPECT_EQ(s.utime, 42);
+  EXPECT_DOUBLE_EQ(s.angle_increment_rad, 2 * kPi / 8);
+  EXPECT_EQ(s.ranges_m.size(), 8u);
+}
+
+TEST(Lidar, RangeNoiseHasTheConfiguredMeanAndStd) {
+  LidarParams p;
+  p.noise_std_m = 0.05;
+  Lidar l(p);
+  Rng rng(99);
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (int k = 0; k < 100; ++k) {
+    const LaserScan scan = l.scan({0.5, 0.0, 0.3}, Ring{}, rng, 0);
+    Ring ring;
+    for (int i = 0; i < p.beams; ++i) {
+      const double a = 0.3 + l.beam_angle_rad(i);
+      const double err = scan.ranges_m[i] - ring.cast_ray({0.5, 0}, std::cos(a), std::sin(a), 12);
+      s += err;
+      s2 += err * err;
+      ++n;
+    }
+  }
+  const double mean = s / n, sd = std::sqrt(s2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 5 * 0.05 / std::sqrt(n) + 1e-6);  // + float rounding of ranges
+  EXPECT_NEAR(sd, 0.05, 0.05 * 0.02);
+}
+
+TEST(Lidar, DropoutGivesNoReturnAtTheConfiguredRate) {
+  LidarParams p;
+  p.dropout_prob = 0.3;
+  p.noise_std_m = 0.0;
+  Lidar l(p);
+  Rng rng(5);
+  int inf = 0, n = 0;
+  for (int k = 0; k < 100; ++k)
+    for (float r : l.scan({}, Ring{}, rng, 0).ranges_m) {
+      inf += r == std::numeric_limits<float>::infinity();
+      ++n;
+    }
+  EXPECT_NEAR(static_cast<double>(inf) / n, 0.3, 5 * std::sqrt(0.3 * 0.7 / n));
+}
+
+TEST(Lidar, BeyondRangeMaxIsPlusInf) {
+  LidarParams p;
+  p.range_max_m = 1.5;
+  p.noise_std_m = 0.0;
+  Rng rng(1);
+  for (float r : Lidar(p).scan({}, Ring{}, rng, 0).ranges_m)
+    EXPECT_EQ(r, std::numeric_limits<float>::infinity());
+}
+
+TEST(Lidar, RejectsSettingsThatMakeNoSensor) {
+  LidarParams p;
+  p.beams = 0;
+  EXPECT_THROW(Lidar{p}, std::invalid_argument);
+  p = {};
+  p.range_min_m = 12.0;
+  EXPECT_THROW(Lidar{p}, std::invalid_argument);
+  p = {};
+  p.dropout_prob = 1.5;
+  EXPECT_THROW(Lidar{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace activeslam::sensors
