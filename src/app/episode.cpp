@@ -35,7 +35,7 @@ EpisodeRecord run_goal_seeker_episode(const sim::WorldSpec& world, std::uint64_t
   sim::Simulator sim(world, seed);
   nav::GoalSeekerParams gp;
   gp.robot_radius_m = world.robot.radius_m;
-  const nav::GoalSeeker seeker(gp);
+  nav::GoalSeeker seeker(gp);
   const Pose2 X_WO = world.robot.start;  // the odom frame is where the robot started
 
   EpisodeRecord rec;

@@ -34,7 +34,7 @@ TEST(GoalSeeker, FreeDistanceToAWallIsTheGapToTheRobotsFront) {
 }
 
 TEST(GoalSeeker, DrivesAtAFreeGoalAndTurnsAwayFromAWall) {
-  const GoalSeeker g;
+  GoalSeeker g;
   sensors::LaserScan empty = wall_ahead(1.0);
   for (auto& r : empty.ranges_m) r = std::numeric_limits<float>::infinity();
   const Twist t = g.command({0, 0, 0}, {3.0, 0.0}, empty);
@@ -49,14 +49,14 @@ TEST(GoalSeeker, DrivesAtAFreeGoalAndTurnsAwayFromAWall) {
 }
 
 TEST(GoalSeeker, StopsWhenItBelievesItHasArrived) {
-  const GoalSeeker g;
+  GoalSeeker g;
   const Twist t = g.command({1, 1, 0}, {1.05, 1.0}, wall_ahead(2.0));
   EXPECT_EQ(t.v_mps, 0.0);
   EXPECT_EQ(t.omega_radps, 0.0);
 }
 
 TEST(GoalSeeker, NanBeamsAreIgnored) {
-  const GoalSeeker g;
+  GoalSeeker g;
   sensors::LaserScan s = wall_ahead(3.0);
   for (auto& r : s.ranges_m) r = std::numeric_limits<float>::quiet_NaN();
   const Twist t = g.command({0, 0, 0}, {3.0, 0.0}, s);

@@ -26,6 +26,7 @@ struct GoalSeekerParams {
   double heading_gain = 1.8;        ///< omega = gain * heading error, rad/s per rad
   double candidate_step_rad = 0.087;  ///< about 5 degrees between candidate headings
   double clearance_weight = 3.0;    ///< cost of a blocked corridor vs. a radian of detour
+  double commitment_weight = 0.4;   ///< cost per radian of leaving the last chosen direction
   double arrived_m = 0.1;           ///< stop when the estimate is this close to the goal
 };
 
@@ -37,7 +38,10 @@ class GoalSeeker {
   /// mounted at X_RL. Non-finite ranges follow REP-117 (+inf free, -inf touching), NaN
   /// beams are ignored.
   Twist command(const Pose2& X_WR, const Vec2& goal, const sensors::LaserScan& scan,
-                const Pose2& X_RL = {}) const;
+                const Pose2& X_RL = {});
+
+  /// Forgets the direction it had committed to (for a new goal or episode).
+  void reset() { has_last_ = false; }
 
   /// Free distance along heading `heading_rad` (robot frame) for a robot-wide corridor.
   double free_distance(const sensors::LaserScan& scan, const Pose2& X_RL,
@@ -46,6 +50,8 @@ class GoalSeeker {
  private:
   double free_distance(const std::vector<Vec2>& points_R, double heading_rad) const;
   GoalSeekerParams p_;
+  double last_heading_W_ = 0.0;  // world-frame direction chosen last time
+  bool has_last_ = false;
 };
 
 }  // namespace activeslam::nav
