@@ -26,13 +26,10 @@ foreach(w two_static four_static dynamic)
 endforeach()
 add_test(NAME cli.run.four_static
   COMMAND activeslam_run --world four_static.yaml --seed 3 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
-file(GLOB bad_worlds ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/bad_*.yaml)
+# Bad world files: each names in its first line what the error must say.
+file(GLOB bad_worlds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/bad_*.yaml)
 foreach(f ${bad_worlds})
   get_filename_component(n ${f} NAME_WE)
-  # Each bad file says in its first line which field the error must name.
-  file(STRINGS ${f} first LIMIT_COUNT 1)
-  string(REGEX REPLACE "^# expect: " "" expect "${first}")
   add_test(NAME cli.reject.${n}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/expect_rejected.sh "${expect}"
-            $<TARGET_FILE:activeslam_run> --world ${f} --validate)
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/expect_rejected.sh ${f} $<TARGET_FILE:activeslam_run>)
 endforeach()

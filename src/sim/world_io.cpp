@@ -30,9 +30,28 @@ const char* to_string(ObstacleType t) {
 
 const char* to_string(PathMode m) { return m == PathMode::kLoop ? "loop" : "pingpong"; }
 
+namespace {
+// Error messages quote what was in the file; a binary file must not put raw bytes on a
+// terminal, so everything outside printable ASCII is written as \xNN.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+}  // namespace
+
 WorldError::WorldError(const std::string& file, const std::string& field,
                        const std::string& problem)
-    : std::runtime_error(file + ": " + (field.empty() ? "" : field + ": ") + problem),
+    : std::runtime_error(printable(file + ": " + (field.empty() ? "" : field + ": ") + problem)),
       file_(file),
       field_(field) {}
 

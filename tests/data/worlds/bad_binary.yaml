@@ -1,0 +1,2 @@
+# expect: bad_binary.yaml:2: .*unknown key
+ÿþ{{[[::

@@ -1,0 +1,9 @@
+# expect: robot.start: the robot .* would overlap obstacles.0. .cylinder., got .2, 2.4, 0.
+name: bad
+dt_s: 0.2
+room: {width_m: 6.0, height_m: 6.0, wall_thickness_m: 0.1}
+robot: {model: turtlebot2, start: [2.0, 2.4, 0.0]}
+goal: {position: [5.2, 5.2], tolerance_m: 0.3}
+lidar: {beams: 360, range_min_m: 0.15, range_max_m: 12.0, noise_std_m: 0.01}
+obstacles:
+  - {type: cylinder, center: [2.0, 2.5], radius_m: 0.25}
