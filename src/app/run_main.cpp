@@ -34,6 +34,13 @@ void write_tum(const fs::path& file, const std::vector<std::int64_t>& utime,
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
+// As a string: JSON readers that hold numbers as doubles would round a 64-bit hash.
+std::string hex(std::uint64_t v) {
+  char buf[19];
+  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
 std::string default_out_dir(const std::string& world, std::uint64_t seed) {
   const std::time_t now = std::time(nullptr);
   char stamp[32];
@@ -113,7 +120,7 @@ int main(int argc, char** argv) {
         {"min_clearance_m", rec.min_clearance_m},
         {"final_goal_distance_m", rec.final_goal_distance_m},
         {"odom_final_error_m", rec.odom_final_error_m},
-        {"trajectory_hash", rec.trajectory_hash},
+        {"trajectory_hash", hex(rec.trajectory_hash)},
     };
     std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
   } catch (const std::exception& e) {

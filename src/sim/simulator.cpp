@@ -49,7 +49,7 @@ double step_toward(double current, double target, double max_delta) {
 
 }  // namespace
 
-struct Simulator::Impl {
+struct Simulator::Impl : sensors::RayCaster {
   WorldSpec world;
   std::vector<detail::StaticShape> shapes;
   sensors::Lidar lidar;
@@ -150,6 +150,18 @@ struct Simulator::Impl {
       truth.obstacles.push_back(op);
     }
     observe(0);
+    lidar.scan_into(truth.X_WR, *this, lidar_rng, 0, scan);
+  }
+
+  double cast_ray(const Vec2& origin, double dir_x, double dir_y,
+                  double max_range_m) const override {
+    ClosestHit cb;
+    const b2Vec2 p1(static_cast<float>(origin.x), static_cast<float>(origin.y));
+    const b2Vec2 p2(static_cast<float>(origin.x + dir_x * max_range_m),
+                    static_cast<float>(origin.y + dir_y * max_range_m));
+    b2->RayCast(&cb, p1, p2);
+    if (!cb.hit) return std::numeric_limits<double>::infinity();
+    return cb.fraction * static_cast<double>((p2 - p1).Length());
   }
 
   void observe(std::int64_t utime) {
@@ -246,7 +258,7 @@ struct Simulator::Impl {
     const auto utime = static_cast<std::int64_t>(std::llround(result.t_s * 1e6));
     observe(utime);
     odometry.update(before, truth.X_WR, world.dt_s, utime, odom_rng);
-    lidar.scan_into(truth.X_WR, *owner, lidar_rng, utime, scan);
+    lidar.scan_into(truth.X_WR, *this, lidar_rng, utime, scan);
 
     const double to_goal = distance({truth.X_WR.x, truth.X_WR.y}, world.goal.position);
     if (hit) {
@@ -258,22 +270,16 @@ struct Simulator::Impl {
       result.outcome = Outcome::kTimeout;
     }
   }
-
-  const Simulator* owner = nullptr;
 };
 
 Simulator::Simulator(const WorldSpec& world, std::uint64_t seed)
     : impl_(std::make_unique<Impl>(world)) {
-  impl_->owner = this;
   reset(seed);
 }
 
 Simulator::~Simulator() = default;
 
-void Simulator::reset(std::uint64_t seed) {
-  impl_->build(seed);
-  impl_->lidar.scan_into(impl_->truth.X_WR, *this, impl_->lidar_rng, 0, impl_->scan);
-}
+void Simulator::reset(std::uint64_t seed) { impl_->build(seed); }
 
 const StepResult& Simulator::step(const VelocityCommand& cmd) {
   impl_->step(cmd);
@@ -289,13 +295,7 @@ double Simulator::clearance_m() const { return impl_->clearance(); }
 
 double Simulator::cast_ray(const Vec2& origin, double dir_x, double dir_y,
                            double max_range_m) const {
-  ClosestHit cb;
-  const b2Vec2 p1(static_cast<float>(origin.x), static_cast<float>(origin.y));
-  const b2Vec2 p2(static_cast<float>(origin.x + dir_x * max_range_m),
-                  static_cast<float>(origin.y + dir_y * max_range_m));
-  impl_->b2->RayCast(&cb, p1, p2);
-  if (!cb.hit) return std::numeric_limits<double>::infinity();
-  return cb.fraction * static_cast<double>((p2 - p1).Length());
+  return impl_->cast_ray(origin, dir_x, dir_y, max_range_m);
 }
 
 }  // namespace activeslam::sim
