@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <algorithm>
 #include <sstream>
 
@@ -127,7 +128,7 @@ class MapReader {
     return v;
   }
 
-  int integer(const std::string& key, int dflt, int min_value) {
+  int integer(const std::string& key, int dflt, int min_value, int max_value) {
     if (!has(key)) return dflt;
     YAML::Node n = get(key);
     int v;
@@ -138,6 +139,8 @@ class MapReader {
       fail(field(key), "expected an integer", n);
     }
     if (v < min_value) fail(field(key), "must be >= " + std::to_string(min_value), n);
+    // Upper bounds keep a typo from turning into a run that hangs or exhausts memory.
+    if (v > max_value) fail(field(key), "must be <= " + std::to_string(max_value), n);
     return v;
   }
 
@@ -203,6 +206,10 @@ void read_room(MapReader r, RoomSpec& room) {
   r.expect_keys({"width_m", "height_m", "wall_thickness_m"});
   room.width_m = r.positive("width_m");
   room.height_m = r.positive("height_m");
+  // Box2D works in single precision: centimetres stop being exact beyond a few km.
+  for (const char* k : {"width_m", "height_m"})
+    if (r.number(k) > kMaxRoomSide_m)
+      r.fail(r.field(k), "must be <= " + std::to_string(static_cast<int>(kMaxRoomSide_m)), r.get(k));
   room.wall_thickness_m = r.positive("wall_thickness_m", room.wall_thickness_m);
 }
 
@@ -224,7 +231,7 @@ void read_robot(MapReader r, RobotSpec& robot) {
 
 void read_lidar(MapReader r, sensors::LidarParams& l) {
   r.expect_keys({"beams", "range_min_m", "range_max_m", "noise_std_m", "dropout_prob", "mount"});
-  l.beams = r.integer("beams", l.beams, 1);
+  l.beams = r.integer("beams", l.beams, 1, kMaxBeams);
   l.range_min_m = r.non_negative("range_min_m", l.range_min_m);
   l.range_max_m = r.positive("range_max_m", l.range_max_m);
   if (l.range_min_m >= l.range_max_m)
@@ -310,8 +317,8 @@ WorldSpec parse_world_yaml(const std::string& yaml_text, const std::string& sour
   w.name = r.string("name");
   w.description = r.string("description", "");
   w.dt_s = r.positive("dt_s", w.dt_s);
-  w.substeps = r.integer("substeps", w.substeps, 1);
-  w.max_steps = r.integer("max_steps", w.max_steps, 1);
+  w.substeps = r.integer("substeps", w.substeps, 1, kMaxSubsteps);
+  w.max_steps = r.integer("max_steps", w.max_steps, 1, std::numeric_limits<int>::max());
   read_room(r.map("room"), w.room);
   if (r.has("walls")) {
     YAML::Node walls = r.get("walls");
@@ -348,6 +355,7 @@ WorldSpec parse_world_yaml(const std::string& yaml_text, const std::string& sour
 }
 
 WorldSpec load_world_file(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw WorldError(path, "", "is a directory, not a world file");
   std::ifstream in(path);
   if (!in) throw WorldError(path, "", "cannot open the world file");
   std::stringstream ss;

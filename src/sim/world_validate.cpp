@@ -78,12 +78,13 @@ void validate_world(const WorldSpec& w) {
     if (!ok) throw WorldError(src, field, problem + ", got " + value);
   };
   require(w.dt_s > 0 && std::isfinite(w.dt_s), "dt_s", "must be > 0", fmt(w.dt_s));
-  require(w.substeps >= 1, "substeps", "must be >= 1", fmt(w.substeps));
+  require(w.substeps >= 1 && w.substeps <= kMaxSubsteps, "substeps",
+          "must be in [1, " + fmt(kMaxSubsteps) + "]", fmt(w.substeps));
   require(w.max_steps >= 1, "max_steps", "must be >= 1", fmt(w.max_steps));
-  require(w.room.width_m > 0 && std::isfinite(w.room.width_m), "room.width_m", "must be > 0",
-          fmt(w.room.width_m));
-  require(w.room.height_m > 0 && std::isfinite(w.room.height_m), "room.height_m", "must be > 0",
-          fmt(w.room.height_m));
+  require(w.room.width_m > 0 && w.room.width_m <= kMaxRoomSide_m, "room.width_m",
+          "must be in (0, " + fmt(kMaxRoomSide_m) + "]", fmt(w.room.width_m));
+  require(w.room.height_m > 0 && w.room.height_m <= kMaxRoomSide_m, "room.height_m",
+          "must be in (0, " + fmt(kMaxRoomSide_m) + "]", fmt(w.room.height_m));
   require(w.room.wall_thickness_m > 0, "room.wall_thickness_m", "must be > 0",
           fmt(w.room.wall_thickness_m));
   const auto& rb = w.robot;
@@ -94,7 +95,8 @@ void validate_world(const WorldSpec& w) {
   require(finite(w.goal.position), "goal.position", "must be finite", fmt(w.goal.position));
   require(w.goal.tolerance_m > 0, "goal.tolerance_m", "must be > 0", fmt(w.goal.tolerance_m));
   const auto& l = w.lidar;
-  require(l.beams >= 1, "lidar.beams", "must be >= 1", fmt(l.beams));
+  require(l.beams >= 1 && l.beams <= kMaxBeams, "lidar.beams",
+          "must be in [1, " + fmt(kMaxBeams) + "]", fmt(l.beams));
   require(l.range_min_m >= 0 && l.range_min_m < l.range_max_m && std::isfinite(l.range_max_m),
           "lidar.range_min_m", "must be >= 0 and < range_max_m (" + fmt(l.range_max_m) + ")",
           fmt(l.range_min_m));

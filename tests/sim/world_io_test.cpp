@@ -164,6 +164,12 @@ TEST(WorldFile, LidarNeedsABeamAndRangeMinBelowRangeMax) {
   expect_error(replace(kGood, "range_min_m: 0.15", "range_min_m: 13"), "lidar.range_min_m", "13");
 }
 
+TEST(WorldFile, AbsurdSizesAreRejectedBeforeTheyCostMemoryOrTime) {
+  expect_error(replace(kGood, "beams: 360", "beams: 100000000"), "lidar.beams", "100000000");
+  expect_error(replace(kGood, "dt_s: 0.2", "dt_s: 0.2\nsubsteps: 5000000"), "substeps", "5000000");
+  expect_error(replace(kGood, "width_m: 6.0", "width_m: 1e7"), "room.width_m", "1e7");
+}
+
 TEST(WorldFile, BadPolygonsAndPeople) {
   expect_error(replace(kGood, "[[1.0, 4.0], [1.5, 4.0], [1.2, 4.6]]",
                        "[[1.0, 4.0], [1.5, 4.0], [1.2, 4.1], [1.5, 4.6], [1.0, 4.6]]"),
@@ -189,6 +195,7 @@ TEST(WorldFile, MissingFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/world.yaml"), std::string::npos);
   }
   EXPECT_THROW(resolve_world_path("no_such_world"), WorldError);
+  EXPECT_THROW(load_world_file(ACTIVESLAM_WORLDS_DIR), WorldError);  // a directory
 }
 
 TEST(WorldFile, ErrorsNameTheLine) {

@@ -13,6 +13,11 @@
 
 namespace activeslam::sim {
 
+/// Sanity bounds on world-file values (a typo must not make a run hang or exhaust memory).
+constexpr int kMaxBeams = 65536;
+constexpr int kMaxSubsteps = 1000;
+constexpr double kMaxRoomSide_m = 1000.0;
+
 /// Axis-aligned room with its interior spanning [0, width] x [0, height]; the walls stand
 /// outside the interior.
 struct RoomSpec {
