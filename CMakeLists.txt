@@ -18,8 +18,37 @@ find_package(box2d 2.4 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra)
+
+# --- LCM 1.3.1: no CMake config, and lcm.pc needs glib, so find the pieces directly ------
+find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
+find_library(LCM_LIBRARY lcm REQUIRED)
+find_program(LCM_GEN lcm-gen REQUIRED)
+add_library(lcm::lcm UNKNOWN IMPORTED)
+set_target_properties(lcm::lcm PROPERTIES IMPORTED_LOCATION ${LCM_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${LCM_INCLUDE_DIR})
+
+# Message types, generated at build time (never committed).
+file(GLOB LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lcmtypes/*.lcm)
+set(LCM_GEN_DIR ${CMAKE_BINARY_DIR}/lcmtypes)
+set(LCM_GEN_HEADERS)
+foreach(t ${LCM_TYPES})
+  get_filename_component(n ${t} NAME_WE)
+  list(APPEND LCM_GEN_HEADERS ${LCM_GEN_DIR}/activeslam/${n}.hpp)
+endforeach()
+add_custom_command(
+  OUTPUT ${LCM_GEN_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${LCM_GEN_DIR}
+  COMMAND ${LCM_GEN} --cpp --cpp-std=c++11 --cpp-hpath ${LCM_GEN_DIR} ${LCM_TYPES}
+  DEPENDS ${LCM_TYPES}
+  COMMENT "lcm-gen: C++ message types from lcmtypes/")
+add_custom_target(activeslam_lcmgen DEPENDS ${LCM_GEN_HEADERS})
+add_library(activeslam_lcmtypes INTERFACE)
+add_dependencies(activeslam_lcmtypes activeslam_lcmgen)
+target_include_directories(activeslam_lcmtypes INTERFACE ${LCM_GEN_DIR})
+target_link_libraries(activeslam_lcmtypes INTERFACE lcm::lcm)
 
 # --- core library: one folder per module, dependencies pointing toward app/ -------------
 add_library(activeslam_core
@@ -31,10 +60,18 @@ add_library(activeslam_core
   src/sim/simulator.cpp
   src/sim/random_world.cpp
   src/nav/goal_seeker.cpp
+  src/bus/bus.cpp
+  src/bus/messages.cpp
+  src/bus/log.cpp
+  src/bus/staleness.cpp
   src/app/episode.cpp
+  src/slam/dead_reckoning.cpp
+  src/app/outputs.cpp
+  src/app/sim_node.cpp
+  src/app/nav_node.cpp
 )
 target_include_directories(activeslam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(activeslam_core PRIVATE box2d::box2d yaml-cpp)
+target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen)
 target_compile_definitions(activeslam_core PRIVATE
   ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds")
 
@@ -43,6 +80,15 @@ target_link_libraries(activeslam_run PRIVATE activeslam_core CLI11::CLI11 nlohma
 
 add_executable(activeslam_worldgen src/app/worldgen_main.cpp)
 target_link_libraries(activeslam_worldgen PRIVATE activeslam_core CLI11::CLI11)
+
+add_executable(activeslam_sim src/app/sim_main.cpp)
+target_link_libraries(activeslam_sim PRIVATE activeslam_core CLI11::CLI11)
+
+add_executable(activeslam_nav src/app/nav_main.cpp)
+target_link_libraries(activeslam_nav PRIVATE activeslam_core CLI11::CLI11)
+
+add_executable(activeslam_replay src/app/replay_main.cpp)
+target_link_libraries(activeslam_replay PRIVATE activeslam_core CLI11::CLI11)
 
 if(ACTIVESLAM_BUILD_TESTS)
   enable_testing()

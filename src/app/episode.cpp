@@ -2,79 +2,131 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
+#include "activeslam/app/sim_node.hpp"
+#include "activeslam/bus/log.hpp"
+#include "activeslam/common/hash.hpp"
 #include "activeslam/nav/goal_seeker.hpp"
+#include "activeslam/slam/dead_reckoning.hpp"
 
 namespace activeslam::app {
 
-std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
+NavParams nav_params_for(const sim::WorldSpec& world) {
+  NavParams p;
+  p.seeker.robot_radius_m = world.robot.radius_m;
+  p.odometry_noise = world.odometry;
+  p.X_RL = world.lidar.X_RL;
+  return p;
 }
 
 namespace {
-std::uint64_t hash_step(std::uint64_t h, const sim::Simulator& s) {
-  const auto& gt = s.ground_truth();
-  const double truth[3] = {gt.X_WR.x, gt.X_WR.y, gt.X_WR.yaw};
-  h = fnv1a(truth, sizeof truth, h);
-  const auto& o = s.odometry().X_OR;
-  const double odom[3] = {o.x, o.y, o.yaw};
-  h = fnv1a(odom, sizeof odom, h);
-  const auto& r = s.scan().ranges_m;
-  return fnv1a(r.data(), r.size() * sizeof(float), h);
-}
+
+// Measures an episode from the simulator's side (ground truth is fine here: evaluation).
+class Recorder {
+ public:
+  Recorder(const sim::Simulator& sim, std::uint64_t seed)
+      : sim_(sim), t0_(std::chrono::steady_clock::now()) {
+    rec_.world = sim.world().name;
+    rec_.seed = seed;
+    rec_.min_clearance_m = sim.clearance_m();
+    rec_.trajectory_hash = hash_step(fnv1a(&seed, sizeof seed));
+    record();
+  }
+
+  // Call after each step; `before` is the true pose before it.
+  void stepped(const Pose2& before, const StepObserver& observer) {
+    const Pose2& after = sim_.ground_truth().X_WR;
+    rec_.path_length_m += std::hypot(after.x - before.x, after.y - before.y);
+    rec_.min_clearance_m = std::min(rec_.min_clearance_m, sim_.clearance_m());
+    rec_.trajectory_hash = hash_step(rec_.trajectory_hash);
+    record();
+    rec_.steps = sim_.last_result().step;
+    if (observer) observer(sim_, rec_);
+  }
+
+  EpisodeRecord finish() {
+    const auto& res = sim_.last_result();
+    rec_.outcome = res.outcome;
+    rec_.collided_with = res.collided_with;
+    rec_.steps = res.step;
+    rec_.sim_time_s = res.t_s;
+    const Pose2& last = rec_.X_WR_true.back();
+    rec_.final_goal_distance_m = distance({last.x, last.y}, sim_.world().goal.position);
+    rec_.odom_final_error_m =
+        std::hypot(rec_.X_WR_odom.back().x - last.x, rec_.X_WR_odom.back().y - last.y);
+    rec_.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    return rec_;
+  }
+
+ private:
+  std::uint64_t hash_step(std::uint64_t h) const {
+    const auto& gt = sim_.ground_truth();
+    const double truth[3] = {gt.X_WR.x, gt.X_WR.y, gt.X_WR.yaw};
+    h = fnv1a(truth, sizeof truth, h);
+    const auto& o = sim_.odometry().X_OR;
+    const double odom[3] = {o.x, o.y, o.yaw};
+    h = fnv1a(odom, sizeof odom, h);
+    const auto& r = sim_.scan().ranges_m;
+    return fnv1a(r.data(), r.size() * sizeof(float), h);
+  }
+  void record() {
+    rec_.utime.push_back(sim_.ground_truth().utime);
+    rec_.X_WR_true.push_back(sim_.ground_truth().X_WR);
+    rec_.X_WR_odom.push_back(sim_.world().robot.start * sim_.odometry().X_OR);
+  }
+
+  const sim::Simulator& sim_;
+  std::chrono::steady_clock::time_point t0_;
+  EpisodeRecord rec_;
+};
+
 }  // namespace
 
-EpisodeRecord run_goal_seeker_episode(const sim::WorldSpec& world, std::uint64_t seed,
-                                      const StepObserver& observer) {
-  const auto t0 = std::chrono::steady_clock::now();
+EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
+                                 const StepObserver& observer) {
   sim::Simulator sim(world, seed);
-  nav::GoalSeekerParams gp;
-  gp.robot_radius_m = world.robot.radius_m;
-  nav::GoalSeeker seeker(gp);
-  const Pose2 X_WO = world.robot.start;  // the odom frame is where the robot started
-
-  EpisodeRecord rec;
-  rec.world = world.name;
-  rec.seed = seed;
-  rec.min_clearance_m = sim.clearance_m();
-  rec.trajectory_hash = hash_step(fnv1a(&seed, sizeof seed), sim);
-  auto record = [&] {
-    rec.utime.push_back(sim.ground_truth().utime);
-    rec.X_WR_true.push_back(sim.ground_truth().X_WR);
-    rec.X_WR_odom.push_back(X_WO * sim.odometry().X_OR);
-  };
-  record();
+  const NavParams params = nav_params_for(world);
+  nav::GoalSeeker seeker(params.seeker);
+  slam::DeadReckoning estimator(params.odometry_noise);
+  estimator.initialize(world.robot.start);
+  Recorder rec(sim, seed);
   while (!sim.last_result().done()) {
-    const Pose2 X_WR_est = X_WO * sim.odometry().X_OR;
-    const nav::Twist t =
-        seeker.command(X_WR_est, world.goal.position, sim.scan(), world.lidar.X_RL);
+    const slam::PoseEstimate est = estimator.update(sim.odometry());
+    const nav::Twist t = seeker.command(est.X_MR, world.goal.position, sim.scan(), params.X_RL);
     const Pose2 before = sim.ground_truth().X_WR;
     sim.step({t.v_mps, t.omega_radps});
-    const Pose2& after = sim.ground_truth().X_WR;
-    rec.path_length_m += std::hypot(after.x - before.x, after.y - before.y);
-    rec.min_clearance_m = std::min(rec.min_clearance_m, sim.clearance_m());
-    rec.trajectory_hash = hash_step(rec.trajectory_hash, sim);
-    record();
-    rec.steps = sim.last_result().step;
-    if (observer) observer(sim, rec);
+    rec.stepped(before, observer);
   }
-  const auto& res = sim.last_result();
-  rec.outcome = res.outcome;
-  rec.collided_with = res.collided_with;
-  rec.steps = res.step;
-  rec.sim_time_s = res.t_s;
-  const Pose2& last = rec.X_WR_true.back();
-  rec.final_goal_distance_m = distance({last.x, last.y}, world.goal.position);
-  rec.odom_final_error_m =
-      std::hypot(rec.X_WR_odom.back().x - last.x, rec.X_WR_odom.back().y - last.y);
-  rec.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return rec;
+  return rec.finish();
+}
+
+EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t seed,
+                                   const LockstepOptions& options) {
+  bus::Bus bus(bus::kInProcessUrl);
+  SimNode sim_node(bus, world, seed);
+  // The logger subscribes first, so it sees every message before any component reacts.
+  std::unique_ptr<bus::LogWriter> log;
+  if (!options.log_path.empty())
+    log = std::make_unique<bus::LogWriter>(bus, options.log_path,
+                                           [&sim_node] { return sim_node.utime(); });
+  NavNode nav_node(bus, nav_params_for(world));
+  const sim::Simulator& sim = sim_node.simulator();
+  Recorder rec(sim, seed);
+  while (!sim.last_result().done()) {
+    sim_node.publish_observation();
+    bus.handle_pending();
+    if (!sim_node.has_answer())
+      throw std::logic_error("lock-step: the planner did not answer step " +
+                             std::to_string(sim.last_result().step) + " (bus: " +
+                             std::to_string(bus.total_dropped()) + " messages dropped)");
+    const Pose2 before = sim.ground_truth().X_WR;
+    sim_node.step();
+    rec.stepped(before, options.observer);
+  }
+  bus.handle_pending();  // deliver the final EVENT (to the log, too)
+  return rec.finish();
 }
 
 }  // namespace activeslam::app

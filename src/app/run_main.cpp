@@ -14,25 +14,13 @@
 #include <unistd.h>
 
 #include "activeslam/app/episode.hpp"
+#include "activeslam/app/outputs.hpp"
 #include "activeslam/sim/world_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace activeslam;
 
 namespace {
-
-// TUM trajectory format (timestamp x y z qx qy qz qw), as read by evo.
-void write_tum(const fs::path& file, const std::vector<std::int64_t>& utime,
-               const std::vector<Pose2>& poses) {
-  std::ofstream out(file);
-  out << std::fixed << std::setprecision(6);
-  for (size_t i = 0; i < poses.size(); ++i) {
-    const auto& p = poses[i];
-    out << utime[i] * 1e-6 << ' ' << p.x << ' ' << p.y << " 0 0 0 " << std::sin(p.yaw / 2) << ' '
-        << std::cos(p.yaw / 2) << '\n';
-  }
-  if (!out) throw std::runtime_error("cannot write " + file.string());
-}
 
 // As a string: JSON readers that hold numbers as doubles would round a 64-bit hash.
 std::string hex(std::uint64_t v) {
@@ -55,7 +43,7 @@ int main(int argc, char** argv) {
   std::string world_arg, out_dir;
   std::uint64_t seed = 1;
   int max_steps = 0;
-  bool validate = false, quiet = false;
+  bool validate = false, quiet = false, no_log = false;
   cli.add_option("--world", world_arg,
                  "world file, or a name in the project's worlds/ folder (four_static.yaml)")
       ->required();
@@ -65,6 +53,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
   cli.add_flag("--quiet", quiet, "no progress line or summary");
+  cli.add_flag("--no-log", no_log, "do not record run.lcmlog (recorded by default)");
   CLI11_PARSE(cli, argc, argv);
 
   sim::WorldSpec world;
@@ -91,20 +80,30 @@ int main(int argc, char** argv) {
                  distance({p.x, p.y}, world.goal.position), tty ? "" : "\n");
   };
 
+  if (out_dir.empty()) out_dir = default_out_dir(world.name, seed);
+  try {
+    fs::create_directories(out_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_run: cannot create the output folder " << out_dir << ": " << e.what()
+              << '\n';
+    return 1;
+  }
+  app::LockstepOptions options;
+  options.observer = progress;
+  if (!no_log) options.log_path = (fs::path(out_dir) / "run.lcmlog").string();
+
   app::EpisodeRecord rec;
   try {
-    rec = app::run_goal_seeker_episode(world, seed, progress);
+    rec = app::run_lockstep_episode(world, seed, options);
   } catch (const std::exception& e) {
     std::cerr << "\nactiveslam_run: " << e.what() << '\n';
     return 1;
   }
   if (!quiet && tty) std::fprintf(stderr, "\n");
 
-  if (out_dir.empty()) out_dir = default_out_dir(world.name, seed);
   try {
-    fs::create_directories(out_dir);
-    write_tum(fs::path(out_dir) / "trajectory_gt.tum", rec.utime, rec.X_WR_true);
-    write_tum(fs::path(out_dir) / "trajectory_odom.tum", rec.utime, rec.X_WR_odom);
+    app::write_tum((fs::path(out_dir) / "trajectory_gt.tum").string(), rec.utime, rec.X_WR_true);
+    app::write_tum((fs::path(out_dir) / "trajectory_odom.tum").string(), rec.utime, rec.X_WR_odom);
     nlohmann::json m = {
         {"world", world.name},
         {"world_file", world.source},

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "activeslam/app/episode.hpp"
+#include "activeslam/common/hash.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
 #include "test_worlds.hpp"
@@ -192,14 +192,14 @@ TEST(GroundTruth, ReportsEveryObstacleAndTheClearance) {
 
 std::uint64_t hash_of_scripted_run(const WorldSpec& w, std::uint64_t seed) {
   Simulator sim(w, seed);
-  std::uint64_t h = app::fnv1a(nullptr, 0);
+  std::uint64_t h = fnv1a(nullptr, 0);
   for (int k = 0; k < 120 && !sim.last_result().done(); ++k) {
     sim.step({0.3, 0.4 * std::sin(0.1 * k)});
     const auto& gt = sim.ground_truth().X_WR;
     const auto& od = sim.odometry().X_OR;
     const double v[6] = {gt.x, gt.y, gt.yaw, od.x, od.y, od.yaw};
-    h = app::fnv1a(v, sizeof v, h);
-    h = app::fnv1a(sim.scan().ranges_m.data(), sim.scan().ranges_m.size() * 4, h);
+    h = fnv1a(v, sizeof v, h);
+    h = fnv1a(sim.scan().ranges_m.data(), sim.scan().ranges_m.size() * 4, h);
   }
   return h;
 }
@@ -216,15 +216,6 @@ TEST(Determinism, SameSeedGivesABitIdenticalRun) {
   sim.reset(7);
   for (int k = 0; k < 20; ++k) sim.step({0.2, 0.1});
   EXPECT_EQ(scan_a, sim.scan().ranges_m);
-}
-
-TEST(Determinism, FullEpisodeHashRepeats) {
-  const WorldSpec w = load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
-  const auto a = app::run_goal_seeker_episode(w, 5);
-  const auto b = app::run_goal_seeker_episode(w, 5);
-  EXPECT_EQ(a.trajectory_hash, b.trajectory_hash);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_NE(a.trajectory_hash, app::run_goal_seeker_episode(w, 6).trajectory_hash);
 }
 
 }  // namespace

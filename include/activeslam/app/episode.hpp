@@ -1,12 +1,14 @@
 #pragma once
-// One simulated episode driven by the goal seeker, with what it measured. Shared by
-// activeslam_run and the tests so that both exercise the same loop.
+// One simulated episode and what it measured. Two ways to run it: calling the components
+// directly (run_direct_episode), and through the LCM bus in lock-step (run_lockstep_episode,
+// what activeslam_run does). Both must give the same trajectory.
 
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "activeslam/app/nav_node.hpp"
 #include "activeslam/common/pose2.hpp"
 #include "activeslam/sim/simulator.hpp"
 
@@ -33,10 +35,20 @@ struct EpisodeRecord {
 /// Called after every step (for progress lines); may be empty.
 using StepObserver = std::function<void(const sim::Simulator&, const EpisodeRecord&)>;
 
-EpisodeRecord run_goal_seeker_episode(const sim::WorldSpec& world, std::uint64_t seed,
-                                      const StepObserver& observer = {});
+/// The navigation settings that go with a world (lidar mount, robot size, noise model).
+NavParams nav_params_for(const sim::WorldSpec& world);
 
-/// FNV-1a 64-bit, folded over raw bytes.
-std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 14695981039346656037ULL);
+/// Simulator, estimator and goal seeker called directly: the reference for the bus.
+EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
+                                 const StepObserver& observer = {});
+
+struct LockstepOptions {
+  std::string log_path;   ///< record all traffic to this LCM log ("" = none)
+  StepObserver observer;
+};
+
+/// SimNode and NavNode on one in-process (memq://) bus, stepped in lock-step.
+EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t seed,
+                                   const LockstepOptions& options = {});
 
 }  // namespace activeslam::app

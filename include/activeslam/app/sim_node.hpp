@@ -1,0 +1,48 @@
+#pragma once
+// The simulator as an LCM component, standing in for the robot drivers: it publishes SCAN,
+// ODOM and GROUND_TRUTH every control step, GOAL and INITIAL_POSE (latched: the same utime
+// 0 every time, so receivers can ignore repeats) and EVENT, and obeys CMD_VEL.
+
+#include <cstdint>
+#include <optional>
+
+#include "activeslam/bus/bus.hpp"
+#include "activeslam/sim/simulator.hpp"
+
+namespace activeslam::app {
+
+class SimNode {
+ public:
+  SimNode(bus::Bus& bus, const sim::WorldSpec& world, std::uint64_t seed);
+
+  /// Publishes the current step's observation (and the latched GOAL and INITIAL_POSE).
+  /// Safe to call again while waiting for a command: receivers drop repeats by utime.
+  void publish_observation();
+
+  /// True once a CMD_VEL answering the current step (its utime equals the scan's) arrived.
+  bool has_answer() const { return answer_.has_value(); }
+
+  /// Steps with the answering command. When there is none: in real-time mode
+  /// (`latest_max_age_us` given) with the latest command if it answers a scan at most that
+  /// old, else with zero velocity, as a robot's watchdog would. Publishes EVENT at the end.
+  const sim::StepResult& step(std::optional<std::int64_t> latest_max_age_us = std::nullopt);
+
+  sim::Simulator& simulator() { return sim_; }
+  const sim::Simulator& simulator() const { return sim_; }
+  std::int64_t utime() const { return sim_.ground_truth().utime; }
+  std::uint64_t unanswered_steps() const { return unanswered_; }
+
+ private:
+  void publish_event(std::int8_t type, const std::string& detail);
+
+  bus::Bus& bus_;
+  sim::Simulator sim_;
+  std::uint64_t seed_;
+  std::optional<sim::VelocityCommand> answer_;
+  sim::VelocityCommand latest_{};
+  std::optional<std::int64_t> latest_utime_;
+  std::uint64_t unanswered_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace activeslam::app

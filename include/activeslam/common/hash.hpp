@@ -1,0 +1,19 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace activeslam {
+
+/// FNV-1a 64-bit, folded over raw bytes: cheap fingerprints of trajectories and scans.
+inline std::uint64_t fnv1a(const void* data, std::size_t n,
+                           std::uint64_t h = 14695981039346656037ULL) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+}  // namespace activeslam

@@ -1,0 +1,69 @@
+// activeslam_nav: pose estimation and planning over LCM, against activeslam_sim or a robot.
+// Reads SCAN, ODOM, GOAL, INITIAL_POSE and EVENT; publishes POSE, POLICY and CMD_VEL.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "activeslam/app/nav_node.hpp"
+#include "activeslam/bus/channels.hpp"
+#include "activeslam/bus/log.hpp"
+
+using namespace activeslam;
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+std::int64_t wall_utime() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"activeslam_nav: pose estimate and goal seeking over LCM"};
+  std::string url = bus::default_lcm_url(), log_path;
+  app::NavParams params;
+  bool exit_at_end = false;
+  double max_s = 0.0;
+  cli.add_option("--lcm-url", url, "LCM URL")->capture_default_str();
+  cli.add_option("--log", log_path, "record all traffic to this LCM log");
+  cli.add_option("--stale-timeout-s", params.stale_timeout_s,
+                 "stop the robot when SCAN or ODOM are older than this")
+      ->capture_default_str();
+  cli.add_flag("--exit-at-episode-end", exit_at_end, "exit when an EVENT ends the episode");
+  cli.add_option("--max-s", max_s, "exit after this many seconds (0: never)");
+  CLI11_PARSE(cli, argc, argv);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    bus::Bus bus(url);
+    std::unique_ptr<bus::LogWriter> log;
+    if (!log_path.empty()) log = std::make_unique<bus::LogWriter>(bus, log_path, wall_utime);
+    app::NavNode node(bus, params, wall_utime);
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!g_stop) {
+      bus.handle(20);
+      node.check_inputs();
+      if (exit_at_end && node.episode_over()) break;
+      if (max_s > 0 && std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(max_s))
+        break;
+    }
+    // Leave the robot standing.
+    activeslam::velocity_command_t stop;
+    stop.utime = node.last_pose() ? node.last_pose()->utime : 0;
+    stop.v_mps = stop.omega_radps = 0.0;
+    bus.publish(bus::channel::kCmdVel, stop);
+    std::cout << "activeslam_nav: " << node.ticks() << " control steps, " << bus.total_dropped()
+              << " bad messages dropped\n";
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_nav: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,106 @@
+#include "activeslam/app/nav_node.hpp"
+
+#include <algorithm>
+#include <iostream>
+
+#include "activeslam/bus/channels.hpp"
+
+namespace activeslam::app {
+
+namespace ch = bus::channel;
+
+NavNode::NavNode(bus::Bus& bus, const NavParams& params,
+                 std::function<std::int64_t()> wall_clock_utime)
+    : bus_(bus),
+      params_(params),
+      seeker_(params.seeker),
+      estimator_(params.odometry_noise),
+      inputs_({ch::kScan, ch::kOdom}, params.stale_timeout_s,
+              wall_clock_utime ? wall_clock_utime() : 0),
+      clock_(std::move(wall_clock_utime)) {
+  bus_.subscribe<activeslam::pose_estimate_t>(
+      ch::kInitialPose, [this](const activeslam::pose_estimate_t& m) {
+        // Latched: repeats carry the same utime and change nothing.
+        if (initial_pose_utime_ == m.utime) return;
+        initial_pose_utime_ = m.utime;
+        estimator_.initialize(bus::pose_of(m));
+        seeker_.reset();
+      });
+  bus_.subscribe<activeslam::goal_t>(ch::kGoal, [this](const activeslam::goal_t& m) {
+    if (!goal_ || goal_->utime != m.utime || goal_->x_m != m.x_m || goal_->y_m != m.y_m) {
+      goal_ = m;
+      seeker_.reset();
+    }
+  });
+  bus_.subscribe<activeslam::laser_scan_t>(ch::kScan, [this](const activeslam::laser_scan_t& m) {
+    inputs_.seen(ch::kScan, clock_ ? clock_() : m.utime);
+    scan_ = m;
+    maybe_tick();
+  });
+  bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {
+    inputs_.seen(ch::kOdom, clock_ ? clock_() : m.utime);
+    odom_ = bus::from_lcm(m);
+    maybe_tick();
+  });
+  bus_.subscribe<activeslam::episode_event_t>(ch::kEvent, [this](const activeslam::episode_event_t& e) {
+    if (e.type != activeslam::episode_event_t::START) episode_over_ = true;
+  });
+}
+
+void NavNode::maybe_tick() {
+  if (!scan_ || !odom_ || scan_->utime != odom_->utime) return;
+  const std::int64_t utime = scan_->utime;
+  if (utime <= last_tick_utime_) return;  // a repeat of a step already answered
+  if (!goal_ || !estimator_.initialized()) return;
+  last_tick_utime_ = utime;
+  ++ticks_;
+
+  const slam::PoseEstimate est = estimator_.update(*odom_);
+  last_pose_ = est;
+  bus_.publish(ch::kPose, bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
+                                         est.effective_sample_size));
+  const nav::Twist t =
+      seeker_.command(est.X_MR, {goal_->x_m, goal_->y_m}, bus::from_lcm(*scan_), params_.X_RL);
+  activeslam::policy_decision_t p;
+  p.utime = utime;
+  p.num_q = 0;
+  p.action = -1;
+  p.v_mps = t.v_mps;
+  p.omega_radps = t.omega_radps;
+  p.mode = "goal_seeker";
+  bus_.publish(ch::kPolicy, p);
+  activeslam::velocity_command_t cmd;
+  cmd.utime = utime;
+  cmd.v_mps = t.v_mps;
+  cmd.omega_radps = t.omega_radps;
+  bus_.publish(ch::kCmdVel, cmd);
+}
+
+bool NavNode::check_inputs() {
+  if (!clock_) return false;
+  const std::int64_t now = clock_();
+  for (const auto& line : inputs_.transitions(now))
+    std::cerr << "activeslam_nav: " << line
+              << (inputs_.any_stale(now) ? "; commanding zero velocity" : "") << '\n';
+  if (!inputs_.any_stale(now)) return false;
+  if (now - last_stop_utime_ >= 100000) {
+    last_stop_utime_ = now;
+    // Stamped with the last sensor time it had, like every command it sends.
+    const std::int64_t stamp = std::max<std::int64_t>(0, last_tick_utime_);
+    activeslam::velocity_command_t cmd;
+    cmd.utime = stamp;
+    cmd.v_mps = 0.0;
+    cmd.omega_radps = 0.0;
+    bus_.publish(ch::kCmdVel, cmd);
+    activeslam::policy_decision_t p;
+    p.utime = stamp;
+    p.num_q = 0;
+    p.action = -1;
+    p.v_mps = p.omega_radps = 0.0;
+    p.mode = "stale_input";
+    bus_.publish(ch::kPolicy, p);
+  }
+  return true;
+}
+
+}  // namespace activeslam::app

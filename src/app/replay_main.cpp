@@ -1,0 +1,104 @@
+// activeslam_replay: re-runs the pose estimator and the planner, open-loop, on a recorded
+// LCM log (from activeslam_run, activeslam_sim or a robot) and compares what they produce
+// with the estimates and commands recorded in it, byte for byte.
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "activeslam/app/episode.hpp"
+#include "activeslam/app/nav_node.hpp"
+#include "activeslam/bus/channels.hpp"
+#include "activeslam/bus/log.hpp"
+#include "activeslam/sim/world_io.hpp"
+
+using namespace activeslam;
+namespace ch = bus::channel;
+
+int main(int argc, char** argv) {
+  CLI::App cli{"activeslam_replay: re-run estimation and planning on an LCM log"};
+  std::string log_path, world_arg, out_log;
+  cli.add_option("--log", log_path, "LCM event log to replay")->required();
+  cli.add_option("--world", world_arg,
+                 "world the log was recorded in (lidar mount, robot size, noise model)");
+  cli.add_option("--out-log", out_log, "write the replayed inputs and new outputs here");
+  CLI11_PARSE(cli, argc, argv);
+
+  app::NavParams params;
+  if (!world_arg.empty()) {
+    try {
+      params = app::nav_params_for(sim::load_world_file(sim::resolve_world_path(world_arg)));
+    } catch (const sim::WorldError& e) {
+      std::cerr << "activeslam_replay: invalid world: " << e.what() << '\n';
+      return 2;
+    }
+  }
+  bus::LogContents log;
+  try {
+    log = bus::read_log(log_path);
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_replay: " << e.what() << '\n';
+    return 2;
+  }
+  if (!log.error.empty())
+    std::cerr << "activeslam_replay: warning: " << log.error << "; replaying what came before\n";
+
+  const std::set<std::string> inputs{ch::kScan, ch::kOdom, ch::kGoal, ch::kInitialPose, ch::kEvent};
+  const std::set<std::string> outputs{ch::kPose, ch::kCmdVel, ch::kPolicy};
+  std::map<std::string, std::vector<std::vector<unsigned char>>> recorded, produced;
+  try {
+    bus::Bus bus(bus::kInProcessUrl);
+    std::int64_t clock = 0;
+    std::unique_ptr<bus::LogWriter> writer;
+    if (!out_log.empty())
+      writer = std::make_unique<bus::LogWriter>(bus, out_log, [&clock] { return clock; });
+    app::NavNode node(bus, params);
+    for (const auto& c : outputs)
+      bus.subscribe_raw(c, [&produced](const bus::RawMessage& m) {
+        const auto* d = static_cast<const unsigned char*>(m.data);
+        produced[m.channel].emplace_back(d, d + m.size);
+      });
+    for (const auto& ev : log.events) {
+      if (outputs.count(ev.channel)) recorded[ev.channel].push_back(ev.data);
+      if (!inputs.count(ev.channel)) continue;
+      clock = ev.timestamp_utime;
+      bus.publish_raw(ev.channel, ev.data.data(), ev.data.size());
+      bus.handle_pending();
+    }
+    std::cout << "replayed " << log.events.size() << " events, " << node.ticks()
+              << " control steps; " << bus.total_dropped() << " bad messages dropped\n";
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_replay: " << e.what() << '\n';
+    return 1;
+  }
+
+  bool all_same = true, any_recorded = false;
+  for (const auto& c : outputs) {
+    const auto& r = recorded[c];
+    const auto& p = produced[c];
+    if (r.empty()) {
+      std::cout << c << ": " << p.size() << " produced (none recorded to compare)\n";
+      continue;
+    }
+    any_recorded = true;
+    size_t same = 0, first_diff = std::min(r.size(), p.size());
+    for (size_t i = 0; i < std::min(r.size(), p.size()); ++i) {
+      if (r[i] == p[i]) ++same;
+      else if (first_diff == std::min(r.size(), p.size())) first_diff = i;
+    }
+    const bool ok = same == r.size() && r.size() == p.size();
+    all_same = all_same && ok;
+    std::cout << c << ": " << same << " of " << r.size() << " recorded identical, " << p.size()
+              << " produced";
+    if (!ok) std::cout << " - first difference at message " << first_diff;
+    std::cout << '\n';
+  }
+  if (any_recorded && !all_same) {
+    std::cerr << "activeslam_replay: the replay does not reproduce the recorded estimates\n";
+    return 3;
+  }
+  return 0;
+}
