@@ -12,6 +12,9 @@ add_executable(activeslam_tests
   sim/random_world_test.cpp
   nav/goal_seeker_test.cpp
   app/episode_test.cpp
+  app/nav_node_test.cpp
+  bus/bus_test.cpp
+  slam/dead_reckoning_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_core GTest::gtest_main)
 target_compile_definitions(activeslam_tests PRIVATE

@@ -89,7 +89,10 @@ int main(int argc, char** argv) {
       if (r[i] == p[i]) ++same;
       else if (first_diff == std::min(r.size(), p.size())) first_diff = i;
     }
-    const bool ok = same == r.size() && r.size() == p.size();
+    const size_t common = std::min(r.size(), p.size());
+    // A log cut short may end between an input and the output it caused.
+    const bool cut = !log.error.empty() && (p.size() == r.size() + 1 || r.size() == p.size() + 1);
+    const bool ok = same == common && (r.size() == p.size() || cut);
     all_same = all_same && ok;
     std::cout << c << ": " << same << " of " << r.size() << " recorded identical, " << p.size()
               << " produced";

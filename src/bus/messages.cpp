@@ -147,6 +147,111 @@ std::string check_message(const activeslam::episode_event_t& m) {
 
 #undef RETURN_IF
 
+namespace {
+using F = WireField;
+WireField fixed(int bytes) { return {F::kFixed, bytes, 0}; }
+WireField count(int slot) { return {F::kCount, 4, slot}; }
+WireField array(int slot, int elem_bytes) { return {F::kArray, elem_bytes, slot}; }
+WireField str() { return {F::kString, 0, 0}; }
+}  // namespace
+
+// One line per type, in the field order of lcmtypes/*.lcm (a test walks encoded samples of
+// every type through these and requires that they account for every byte).
+template <>
+const WireLayout& wire_layout<activeslam::laser_scan_t>() {
+  static const WireLayout l{fixed(8), count(0), fixed(6 * 8), array(0, 4), str()};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::odometry_t>() {
+  static const WireLayout l{fixed(8 + 5 * 8), str(), str()};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::velocity_command_t>() {
+  static const WireLayout l{fixed(8 + 2 * 8)};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::pose_estimate_t>() {
+  static const WireLayout l{fixed(8 + 4 + 3 * 8 + 9 * 8 + 8), str(), str()};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::occupancy_grid_t>() {
+  static const WireLayout l{fixed(8 + 4 + 4), count(0), fixed(4 * 8), array(0, 1), str()};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::goal_t>() {
+  static const WireLayout l{fixed(8 + 3 * 8), str()};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::ground_truth_t>() {
+  static const WireLayout l{fixed(8), count(0), fixed(5 * 8), array(0, 4 + 1 + 3 * 8), str()};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::policy_decision_t>() {
+  static const WireLayout l{fixed(8), count(0), fixed(4 + 2 * 8), array(0, 4), str()};
+  return l;
+}
+template <>
+const WireLayout& wire_layout<activeslam::episode_event_t>() {
+  static const WireLayout l{fixed(8 + 4 + 1 + 8), str(), str()};
+  return l;
+}
+
+std::string check_wire(const WireLayout& layout, const void* data, std::size_t size) {
+  const auto* b = static_cast<const unsigned char*>(data);
+  auto read_i32 = [b](std::size_t at) {
+    return static_cast<std::int32_t>((std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) |
+                                     (std::uint32_t{b[at + 2]} << 8) | std::uint32_t{b[at + 3]});
+  };
+  std::int64_t counts[4] = {0, 0, 0, 0};
+  std::size_t pos = 8;  // the type hash, checked by decode()
+  if (size < pos) return "truncated: " + std::to_string(size) + " bytes";
+  for (const WireField& f : layout) {
+    const std::size_t left = size - pos;
+    switch (f.kind) {
+      case WireField::kFixed:
+        if (left < static_cast<std::size_t>(f.bytes)) return "truncated at byte " + std::to_string(pos);
+        pos += f.bytes;
+        break;
+      case WireField::kCount: {
+        if (left < 4) return "truncated at byte " + std::to_string(pos);
+        const std::int32_t c = read_i32(pos);
+        if (c < 0) return "negative array count " + std::to_string(c);
+        counts[f.slot] = c;
+        pos += 4;
+        break;
+      }
+      case WireField::kArray: {
+        const std::uint64_t need = static_cast<std::uint64_t>(counts[f.slot]) * f.bytes;
+        if (need > left)
+          return "array count " + std::to_string(counts[f.slot]) + " needs " + std::to_string(need) +
+                 " bytes, " + std::to_string(left) + " left";
+        pos += static_cast<std::size_t>(need);
+        break;
+      }
+      case WireField::kString: {
+        if (left < 4) return "truncated at byte " + std::to_string(pos);
+        const std::int32_t len = read_i32(pos);
+        pos += 4;
+        if (len < 1 || static_cast<std::size_t>(len) > left - 4)
+          return "string length " + std::to_string(len) + " does not fit the " +
+                 std::to_string(left - 4) + " bytes left";
+        if (b[pos + len - 1] != 0) return "string is not NUL-terminated";
+        pos += len;
+        break;
+      }
+    }
+  }
+  if (pos != size) return std::to_string(size - pos) + " bytes after the end of the message";
+  return "";
+}
+
 activeslam::laser_scan_t to_lcm(const sensors::LaserScan& s, double scan_time_s,
                                 const std::string& frame_id) {
   activeslam::laser_scan_t m;

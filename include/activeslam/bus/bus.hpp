@@ -111,7 +111,7 @@ class Bus {
     void on_message(const lcm::ReceiveBuffer* rb, const std::string& channel) {
       ChannelStats& st = bus->stats_[channel];
       ++st.received;
-      std::string why = check_counts<T>(rb->data, rb->data_size);
+      std::string why = check_wire<T>(rb->data, rb->data_size);
       if (why.empty()) {
         try {
           if (msg.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0)

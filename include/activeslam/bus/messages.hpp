@@ -3,6 +3,7 @@
 // algorithm modules (which never see LCM types).
 
 #include <array>
+#include <vector>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -24,51 +25,30 @@
 
 namespace activeslam::bus {
 
-/// Where an array count sits in an encoded message (after the 8-byte type hash), and the
-/// fewest bytes one element can take. Every count comes before any string or array, so its
-/// offset is fixed; a receiver bounds counts by the buffer size before decoding, because the
-/// generated decode() allocates the array before it checks that the bytes are there.
-struct CountField {
-  int offset;
-  int min_element_bytes;
+/// The wire layout of a message type, as lcm-gen encodes it after the 8-byte type hash.
+/// A receiver walks it before decoding, because the generated decode() trusts array counts
+/// and string lengths: it allocates the array before checking that the bytes are there, and
+/// a corrupt string length overflows. Each field is one of:
+///   kFixed  `bytes` of scalars;
+///   kCount  an int32 array count, stored in slot `slot`;
+///   kArray  count[slot] elements of `bytes` each (fixed-size elements only);
+///   kString an int32 length (including the NUL) and the characters.
+struct WireField {
+  enum Kind { kFixed, kCount, kArray, kString } kind;
+  int bytes = 0;
+  int slot = 0;
 };
+using WireLayout = std::vector<WireField>;
 
 template <class T>
-struct MessageTraits {
-  static constexpr std::array<CountField, 0> counts{};
-};
-template <>
-struct MessageTraits<activeslam::laser_scan_t> {
-  static constexpr std::array<CountField, 1> counts{{{16, 4}}};
-};
-template <>
-struct MessageTraits<activeslam::occupancy_grid_t> {
-  static constexpr std::array<CountField, 3> counts{{{16, 0}, {20, 0}, {24, 1}}};
-};
-template <>
-struct MessageTraits<activeslam::ground_truth_t> {
-  static constexpr std::array<CountField, 1> counts{{{16, 29}}};
-};
-template <>
-struct MessageTraits<activeslam::policy_decision_t> {
-  static constexpr std::array<CountField, 1> counts{{{16, 4}}};
-};
+const WireLayout& wire_layout();
 
-/// Empty when every count can be satisfied by `size` bytes, else why not.
+/// Empty when `size` bytes can hold a T with the counts and lengths they claim, else why not.
+std::string check_wire(const WireLayout& layout, const void* data, std::size_t size);
+
 template <class T>
-std::string check_counts(const void* data, std::size_t size) {
-  const auto* b = static_cast<const unsigned char*>(data);
-  for (const CountField& f : MessageTraits<T>::counts) {
-    if (size < static_cast<std::size_t>(f.offset) + 4) return "truncated before its counts";
-    const std::int32_t c = static_cast<std::int32_t>(
-        (std::uint32_t{b[f.offset]} << 24) | (std::uint32_t{b[f.offset + 1]} << 16) |
-        (std::uint32_t{b[f.offset + 2]} << 8) | std::uint32_t{b[f.offset + 3]});
-    if (c < 0) return "negative array count " + std::to_string(c);
-    if (static_cast<std::uint64_t>(c) * f.min_element_bytes > size)
-      return "array count " + std::to_string(c) + " needs more than the " + std::to_string(size) +
-             " bytes received";
-  }
-  return "";
+std::string check_wire(const void* data, std::size_t size) {
+  return check_wire(wire_layout<T>(), data, size);
 }
 
 /// Empty when the message is usable, else what is wrong: non-finite numbers where a number

@@ -1,0 +1,103 @@
+// NavNode on the in-process bus: ticks once per step, ignores repeats, reads no ground truth,
+// and stops the robot when its inputs go stale.
+#include <gtest/gtest.h>
+
+#include "activeslam/app/nav_node.hpp"
+#include "activeslam/bus/channels.hpp"
+
+namespace activeslam::app {
+namespace {
+
+namespace ch = bus::channel;
+
+struct Rig {
+  bus::Bus bus{bus::kInProcessUrl};
+  std::int64_t clock = 0;
+  std::vector<activeslam::velocity_command_t> cmds;
+  std::vector<activeslam::policy_decision_t> policies;
+  std::unique_ptr<NavNode> node;
+
+  explicit Rig(bool live) {
+    node = std::make_unique<NavNode>(bus, NavParams{},
+                                     live ? std::function<std::int64_t()>([this] { return clock; })
+                                          : std::function<std::int64_t()>());
+    bus.subscribe<activeslam::velocity_command_t>(
+        ch::kCmdVel, [this](const activeslam::velocity_command_t& c) { cmds.push_back(c); });
+    bus.subscribe<activeslam::policy_decision_t>(
+        ch::kPolicy, [this](const activeslam::policy_decision_t& p) { policies.push_back(p); });
+    activeslam::goal_t g;
+    g.utime = 0;
+    g.x_m = 4;
+    g.y_m = 0;
+    g.tolerance_m = 0.3;
+    g.frame_id = "map";
+    bus.publish(ch::kGoal, g);
+    bus.publish(ch::kInitialPose, bus::make_pose(0, {0, 0, 0}, {}, 0, 0));
+  }
+
+  void send_step(std::int64_t utime) {
+    sensors::LaserScan s;
+    s.utime = utime;
+    s.angle_min_rad = -kPi;
+    s.angle_increment_rad = 2 * kPi / 8;
+    s.range_min_m = 0.15;
+    s.range_max_m = 12;
+    s.ranges_m.assign(8, std::numeric_limits<float>::infinity());
+    bus.publish(ch::kScan, bus::to_lcm(s, 0.2));
+    sensors::OdometryReading o;
+    o.utime = utime;
+    bus.publish(ch::kOdom, bus::to_lcm(o));
+    bus.handle_pending();
+  }
+};
+
+TEST(NavNode, AnswersEachStepOnceWithItsUtime) {
+  Rig rig(false);
+  rig.send_step(0);
+  rig.send_step(0);  // a repeat (a simulator waiting for a late planner)
+  rig.send_step(200000);
+  ASSERT_EQ(rig.cmds.size(), 2u);
+  EXPECT_EQ(rig.cmds[0].utime, 0);
+  EXPECT_EQ(rig.cmds[1].utime, 200000);
+  EXPECT_GT(rig.cmds[0].v_mps, 0.0);  // free way to the goal straight ahead
+  EXPECT_EQ(rig.node->ticks(), 2u);
+  EXPECT_EQ(rig.policies.at(0).mode, "goal_seeker");
+}
+
+TEST(NavNode, WaitsForAGoalAndAnInitialPose) {
+  bus::Bus b(bus::kInProcessUrl);
+  NavNode node(b, NavParams{});
+  int cmds = 0;
+  b.subscribe<activeslam::velocity_command_t>(ch::kCmdVel, [&](const auto&) { ++cmds; });
+  sensors::OdometryReading o;
+  b.publish(ch::kOdom, bus::to_lcm(o));
+  b.handle_pending();
+  EXPECT_EQ(cmds, 0);
+  EXPECT_EQ(node.ticks(), 0u);
+}
+
+TEST(NavNode, StaleInputsStopTheRobotAndFreshOnesResume) {
+  Rig rig(true);
+  rig.clock = 1000000;
+  rig.send_step(0);
+  EXPECT_FALSE(rig.node->check_inputs());
+  ASSERT_EQ(rig.cmds.size(), 1u);
+  rig.clock += 600000;  // 0.6 s without scans or odometry
+  EXPECT_TRUE(rig.node->check_inputs());
+  rig.bus.handle_pending();
+  ASSERT_EQ(rig.cmds.size(), 2u);
+  EXPECT_EQ(rig.cmds[1].v_mps, 0.0);
+  EXPECT_EQ(rig.cmds[1].omega_radps, 0.0);
+  EXPECT_EQ(rig.policies.back().mode, "stale_input");
+  rig.clock += 50000;  // still stale, but a zero command went out 50 ms ago
+  EXPECT_TRUE(rig.node->check_inputs());
+  rig.bus.handle_pending();
+  EXPECT_EQ(rig.cmds.size(), 2u);
+  rig.send_step(200000);
+  EXPECT_FALSE(rig.node->check_inputs());
+  rig.bus.handle_pending();
+  EXPECT_GT(rig.cmds.back().v_mps, 0.0);
+}
+
+}  // namespace
+}  // namespace activeslam::app
