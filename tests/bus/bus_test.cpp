@@ -308,7 +308,7 @@ TEST(Bus, FuzzEveryHandler) {
   int sent = 0;
   for (const auto& [ch, good] : valid) {
     for (int k = 0; k < 1500; ++k) {
-      std::vector<unsigned char> m;
+      std::vector<unsigned char> m(good);
       switch (k % 5) {
         case 0: {  // random bytes, sometimes with the right type hash in front
           m.resize(static_cast<size_t>(rng.uniform_int(0, 3000)));
@@ -317,17 +317,15 @@ TEST(Bus, FuzzEveryHandler) {
           break;
         }
         case 1: {  // bit flips
-          m.assign(good.begin(), good.end());
           for (int f = rng.uniform_int(1, 8); f > 0; --f)
             m[static_cast<size_t>(rng.uniform_int(0, static_cast<int>(m.size()) - 1))] ^=
                 static_cast<unsigned char>(1 << rng.uniform_int(0, 7));
           break;
         }
         case 2:  // truncation
-          m.assign(good.begin(), good.begin() + rng.uniform_int(0, static_cast<int>(good.size()) - 1));
+          m.resize(static_cast<size_t>(rng.uniform_int(0, static_cast<int>(good.size()) - 1)));
           break;
         case 3: {  // a random int32 written over a random aligned place (counts, lengths)
-          m.assign(good.begin(), good.end());
           if (m.size() >= 12) {
             const int off = 8 + 4 * rng.uniform_int(0, static_cast<int>(m.size() - 12) / 4);
             const std::uint32_t v = static_cast<std::uint32_t>(rng.uniform_int(-2000000000, 2000000000));
@@ -336,7 +334,6 @@ TEST(Bus, FuzzEveryHandler) {
           break;
         }
         default: {  // extra bytes appended or inserted
-          m.assign(good.begin(), good.end());
           const size_t at = static_cast<size_t>(rng.uniform_int(0, static_cast<int>(m.size())));
           m.insert(m.begin() + static_cast<long>(at), static_cast<size_t>(rng.uniform_int(1, 64)),
                    static_cast<unsigned char>(rng.uniform_int(0, 255)));
