@@ -36,3 +36,14 @@ foreach(f ${bad_worlds})
   add_test(NAME cli.reject.${n}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/expect_rejected.sh ${f} $<TARGET_FILE:activeslam_run>)
 endforeach()
+
+# LCM across processes and with the standard LCM tools. The scripts enter a private network
+# namespace (unshare --net, root) before any multicast is sent.
+foreach(w four_static dynamic)
+  add_test(NAME bus.multiprocess.${w}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/multiprocess_test.sh ${CMAKE_BINARY_DIR} ${w} 4)
+endforeach()
+add_test(NAME bus.logplayer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/logplayer_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME bus.replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/replay_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.logplayer
+  PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)

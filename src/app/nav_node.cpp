@@ -50,7 +50,12 @@ NavNode::NavNode(bus::Bus& bus, const NavParams& params,
 void NavNode::maybe_tick() {
   if (!scan_ || !odom_ || scan_->utime != odom_->utime) return;
   const std::int64_t utime = scan_->utime;
-  if (utime <= last_tick_utime_) return;  // a repeat of a step already answered
+  if (utime == last_tick_utime_ && last_cmd_) {
+    // The robot asks again: the answer may have been lost on the way (UDP). Same answer.
+    bus_.publish(ch::kCmdVel, *last_cmd_);
+    return;
+  }
+  if (utime < last_tick_utime_) return;  // old news
   if (!goal_ || !estimator_.initialized()) return;
   last_tick_utime_ = utime;
   ++ticks_;
@@ -74,6 +79,7 @@ void NavNode::maybe_tick() {
   cmd.v_mps = t.v_mps;
   cmd.omega_radps = t.omega_radps;
   bus_.publish(ch::kCmdVel, cmd);
+  last_cmd_ = cmd;
 }
 
 bool NavNode::check_inputs() {

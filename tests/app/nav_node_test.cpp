@@ -54,11 +54,16 @@ struct Rig {
 TEST(NavNode, AnswersEachStepOnceWithItsUtime) {
   Rig rig(false);
   rig.send_step(0);
-  rig.send_step(0);  // a repeat (a simulator waiting for a late planner)
+  const auto first = rig.cmds;
+  rig.send_step(0);  // a repeat: the simulator did not get the answer; it is sent again
   rig.send_step(200000);
-  ASSERT_EQ(rig.cmds.size(), 2u);
-  EXPECT_EQ(rig.cmds[0].utime, 0);
-  EXPECT_EQ(rig.cmds[1].utime, 200000);
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_GE(rig.cmds.size(), 3u);
+  for (size_t i = 1; i + 1 < rig.cmds.size(); ++i) {
+    EXPECT_EQ(rig.cmds[i].utime, 0);
+    EXPECT_EQ(rig.cmds[i].v_mps, first[0].v_mps);
+  }
+  EXPECT_EQ(rig.cmds.back().utime, 200000);
   EXPECT_GT(rig.cmds[0].v_mps, 0.0);  // free way to the goal straight ahead
   EXPECT_EQ(rig.node->ticks(), 2u);
   EXPECT_EQ(rig.policies.at(0).mode, "goal_seeker");

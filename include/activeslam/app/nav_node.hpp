@@ -53,6 +53,7 @@ class NavNode {
   std::optional<std::int64_t> initial_pose_utime_;
   std::int64_t last_tick_utime_ = -1;
   std::optional<slam::PoseEstimate> last_pose_;
+  std::optional<activeslam::velocity_command_t> last_cmd_;
   std::uint64_t ticks_ = 0;
   bool episode_over_ = false;
   std::function<std::int64_t()> clock_;
