@@ -111,6 +111,13 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   if (!options.log_path.empty())
     log = std::make_unique<bus::LogWriter>(bus, options.log_path,
                                            [&sim_node] { return sim_node.utime(); });
+  std::unique_ptr<bus::Bus> mirror;
+  if (!options.mirror_url.empty()) {
+    mirror = std::make_unique<bus::Bus>(options.mirror_url);
+    bus.subscribe_raw(".*", [&mirror](const bus::RawMessage& m) {
+      mirror->publish_raw(m.channel, m.data, m.size);
+    });
+  }
   NavNode nav_node(bus, nav_params_for(world));
   const sim::Simulator& sim = sim_node.simulator();
   Recorder rec(sim, seed);

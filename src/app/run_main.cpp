@@ -40,7 +40,7 @@ std::string default_out_dir(const std::string& world, std::uint64_t seed) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_run: drive a simulated Turtlebot2 to the goal of a world"};
-  std::string world_arg, out_dir;
+  std::string world_arg, out_dir, mirror_url;
   std::uint64_t seed = 1;
   int max_steps = 0;
   bool validate = false, quiet = false, no_log = false;
@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
   cli.add_flag("--quiet", quiet, "no progress line or summary");
   cli.add_flag("--no-log", no_log, "do not record run.lcmlog (recorded by default)");
+  cli.add_option("--lcm-url", mirror_url,
+                 "the components talk in-process (memq://, lock-step); also publish all their "
+                 "traffic on this URL, e.g. to watch with lcm-spy (default: none)");
   CLI11_PARSE(cli, argc, argv);
 
   sim::WorldSpec world;
@@ -90,6 +93,7 @@ int main(int argc, char** argv) {
   }
   app::LockstepOptions options;
   options.observer = progress;
+  options.mirror_url = mirror_url;
   if (!no_log) options.log_path = (fs::path(out_dir) / "run.lcmlog").string();
 
   app::EpisodeRecord rec;

@@ -44,6 +44,7 @@ EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed
 
 struct LockstepOptions {
   std::string log_path;   ///< record all traffic to this LCM log ("" = none)
+  std::string mirror_url; ///< also publish all traffic here, e.g. for lcm-spy ("" = none)
   StepObserver observer;
 };
 
