@@ -2,6 +2,7 @@
 // control step on four_static (physics, people, odometry and a scan).
 #include <benchmark/benchmark.h>
 
+#include "activeslam/app/episode.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
 
@@ -48,6 +49,24 @@ void BM_SimStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimStep)->Arg(90)->Arg(180)->Arg(360)->Arg(720);
+
+// A whole episode (four_static, seed 1: 500 steps) with the goal seeker: components called
+// directly vs. the same components over the in-process LCM bus in lock-step.
+void BM_EpisodeDirect(benchmark::State& state) {
+  const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
+  int steps = 0;
+  for (auto _ : state) steps += app::run_direct_episode(w, 1).steps;
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EpisodeDirect)->Unit(benchmark::kMillisecond);
+
+void BM_EpisodeLockstepBus(benchmark::State& state) {
+  const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
+  int steps = 0;
+  for (auto _ : state) steps += app::run_lockstep_episode(w, 1).steps;
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EpisodeLockstepBus)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
