@@ -44,6 +44,7 @@ foreach(w four_static dynamic)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/multiprocess_test.sh ${CMAKE_BINARY_DIR} ${w} 4)
 endforeach()
 add_test(NAME bus.logplayer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/logplayer_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME bus.realtime COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/realtime_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME bus.replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/replay_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.logplayer
-  PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  bus.realtime PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   std::string world_arg, log_path, out_path, url = bus::default_lcm_url();
   std::uint64_t seed = 1;
   bool realtime = false, quiet = false;
+  int max_steps = 0;
   double wait_s = 30.0, cmd_timeout_s = 0.5;
   cli.add_option("--world", world_arg, "world file or name in worlds/")->required();
   cli.add_option("--seed", seed, "seed of every random source")->capture_default_str();
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
                  "real time: a command older than this is replaced by zero velocity")
       ->capture_default_str();
   cli.add_option("--trajectory", out_path, "write the true trajectory here (TUM format)");
+  cli.add_option("--max-steps", max_steps, "override the world's max_steps")
+      ->check(CLI::PositiveNumber);
   cli.add_flag("--quiet", quiet, "no summary");
   CLI11_PARSE(cli, argc, argv);
 
@@ -58,6 +61,7 @@ int main(int argc, char** argv) {
     std::cerr << "activeslam_sim: invalid world: " << e.what() << '\n';
     return 2;
   }
+  if (max_steps > 0) world.max_steps = max_steps;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -113,7 +117,8 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::cout << world.name << " seed " << seed << ": " << sim::to_string(r.outcome)
                 << (r.collided_with.empty() ? "" : " with " + r.collided_with) << " after "
-                << r.step << " steps; " << bus.total_dropped() << " bad messages dropped\n";
+                << r.step << " steps (" << node.unanswered_steps() << " without an answer); "
+                << bus.total_dropped() << " bad messages dropped\n";
   } catch (const std::exception& e) {
     std::cerr << "activeslam_sim: " << e.what() << '\n';
     return 1;
