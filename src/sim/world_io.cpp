@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "activeslam/sim/world_validate.hpp"
+#include "../common/yaml_reader.hpp"
 
 #ifndef ACTIVESLAM_WORLDS_DIR
 #define ACTIVESLAM_WORLDS_DIR "worlds"
@@ -31,176 +32,13 @@ const char* to_string(ObstacleType t) {
 
 const char* to_string(PathMode m) { return m == PathMode::kLoop ? "loop" : "pingpong"; }
 
-namespace {
-// Error messages quote what was in the file; a binary file must not put raw bytes on a
-// terminal, so everything outside printable ASCII is written as \xNN.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      static const char* hex = "0123456789abcdef";
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  return out;
-}
-}  // namespace
-
 WorldError::WorldError(const std::string& file, const std::string& field,
                        const std::string& problem)
-    : std::runtime_error(printable(file + ": " + (field.empty() ? "" : field + ": ") + problem)),
-      file_(file),
-      field_(field) {}
+    : ConfigError(file, field, problem) {}
 
 namespace {
 
-std::string show(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "null";
-  YAML::Emitter e;
-  e << YAML::Flow << n;
-  std::string s = e.c_str();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return "'" + s + "'";
-}
-
-// A YAML map read strictly: expect_keys() rejects keys the block does not know.
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, std::string path, const std::string& file)
-      : node_(node), path_(std::move(path)), file_(file) {
-    if (!node.IsMap()) fail(path_, "expected a map", node);
-  }
-
-  [[noreturn]] void fail(const std::string& field, const std::string& problem,
-                         const YAML::Node& value) const {
-    std::string where = file_;
-    if (value.IsDefined() && value.Mark().line >= 0)
-      where += ":" + std::to_string(value.Mark().line + 1);
-    throw WorldError(where, field, problem + ", got " + show(value));
-  }
-  [[noreturn]] void fail_missing(const std::string& key) const {
-    std::string where = file_;
-    if (node_.Mark().line >= 0) where += ":" + std::to_string(node_.Mark().line + 1);
-    throw WorldError(where, field(key), "missing required key '" + key + "'");
-  }
-
-  std::string field(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
-
-  YAML::Node get(const std::string& key) {
-    YAML::Node n = node_[key];
-    if (!n) fail_missing(key);
-    return n;
-  }
-
-  double number(const YAML::Node& n, const std::string& f) const {
-    if (!n.IsScalar()) fail(f, "expected a number", n);
-    double v;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(f, "expected a number", n);
-    }
-    if (!std::isfinite(v)) fail(f, "expected a finite number", n);
-    return v;
-  }
-  double number(const std::string& key) { return number(get(key), field(key)); }
-  double number(const std::string& key, double dflt) { return has(key) ? number(key) : dflt; }
-  double positive(const std::string& key, double dflt) {
-    const double v = number(key, dflt);
-    if (!(v > 0.0)) fail(field(key), "must be > 0", node_[key]);
-    return v;
-  }
-  double positive(const std::string& key) {
-    const double v = number(key);
-    if (!(v > 0.0)) fail(field(key), "must be > 0", node_[key]);
-    return v;
-  }
-  double non_negative(const std::string& key, double dflt) {
-    const double v = number(key, dflt);
-    if (!(v >= 0.0)) fail(field(key), "must be >= 0", node_[key]);
-    return v;
-  }
-
-  int integer(const std::string& key, int dflt, int min_value, int max_value) {
-    if (!has(key)) return dflt;
-    YAML::Node n = get(key);
-    int v;
-    try {
-      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-      v = n.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(field(key), "expected an integer", n);
-    }
-    if (v < min_value) fail(field(key), "must be >= " + std::to_string(min_value), n);
-    // Upper bounds keep a typo from turning into a run that hangs or exhausts memory.
-    if (v > max_value) fail(field(key), "must be <= " + std::to_string(max_value), n);
-    return v;
-  }
-
-  std::string string(const std::string& key, const std::string& dflt) {
-    return has(key) ? string(key) : dflt;
-  }
-  std::string string(const std::string& key) {
-    YAML::Node n = get(key);
-    if (!n.IsScalar()) fail(field(key), "expected a string", n);
-    return n.as<std::string>();
-  }
-
-  std::vector<double> numbers(const YAML::Node& n, const std::string& f, size_t count) const {
-    if (!n.IsSequence() || n.size() != count)
-      fail(f, "expected a list of " + std::to_string(count) + " numbers", n);
-    std::vector<double> out;
-    for (size_t i = 0; i < count; ++i)
-      out.push_back(number(n[i], f + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  Vec2 vec2(const YAML::Node& n, const std::string& f) const {
-    const auto v = numbers(n, f, 2);
-    return {v[0], v[1]};
-  }
-  Vec2 vec2(const std::string& key) { return vec2(get(key), field(key)); }
-
-  std::vector<Vec2> points(const std::string& key, size_t min_count) {
-    YAML::Node n = get(key);
-    if (!n.IsSequence() || n.size() < min_count)
-      fail(field(key), "expected a list of at least " + std::to_string(min_count) +
-                           " [x, y] points", n);
-    std::vector<Vec2> out;
-    for (size_t i = 0; i < n.size(); ++i)
-      out.push_back(vec2(n[i], field(key) + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-
-  MapReader map(const std::string& key) { return MapReader(get(key), field(key), file_); }
-
-  // Unknown keys are errors: a misspelt optional key would otherwise be silently ignored.
-  // Checked before any field is read, so a misspelt required key is reported as what it is.
-  void expect_keys(const std::vector<std::string>& allowed) const {
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-      std::string list, hint;
-      for (const auto& a : allowed) {
-        list += (list.empty() ? "" : ", ") + a;
-        if (hint.empty() && !k.empty() && (a.rfind(k, 0) == 0 || k.rfind(a, 0) == 0))
-          hint = " - did you mean '" + a + "'?";
-      }
-      fail(field(k), "unknown key '" + k + "'" + hint + " (known: " + list + ")", kv.first);
-    }
-  }
-
- private:
-  YAML::Node node_;
-  std::string path_;
-  const std::string& file_;
-};
+using common::MapReader;
 
 void read_room(MapReader r, RoomSpec& room) {
   r.expect_keys({"width_m", "height_m", "wall_thickness_m"});
@@ -298,7 +136,22 @@ ObstacleSpec read_obstacle(MapReader r) {
 
 }  // namespace
 
+namespace {
+WorldSpec parse_world(const std::string& yaml_text, const std::string& source);
+}
+
 WorldSpec parse_world_yaml(const std::string& yaml_text, const std::string& source) {
+  try {
+    return parse_world(yaml_text, source);
+  } catch (const WorldError&) {
+    throw;
+  } catch (const ConfigError& e) {
+    throw WorldError(e);  // the reader's errors, as the world's
+  }
+}
+
+namespace {
+WorldSpec parse_world(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -353,6 +206,7 @@ WorldSpec parse_world_yaml(const std::string& yaml_text, const std::string& sour
   }
   return w;
 }
+}  // namespace
 
 WorldSpec load_world_file(const std::string& path) {
   if (std::filesystem::is_directory(path)) throw WorldError(path, "", "is a directory, not a world file");

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "activeslam/common/config_error.hpp"
 #include "activeslam/common/pose2.hpp"
 #include "activeslam/sensors/lidar.hpp"
 #include "activeslam/sensors/odometry.hpp"
@@ -88,14 +89,10 @@ struct WorldSpec {
 };
 
 /// A world that cannot be used. what() reads "<file>: <field>: <problem>, got <value>".
-class WorldError : public std::runtime_error {
+class WorldError : public ConfigError {
  public:
   WorldError(const std::string& file, const std::string& field, const std::string& problem);
-  const std::string& file() const { return file_; }
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_, field_;
+  WorldError(const ConfigError& e) : ConfigError(e) {}
 };
 
 }  // namespace activeslam::sim
