@@ -19,6 +19,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(mrpt-slam REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_compile_options(-Wall -Wextra)
 
@@ -67,12 +69,13 @@ add_library(activeslam_core
   src/bus/staleness.cpp
   src/app/episode.cpp
   src/slam/dead_reckoning.cpp
+  src/slam/rbpf_slam.cpp
   src/app/outputs.cpp
   src/app/sim_node.cpp
   src/app/nav_node.cpp
 )
 target_include_directories(activeslam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen)
+target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(activeslam_core PRIVATE
   ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds")
 

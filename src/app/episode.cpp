@@ -1,5 +1,6 @@
 #include "activeslam/app/episode.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -17,6 +18,7 @@ NavParams nav_params_for(const sim::WorldSpec& world) {
   p.seeker.robot_radius_m = world.robot.radius_m;
   p.odometry_noise = world.odometry;
   p.X_RL = world.lidar.X_RL;
+  p.slam.max_insert_distance_m = world.lidar.range_max_m;
   return p;
 }
 
@@ -84,22 +86,71 @@ class Recorder {
 
 }  // namespace
 
+namespace {
+
+double rmse(const std::vector<Pose2>& a, const std::vector<Pose2>& b) {
+  const size_t n = std::min(a.size(), b.size());
+  if (n == 0) return 0.0;
+  double s = 0.0;
+  for (size_t i = 0; i < n; ++i) s += std::pow(a[i].x - b[i].x, 2) + std::pow(a[i].y - b[i].y, 2);
+  return std::sqrt(s / n);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// Fills the estimation side of a record: estimates are at the utimes of steps 0..n-1.
+void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& est,
+                   const slam::PoseEstimator& estimator) {
+  rec.estimator = estimator.name();
+  for (const auto& e : est) {
+    rec.est_utime.push_back(e.utime);
+    rec.X_WR_est.push_back(e.X_MR);
+  }
+  std::vector<Pose2> truth(rec.X_WR_true.begin(),
+                           rec.X_WR_true.begin() + std::min(rec.X_WR_true.size(), est.size()));
+  std::vector<Pose2> odom(rec.X_WR_odom.begin(),
+                          rec.X_WR_odom.begin() + std::min(rec.X_WR_odom.size(), est.size()));
+  rec.ate_online_rmse_m = rmse(rec.X_WR_est, truth);
+  rec.odom_ate_rmse_m = rmse(odom, truth);
+  if (const auto* rbpf = dynamic_cast<const slam::RbpfSlam*>(&estimator)) {
+    for (const auto& [t, p] : rbpf->most_likely_trajectory()) rec.X_WR_slam.push_back(p);
+    rec.ate_rmse_m = rmse(rec.X_WR_slam, truth);
+    rec.slam_update_ms_median = median(rbpf->stats().update_ms);
+  } else {
+    rec.X_WR_slam = rec.X_WR_est;
+    rec.ate_rmse_m = rec.ate_online_rmse_m;
+  }
+  rec.map = estimator.map();
+}
+
+}  // namespace
+
 EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
-                                 const StepObserver& observer) {
+                                 const std::string& estimator, const StepObserver& observer) {
   sim::Simulator sim(world, seed);
-  const NavParams params = nav_params_for(world);
+  NavParams params = nav_params_for(world);
+  params.estimator = estimator;
+  params.seed = seed;
   nav::GoalSeeker seeker(params.seeker);
-  slam::DeadReckoning estimator(params.odometry_noise);
-  estimator.initialize(world.robot.start);
+  const auto est_ptr = make_estimator(params);
+  est_ptr->initialize(world.robot.start);
+  std::vector<slam::PoseEstimate> estimates;
   Recorder rec(sim, seed);
   while (!sim.last_result().done()) {
-    const slam::PoseEstimate est = estimator.update(sim.odometry());
+    const slam::PoseEstimate est = est_ptr->update(sim.scan(), sim.odometry());
+    estimates.push_back(est);
     const nav::Twist t = seeker.command(est.X_MR, world.goal.position, sim.scan(), params.X_RL);
     const Pose2 before = sim.ground_truth().X_WR;
     sim.step({t.v_mps, t.omega_radps});
     rec.stepped(before, observer);
   }
-  return rec.finish();
+  EpisodeRecord out = rec.finish();
+  add_estimates(out, estimates, *est_ptr);
+  return out;
 }
 
 EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t seed,
@@ -118,7 +169,9 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
       mirror->publish_raw(m.channel, m.data, m.size);
     });
   }
-  NavNode nav_node(bus, nav_params_for(world));
+  NavParams nav = options.nav ? *options.nav : nav_params_for(world);
+  if (!options.nav) nav.seed = seed;
+  NavNode nav_node(bus, nav);
   const sim::Simulator& sim = sim_node.simulator();
   Recorder rec(sim, seed);
   while (!sim.last_result().done()) {
@@ -133,7 +186,9 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
     rec.stepped(before, options.observer);
   }
   bus.handle_pending();  // deliver the final EVENT (to the log, too)
-  return rec.finish();
+  EpisodeRecord out = rec.finish();
+  add_estimates(out, nav_node.estimates(), nav_node.estimator());
+  return out;
 }
 
 }  // namespace activeslam::app

@@ -35,10 +35,24 @@ int main(int argc, char** argv) {
   cli.add_option("--stale-timeout-s", params.stale_timeout_s,
                  "stop the robot when SCAN or ODOM are older than this")
       ->capture_default_str();
+  std::string slam_config;
+  cli.add_option("--seed", params.seed, "seed of the particle filter")->capture_default_str();
+  cli.add_option("--estimator", params.estimator, "rbpf (FastSLAM) or dead_reckoning")
+      ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
+      ->capture_default_str();
+  cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
   cli.add_flag("--exit-at-episode-end", exit_at_end, "exit when an EVENT ends the episode");
   cli.add_option("--max-s", max_s, "exit after this many seconds (0: never)");
   CLI11_PARSE(cli, argc, argv);
 
+  if (!slam_config.empty()) {
+    try {
+      params.slam = slam::load_rbpf_params(slam_config);
+    } catch (const ConfigError& e) {
+      std::cerr << "activeslam_nav: invalid SLAM settings: " << e.what() << '\n';
+      return 2;
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

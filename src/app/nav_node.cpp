@@ -9,12 +9,41 @@ namespace activeslam::app {
 
 namespace ch = bus::channel;
 
+namespace {
+activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t utime);
+}
+
+std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
+  if (p.estimator == "rbpf") return std::make_unique<slam::RbpfSlam>(p.slam, p.seed);
+  if (p.estimator == "dead_reckoning")
+    return std::make_unique<slam::DeadReckoningEstimator>(p.odometry_noise);
+  throw std::invalid_argument("unknown estimator '" + p.estimator +
+                              "' (known: rbpf, dead_reckoning)");
+}
+
+namespace {
+activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t utime) {
+  activeslam::occupancy_grid_t m;
+  m.utime = utime;
+  m.width = g.width;
+  m.height = g.height;
+  m.num_cells = static_cast<std::int32_t>(g.cells.size());
+  m.resolution_m = g.resolution_m;
+  m.origin_x_m = g.origin_x_m;
+  m.origin_y_m = g.origin_y_m;
+  m.origin_yaw_rad = 0.0;
+  m.cells = g.cells;
+  m.frame_id = "map";
+  return m;
+}
+}  // namespace
+
 NavNode::NavNode(bus::Bus& bus, const NavParams& params,
                  std::function<std::int64_t()> wall_clock_utime)
     : bus_(bus),
       params_(params),
       seeker_(params.seeker),
-      estimator_(params.odometry_noise),
+      estimator_(make_estimator(params)),
       inputs_({ch::kScan, ch::kOdom}, params.stale_timeout_s,
               wall_clock_utime ? wall_clock_utime() : 0),
       clock_(std::move(wall_clock_utime)) {
@@ -23,7 +52,7 @@ NavNode::NavNode(bus::Bus& bus, const NavParams& params,
         // Latched: repeats carry the same utime and change nothing.
         if (initial_pose_utime_ == m.utime) return;
         initial_pose_utime_ = m.utime;
-        estimator_.initialize(bus::pose_of(m));
+        estimator_->initialize(bus::pose_of(m));
         seeker_.reset();
       });
   bus_.subscribe<activeslam::goal_t>(ch::kGoal, [this](const activeslam::goal_t& m) {
@@ -56,16 +85,18 @@ void NavNode::maybe_tick() {
     return;
   }
   if (utime < last_tick_utime_) return;  // old news
-  if (!goal_ || !estimator_.initialized()) return;
+  if (!goal_ || !estimator_->initialized()) return;
   last_tick_utime_ = utime;
   ++ticks_;
 
-  const slam::PoseEstimate est = estimator_.update(*odom_);
+  const sensors::LaserScan scan = bus::from_lcm(*scan_);
+  const slam::PoseEstimate est = estimator_->update(scan, *odom_);
   last_pose_ = est;
+  estimates_.push_back(est);
   bus_.publish(ch::kPose, bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
                                          est.effective_sample_size));
   const nav::Twist t =
-      seeker_.command(est.X_MR, {goal_->x_m, goal_->y_m}, bus::from_lcm(*scan_), params_.X_RL);
+      seeker_.command(est.X_MR, {goal_->x_m, goal_->y_m}, scan, params_.X_RL);
   activeslam::policy_decision_t p;
   p.utime = utime;
   p.num_q = 0;
@@ -80,6 +111,13 @@ void NavNode::maybe_tick() {
   cmd.omega_radps = t.omega_radps;
   bus_.publish(ch::kCmdVel, cmd);
   last_cmd_ = cmd;
+  if (params_.map_rate_hz > 0 &&
+      (last_map_utime_ < 0 || utime - last_map_utime_ >= 1e6 / params_.map_rate_hz)) {
+    if (auto grid = estimator_->map()) {
+      bus_.publish(ch::kMap, to_lcm(*grid, utime));
+      last_map_utime_ = utime;
+    }
+  }
 }
 
 bool NavNode::check_inputs() {

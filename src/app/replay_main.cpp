@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "activeslam/app/episode.hpp"
@@ -20,11 +21,17 @@ namespace ch = bus::channel;
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_replay: re-run estimation and planning on an LCM log"};
-  std::string log_path, world_arg, out_log;
+  std::string log_path, world_arg, out_log, slam_config, estimator = "rbpf";
+  std::optional<std::uint64_t> seed;
   cli.add_option("--log", log_path, "LCM event log to replay")->required();
   cli.add_option("--world", world_arg,
                  "world the log was recorded in (lidar mount, robot size, noise model)");
   cli.add_option("--out-log", out_log, "write the replayed inputs and new outputs here");
+  cli.add_option("--seed", seed, "seed of the particle filter (default: the run's, from EVENT)");
+  cli.add_option("--estimator", estimator, "rbpf (FastSLAM) or dead_reckoning")
+      ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
+      ->capture_default_str();
+  cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
   CLI11_PARSE(cli, argc, argv);
 
   app::NavParams params;
@@ -45,6 +52,28 @@ int main(int argc, char** argv) {
   }
   if (!log.error.empty())
     std::cerr << "activeslam_replay: warning: " << log.error << "; replaying what came before\n";
+  params.estimator = estimator;
+  if (!slam_config.empty()) {
+    try {
+      params.slam = slam::load_rbpf_params(slam_config);
+    } catch (const ConfigError& e) {
+      std::cerr << "activeslam_replay: invalid SLAM settings: " << e.what() << '\n';
+      return 2;
+    }
+  }
+  if (!seed) {
+    // The run's seed travels in its EVENT messages.
+    for (const auto& ev : log.events) {
+      activeslam::episode_event_t e;
+      if (ev.channel == ch::kEvent &&
+          bus::check_wire<activeslam::episode_event_t>(ev.data.data(), ev.data.size()).empty() &&
+          e.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) > 0) {
+        seed = static_cast<std::uint64_t>(e.seed);
+        break;
+      }
+    }
+  }
+  params.seed = seed.value_or(1);
 
   const std::set<std::string> inputs{ch::kScan, ch::kOdom, ch::kGoal, ch::kInitialPose, ch::kEvent};
   const std::set<std::string> outputs{ch::kPose, ch::kCmdVel, ch::kPolicy};

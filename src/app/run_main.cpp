@@ -40,7 +40,7 @@ std::string default_out_dir(const std::string& world, std::uint64_t seed) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_run: drive a simulated Turtlebot2 to the goal of a world"};
-  std::string world_arg, out_dir, mirror_url;
+  std::string world_arg, out_dir, mirror_url, slam_config, estimator = "rbpf";
   std::uint64_t seed = 1;
   int max_steps = 0;
   bool validate = false, quiet = false, no_log = false;
@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
   cli.add_flag("--quiet", quiet, "no progress line or summary");
+  cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, see docs/slam.md)");
+  cli.add_option("--estimator", estimator, "rbpf (FastSLAM) or dead_reckoning")
+      ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
+      ->capture_default_str();
   cli.add_flag("--no-log", no_log, "do not record run.lcmlog (recorded by default)");
   cli.add_option("--lcm-url", mirror_url,
                  "the components talk in-process (memq://, lock-step); also publish all their "
@@ -73,6 +77,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (max_steps > 0) world.max_steps = max_steps;
+  app::NavParams nav = app::nav_params_for(world);
+  nav.seed = seed;
+  nav.estimator = estimator;
+  if (!slam_config.empty()) {
+    try {
+      const double range = nav.slam.max_insert_distance_m;
+      nav.slam = slam::load_rbpf_params(slam_config);
+      (void)range;
+    } catch (const ConfigError& e) {
+      std::cerr << "activeslam_run: invalid SLAM settings: " << e.what() << '\n';
+      return 2;
+    }
+  }
 
   const bool tty = isatty(STDERR_FILENO);
   auto progress = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {
@@ -94,6 +111,7 @@ int main(int argc, char** argv) {
   app::LockstepOptions options;
   options.observer = progress;
   options.mirror_url = mirror_url;
+  options.nav = nav;
   if (!no_log) options.log_path = (fs::path(out_dir) / "run.lcmlog").string();
 
   app::EpisodeRecord rec;
@@ -108,6 +126,9 @@ int main(int argc, char** argv) {
   try {
     app::write_tum((fs::path(out_dir) / "trajectory_gt.tum").string(), rec.utime, rec.X_WR_true);
     app::write_tum((fs::path(out_dir) / "trajectory_odom.tum").string(), rec.utime, rec.X_WR_odom);
+    app::write_tum((fs::path(out_dir) / "trajectory_slam.tum").string(), rec.est_utime,
+                   rec.X_WR_slam);
+    if (rec.map) app::write_map(out_dir, *rec.map);
     nlohmann::json m = {
         {"world", world.name},
         {"world_file", world.source},
@@ -124,6 +145,11 @@ int main(int argc, char** argv) {
         {"final_goal_distance_m", rec.final_goal_distance_m},
         {"odom_final_error_m", rec.odom_final_error_m},
         {"trajectory_hash", hex(rec.trajectory_hash)},
+        {"estimator", rec.estimator},
+        {"ate_rmse_m", rec.ate_rmse_m},
+        {"ate_online_rmse_m", rec.ate_online_rmse_m},
+        {"odom_ate_rmse_m", rec.odom_ate_rmse_m},
+        {"slam_update_ms_median", rec.slam_update_ms_median},
     };
     std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
   } catch (const std::exception& e) {
@@ -139,6 +165,10 @@ int main(int argc, char** argv) {
               << " s wall), path " << std::setprecision(2) << rec.path_length_m
               << " m, min clearance " << rec.min_clearance_m << " m, odometry drift "
               << rec.odom_final_error_m << " m\n"
+              << "estimator " << rec.estimator << ": ATE RMSE " << std::setprecision(3)
+              << rec.ate_rmse_m << " m (online " << rec.ate_online_rmse_m << " m, odometry alone "
+              << rec.odom_ate_rmse_m << " m), filter update median "
+              << rec.slam_update_ms_median << " ms\n"
               << "outputs: " << out_dir << '\n';
   }
   return 0;

@@ -101,6 +101,17 @@ class MapReader {
     return v;
   }
 
+  bool boolean(const std::string& key, bool dflt) {
+    if (!has(key)) return dflt;
+    YAML::Node n = get(key);
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(field(key), "expected true or false", n);
+    }
+  }
+
   std::string string(const std::string& key, const std::string& dflt) {
     return has(key) ? string(key) : dflt;
   }

@@ -14,7 +14,7 @@ tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
     --trajectory "$tmp/sim.tum" --log "$tmp/sim.lcmlog" > "$tmp/sim.out" 2>&1 &
 sim=$!
 sleep 0.5
-timeout 120 "$B/activeslam_nav" --lcm-url "$URL" --exit-at-episode-end --max-s 100 > "$tmp/nav.out" 2>&1
+timeout 120 "$B/activeslam_nav" --lcm-url "$URL" --seed "$S" --exit-at-episode-end --max-s 100 > "$tmp/nav.out" 2>&1
 wait $sim
 cat "$tmp/sim.out" "$tmp/nav.out"
 cmp "$tmp/ref/trajectory_gt.tum" "$tmp/sim.tum" || { echo "FAIL: trajectories differ"; exit 1; }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,15 @@ struct EpisodeRecord {
   std::vector<std::int64_t> utime;
   std::vector<Pose2> X_WR_true;
   std::vector<Pose2> X_WR_odom;      ///< odometry, expressed in the world via the start pose
+  std::vector<std::int64_t> est_utime;
+  std::vector<Pose2> X_WR_est;       ///< the estimator's online estimate at each control step
+  std::vector<Pose2> X_WR_slam;      ///< the most likely particle's path (rbpf), same steps
+  std::string estimator;
+  double ate_rmse_m = 0.0;           ///< X_WR_slam (or X_WR_est) vs truth, at the same utimes
+  double ate_online_rmse_m = 0.0;    ///< X_WR_est vs truth
+  double odom_ate_rmse_m = 0.0;      ///< odometry alone vs truth
+  double slam_update_ms_median = 0.0;
+  std::optional<slam::OccupancyGrid> map;
   std::uint64_t trajectory_hash = 0; ///< FNV-1a over poses, odometry and scans of every step
 };
 
@@ -40,9 +50,11 @@ NavParams nav_params_for(const sim::WorldSpec& world);
 
 /// Simulator, estimator and goal seeker called directly: the reference for the bus.
 EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
+                                 const std::string& estimator = "rbpf",
                                  const StepObserver& observer = {});
 
 struct LockstepOptions {
+  std::optional<NavParams> nav;  ///< default: nav_params_for(world), seeded with the run's seed
   std::string log_path;   ///< record all traffic to this LCM log ("" = none)
   std::string mirror_url; ///< also publish all traffic here, e.g. for lcm-spy ("" = none)
   StepObserver observer;

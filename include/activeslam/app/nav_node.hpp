@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <vector>
 #include <optional>
 #include <string>
 
@@ -13,15 +15,23 @@
 #include "activeslam/bus/staleness.hpp"
 #include "activeslam/nav/goal_seeker.hpp"
 #include "activeslam/slam/dead_reckoning.hpp"
+#include "activeslam/slam/rbpf_slam.hpp"
 
 namespace activeslam::app {
 
 struct NavParams {
   nav::GoalSeekerParams seeker;
-  sensors::OdometryParams odometry_noise;  ///< for the covariance of the pose estimate
+  std::string estimator = "rbpf";          ///< rbpf (FastSLAM) | dead_reckoning
+  slam::RbpfParams slam;                   ///< for rbpf
+  double map_rate_hz = 1.0;                ///< MAP publishing rate, in sensor time
+  std::uint64_t seed = 1;                  ///< seeds the particle filter
+  sensors::OdometryParams odometry_noise;  ///< for dead reckoning's covariance
   Pose2 X_RL;                              ///< lidar mount in base_link
   double stale_timeout_s = 0.5;            ///< SCAN or ODOM older than this stops the robot
 };
+
+/// The estimator NavParams asks for. Throws std::invalid_argument on an unknown name.
+std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& params);
 
 class NavNode {
  public:
@@ -38,6 +48,9 @@ class NavNode {
   std::uint64_t ticks() const { return ticks_; }
   bool episode_over() const { return episode_over_; }
   const std::optional<slam::PoseEstimate>& last_pose() const { return last_pose_; }
+  const slam::PoseEstimator& estimator() const { return *estimator_; }
+  /// Every estimate published, in order (for the run's trajectory files).
+  const std::vector<slam::PoseEstimate>& estimates() const { return estimates_; }
 
  private:
   void maybe_tick();
@@ -45,7 +58,9 @@ class NavNode {
   bus::Bus& bus_;
   NavParams params_;
   nav::GoalSeeker seeker_;
-  slam::DeadReckoning estimator_;
+  std::unique_ptr<slam::PoseEstimator> estimator_;
+  std::vector<slam::PoseEstimate> estimates_;
+  std::int64_t last_map_utime_ = -1;
   bus::StalenessMonitor inputs_;
   std::optional<activeslam::laser_scan_t> scan_;
   std::optional<sensors::OdometryReading> odom_;
