@@ -62,6 +62,7 @@ add_library(activeslam_core
   src/sim/world_validate.cpp
   src/sim/simulator.cpp
   src/sim/random_world.cpp
+  src/sim/static_geometry.cpp
   src/nav/goal_seeker.cpp
   src/bus/bus.cpp
   src/bus/messages.cpp
@@ -70,7 +71,9 @@ add_library(activeslam_core
   src/app/episode.cpp
   src/slam/dead_reckoning.cpp
   src/slam/rbpf_slam.cpp
+  src/slam/rawlog.cpp
   src/app/outputs.cpp
+  src/app/map_quality.cpp
   src/app/sim_node.cpp
   src/app/nav_node.cpp
 )
@@ -90,6 +93,9 @@ target_link_libraries(activeslam_sim PRIVATE activeslam_core CLI11::CLI11)
 
 add_executable(activeslam_nav src/app/nav_main.cpp)
 target_link_libraries(activeslam_nav PRIVATE activeslam_core CLI11::CLI11)
+
+add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
+target_link_libraries(activeslam_rawlog PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(activeslam_replay src/app/replay_main.cpp)
 target_link_libraries(activeslam_replay PRIVATE activeslam_core CLI11::CLI11)

@@ -14,7 +14,11 @@ activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t u
 }
 
 std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
-  if (p.estimator == "rbpf") return std::make_unique<slam::RbpfSlam>(p.slam, p.seed);
+  if (p.estimator == "rbpf") {
+    slam::RbpfParams sp = p.slam;
+    sp.X_RL = p.X_RL;
+    return std::make_unique<slam::RbpfSlam>(sp, p.seed);
+  }
   if (p.estimator == "dead_reckoning")
     return std::make_unique<slam::DeadReckoningEstimator>(p.odometry_noise);
   throw std::invalid_argument("unknown estimator '" + p.estimator +

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "activeslam/app/episode.hpp"
+#include "activeslam/app/map_quality.hpp"
 #include "activeslam/app/outputs.hpp"
 #include "activeslam/sim/world_io.hpp"
 
@@ -128,7 +129,11 @@ int main(int argc, char** argv) {
     app::write_tum((fs::path(out_dir) / "trajectory_odom.tum").string(), rec.utime, rec.X_WR_odom);
     app::write_tum((fs::path(out_dir) / "trajectory_slam.tum").string(), rec.est_utime,
                    rec.X_WR_slam);
-    if (rec.map) app::write_map(out_dir, *rec.map);
+    app::MapQuality mq;
+    if (rec.map) {
+      app::write_map(out_dir, *rec.map);
+      mq = app::evaluate_map(*rec.map, world, rec.X_WR_true, world.lidar.beams);
+    }
     nlohmann::json m = {
         {"world", world.name},
         {"world_file", world.source},
@@ -150,6 +155,9 @@ int main(int argc, char** argv) {
         {"ate_online_rmse_m", rec.ate_online_rmse_m},
         {"odom_ate_rmse_m", rec.odom_ate_rmse_m},
         {"slam_update_ms_median", rec.slam_update_ms_median},
+        {"map_precision", mq.precision},
+        {"map_recall", mq.recall},
+        {"map_coverage", mq.coverage},
     };
     std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
   } catch (const std::exception& e) {

@@ -263,6 +263,8 @@ void RbpfSlam::initialize(const Pose2& X_MR) {
   // MRPT draws from one global generator: seed it from the run's seed.
   mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(I.seed, 5)));
   I.builder = std::make_unique<mrpt::slam::CMetricMapBuilderRBPF>(o);
+  // MRPT's particle filter logs every fallback to odometry on the console; keep it quiet.
+  I.builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
   mrpt::poses::CPosePDFGaussian x0(CPose2D(X_FR.x, X_FR.y, X_FR.yaw));
   I.builder->initialize(mrpt::maps::CSimpleMap(), &x0);  // else it starts at the origin
   // Clearing the maps resets every grid to [-10, 10] m whatever the definition said; lay
@@ -325,7 +327,7 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
     stats_.last_warning = "scan at utime " + std::to_string(scan.utime) + " not used: " + bad;
   } else {
     if (I.beams < 0) I.beams = n;
-    sf.insert(to_mrpt(scan, Pose2{}, Layout::kScoring, I.p.max_insert_distance_m));
+    sf.insert(to_mrpt(scan, I.p.X_RL, Layout::kScoring, I.p.max_insert_distance_m));
   }
 
   auto& pdf = I.builder->mapPDF;
@@ -358,7 +360,7 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   }
   if (I.builder->m_statsLastIteration.observationsInserted && sf.size() > 0) {
     // Our insertion, with the beams where they really are.
-    const auto ins = to_mrpt(scan, Pose2{}, Layout::kInsertion, I.p.max_insert_distance_m);
+    const auto ins = to_mrpt(scan, I.p.X_RL, Layout::kInsertion, I.p.max_insert_distance_m);
     for (size_t i = 0; i < pdf.particlesCount(); ++i) {
       auto grid = I.grid_of(i);
       const auto& pose = pdf.m_particles[i].d->robotPath.back();

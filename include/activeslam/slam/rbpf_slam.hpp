@@ -48,6 +48,9 @@ struct RbpfParams {
   double min_valid_fraction = 0.1;           ///< scans with fewer valid beams are not used
   double max_step_translation_m = 0.5;       ///< a larger odometry step is a jump: ignored
   double max_step_rotation_rad = 1.5;
+  /// The laser's mount in base_link. Not read from the YAML file: it is the robot's
+  /// (world file, robot config or rawlog), set by whoever builds the filter.
+  Pose2 X_RL;
 };
 
 /// Reads a slam YAML file strictly (unknown keys are errors). Throws ConfigError.

@@ -1,0 +1,29 @@
+#pragma once
+// A built map against the world it was built in (evaluation only: it reads the truth).
+
+#include <vector>
+
+#include "activeslam/common/pose2.hpp"
+#include "activeslam/sim/world_spec.hpp"
+#include "activeslam/slam/occupancy_grid.hpp"
+
+namespace activeslam::app {
+
+struct MapQuality {
+  double precision = 0.0;  ///< occupied map cells within one cell of a true surface or inside
+  double recall = 0.0;     ///< true surface cells the lidar hit that have an occupied map cell
+                           ///< within one cell
+  double coverage = 0.0;   ///< room cells the map knows (free or occupied)
+  int occupied_cells = 0;
+  int seen_surface_cells = 0;
+};
+
+/// `X_WR_true`: the robot's true poses; the surface the lidar saw is found by casting the
+/// lidar's beams from them against the static geometry (people are not part of the map).
+MapQuality evaluate_map(const slam::OccupancyGrid& map, const sim::WorldSpec& world,
+                        const std::vector<Pose2>& X_WR_true, int beams = 360);
+
+/// Occupied: at least map_server's occupied_thresh (0.65).
+constexpr int kOccupiedValue = 65;
+
+}  // namespace activeslam::app

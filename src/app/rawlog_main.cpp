@@ -1,0 +1,128 @@
+// activeslam_rawlog: runs the SLAM component on an MRPT rawlog dataset (real or simulated
+// robot data recorded by others) and writes the map, the trajectories and their figures.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "activeslam/app/outputs.hpp"
+#include "activeslam/slam/rawlog.hpp"
+#include "activeslam/slam/rbpf_slam.hpp"
+
+using namespace activeslam;
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+  CLI::App cli{"activeslam_rawlog: FastSLAM on an MRPT rawlog"};
+  std::string rawlog_path, out_dir, gt_path, slam_config;
+  std::uint64_t seed = 1;
+  double max_range_m = 20.0;
+  cli.add_option("--rawlog", rawlog_path, "MRPT rawlog file")->required();
+  cli.add_option("--out", out_dir, "output folder")->required();
+  cli.add_option("--gt", gt_path, "ground truth 'timestamp x y yaw' (default: RAWLOG.GT.txt if present)");
+  cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
+  cli.add_option("--seed", seed, "seed of the particle filter")->capture_default_str();
+  cli.add_option("--max-range", max_range_m, "use returns up to this range, m")->capture_default_str();
+  CLI11_PARSE(cli, argc, argv);
+
+  slam::Rawlog log;
+  slam::RbpfParams params;
+  // Recorded datasets step farther between scans than the 0.2 s control period.
+  params.max_step_translation_m = 3.0;
+  params.max_step_rotation_rad = 3.0;
+  std::vector<std::pair<double, Pose2>> gt;
+  try {
+    if (!slam_config.empty()) params = slam::load_rbpf_params(slam_config);
+    log = slam::read_rawlog(rawlog_path);
+    if (gt_path.empty() && fs::exists(rawlog_path + ".GT.txt")) gt_path = rawlog_path + ".GT.txt";
+    if (!gt_path.empty()) gt = slam::read_ground_truth_txt(gt_path);
+    fs::create_directories(out_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_rawlog: " << e.what() << '\n';
+    return 2;
+  }
+  params.X_RL = log.X_RL;
+  params.max_insert_distance_m = max_range_m;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  slam::RbpfSlam slam(params, seed);
+  slam.initialize({0, 0, 0});  // MRPT's datasets start at the origin
+  std::vector<std::int64_t> utime;
+  std::vector<Pose2> odom;
+  for (const auto& st : log.steps) {
+    sensors::LaserScan scan = st.scan;
+    for (auto& r : scan.ranges_m)
+      if (r > max_range_m) r = std::numeric_limits<float>::infinity();
+    slam.update(scan, st.odom);
+    utime.push_back(st.odom.utime);
+    odom.push_back(st.odom.X_OR);
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const auto traj = slam.most_likely_trajectory();
+  std::vector<Pose2> est;
+  for (const auto& [t, p] : traj) est.push_back(p);
+  // Ground truth at the scan times (nearest stamp).
+  std::vector<Pose2> gt_at;
+  double ate = 0.0, odom_ate = 0.0;
+  if (!gt.empty()) {
+    size_t j = 0;
+    for (size_t k = 0; k < utime.size(); ++k) {
+      const double t = (log.first_utime + utime[k]) * 1e-6;
+      while (j + 1 < gt.size() && std::fabs(gt[j + 1].first - t) <= std::fabs(gt[j].first - t)) ++j;
+      gt_at.push_back(gt[j].second);
+    }
+    for (size_t k = 0; k < est.size(); ++k) {
+      ate += std::pow(est[k].x - gt_at[k].x, 2) + std::pow(est[k].y - gt_at[k].y, 2);
+      odom_ate += std::pow(odom[k].x - gt_at[k].x, 2) + std::pow(odom[k].y - gt_at[k].y, 2);
+    }
+    ate = std::sqrt(ate / est.size());
+    odom_ate = std::sqrt(odom_ate / est.size());
+  }
+  std::vector<double> ms = slam.stats().update_ms;
+  std::sort(ms.begin(), ms.end());
+  const Pose2 last = est.back();
+  try {
+    app::write_tum(out_dir + "/trajectory_slam.tum", utime, est);
+    app::write_tum(out_dir + "/trajectory_odom.tum", utime, odom);
+    if (!gt_at.empty()) app::write_tum(out_dir + "/trajectory_gt.tum", utime, gt_at);
+    if (auto m = slam.map()) app::write_map(out_dir, *m);
+    nlohmann::json j = {
+        {"rawlog", rawlog_path},
+        {"format", log.format},
+        {"scans", log.steps.size()},
+        {"particles", params.particles},
+        {"filter_updates", slam.stats().filter_updates},
+        {"path_poses", slam.stats().filter_updates + 1},
+        {"rejected_scans", slam.stats().rejected_scans},
+        {"odometry_jumps", slam.stats().odometry_jumps},
+        {"final_pose", {{"x_m", last.x}, {"y_m", last.y}, {"yaw_deg", last.yaw * 180 / kPi}}},
+        {"final_odometry", {{"x_m", odom.back().x}, {"y_m", odom.back().y},
+                            {"yaw_deg", odom.back().yaw * 180 / kPi}}},
+        {"slam_update_ms_median", ms.empty() ? 0.0 : ms[ms.size() / 2]},
+        {"wall_time_s", wall_s},
+    };
+    if (!gt_at.empty()) {
+      j["ground_truth"] = gt_path;
+      j["ate_rmse_m"] = ate;
+      j["odom_ate_rmse_m"] = odom_ate;
+    }
+    std::ofstream(out_dir + "/metrics.json") << j.dump(2) << '\n';
+    std::cout << rawlog_path << ": " << log.steps.size() << " scans, "
+              << slam.stats().filter_updates << " filter updates; final pose (" << last.x << ", "
+              << last.y << ", " << last.yaw * 180 / kPi << " deg)";
+    if (!gt_at.empty()) std::cout << "; ATE RMSE " << ate << " m (odometry " << odom_ate << " m)";
+    std::cout << "\noutputs: " << out_dir << '\n';
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_rawlog: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
