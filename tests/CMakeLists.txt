@@ -15,6 +15,7 @@ add_executable(activeslam_tests
   app/nav_node_test.cpp
   bus/bus_test.cpp
   slam/dead_reckoning_test.cpp
+  slam/rbpf_slam_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_core GTest::gtest_main)
 target_compile_definitions(activeslam_tests PRIVATE

@@ -170,6 +170,7 @@ struct RbpfSlam::Impl {
   bool initialized = false;
   std::optional<Pose2> last_odom;  // the odometry reading of the previous step
   Pose2 acc;                       // odometry as the filter saw it (jumps removed)
+  Pose2 pending;                   // motion of steps whose scans were not used, not yet filtered
   Vec2 shift;                      // the filter's frame = the map frame shifted by this
   Pose2 to_map(const Pose2& X_FR) const { return {X_FR.x - shift.x, X_FR.y - shift.y, X_FR.yaw}; }
   int beams = -1;
@@ -274,6 +275,7 @@ void RbpfSlam::initialize(const Pose2& X_MR) {
   I.initialized = true;
   I.last_odom.reset();
   I.acc = {};
+  I.pending = {};
   I.beams = -1;
   I.step_utime.clear();
   I.step_acc.clear();
@@ -306,9 +308,20 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
 
   // Is the scan usable?
   const int n = static_cast<int>(scan.ranges_m.size());
-  int valid = 0;
-  for (float r : scan.ranges_m)
-    valid += std::isfinite(r) && r >= scan.range_min_m && r <= scan.range_max_m;
+  int valid = 0, valid_sampled = 0, sampled = 0;
+  for (int i = 0; i < n; ++i) {
+    const float r = scan.ranges_m[static_cast<size_t>(i)];
+    const bool ok = std::isfinite(r) && r >= scan.range_min_m && r <= scan.range_max_m;
+    valid += ok;
+    // The likelihood field reads every lf_decimation-th beam only (from MRPT's first beam);
+    // a scan valid elsewhere but not there leaves every particle without a likelihood, and
+    // the weights fall apart.
+    const int mrpt_index = scan.angle_increment_rad > 0 ? i : n - 1 - i;
+    if (mrpt_index % I.p.lf_decimation == 0) {
+      ++sampled;
+      valid_sampled += ok;
+    }
+  }
   std::string bad;
   if (n < 2 || !std::isfinite(scan.angle_increment_rad) || scan.angle_increment_rad == 0.0)
     bad = "a scan needs at least 2 beams and a finite, non-zero angle increment";
@@ -316,15 +329,16 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
     bad = "the scan has " + std::to_string(n) + " beams, earlier scans " + std::to_string(I.beams);
   else if (valid < I.p.min_valid_fraction * n)
     bad = "only " + std::to_string(valid) + " of " + std::to_string(n) + " beams are valid";
+  else if (valid_sampled < I.p.min_valid_fraction * sampled)
+    bad = "only " + std::to_string(valid_sampled) + " of the " + std::to_string(sampled) +
+          " beams the likelihood uses are valid";
 
-  mrpt::obs::CActionCollection acts;
-  mrpt::obs::CActionRobotMovement2D act;
-  act.computeFromOdometry(CPose2D(delta.x, delta.y, delta.yaw), I.motion);
-  acts.insert(act);
   mrpt::obs::CSensoryFrame sf;
   if (!bad.empty()) {
     ++stats_.rejected_scans;
     stats_.last_warning = "scan at utime " + std::to_string(scan.utime) + " not used: " + bad;
+    // Without a usable scan the filter is not run; the motion waits for the next scan.
+    I.pending = I.pending * delta;
   } else {
     if (I.beams < 0) I.beams = n;
     sf.insert(to_mrpt(scan, I.p.X_RL, Layout::kScoring, I.p.max_insert_distance_m));
@@ -334,20 +348,13 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   const size_t path_before = pdf.m_particles[0].d->robotPath.size();
   const auto t0 = std::chrono::steady_clock::now();
   if (sf.size() > 0) {
+    const Pose2 motion = I.pending * delta;
+    I.pending = {};
+    mrpt::obs::CActionCollection acts;
+    mrpt::obs::CActionRobotMovement2D act;
+    act.computeFromOdometry(CPose2D(motion.x, motion.y, motion.yaw), I.motion);
+    acts.insert(act);
     I.builder->processActionObservation(acts, sf);
-  } else {
-    // Odometry only: fold it into every particle, so the filter neither stalls nor weighs
-    // particles against a scan that says nothing.
-    for (auto& part : pdf.m_particles) {
-      auto& path = part.d->robotPath;
-      if (!path.empty()) {
-        mrpt::math::TPose3D& last = path.back();
-        const Pose2 moved = to_pose2(last) * delta;
-        last.x = moved.x;
-        last.y = moved.y;
-        last.yaw = moved.yaw;
-      }
-    }
   }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -375,7 +382,7 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   const auto [cov, mean] = est_pdf->getCovarianceAndMean();
   PoseEstimate e;
   e.utime = odom.utime;
-  e.X_MR = I.to_map({mean.x(), mean.y(), wrap_angle(mean.yaw())});
+  e.X_MR = I.to_map(Pose2{mean.x(), mean.y(), wrap_angle(mean.yaw())} * I.pending);
   // CPose3D covariance order: x, y, z, yaw, pitch, roll.
   const int idx[3] = {0, 1, 3};
   for (int a = 0; a < 3; ++a)

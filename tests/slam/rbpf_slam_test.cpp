@@ -1,0 +1,177 @@
+// The FastSLAM component: accuracy on the paper's worlds, robustness to bad input,
+// determinism, settings and rawlogs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "activeslam/app/episode.hpp"
+#include "activeslam/app/map_quality.hpp"
+#include "activeslam/nav/goal_seeker.hpp"
+#include "activeslam/sim/simulator.hpp"
+#include "activeslam/sim/world_io.hpp"
+#include "activeslam/slam/rawlog.hpp"
+#include "activeslam/slam/rbpf_slam.hpp"
+
+namespace activeslam::slam {
+namespace {
+
+sim::WorldSpec world(const char* name) {
+  return sim::load_world_file(sim::resolve_world_path(name));
+}
+
+TEST(RbpfSlam, BeatsOdometryAndMapsThePaperWorlds) {
+  for (const char* name : {"two_static", "four_static", "dynamic"}) {
+    const sim::WorldSpec w = world(name);
+    const app::EpisodeRecord r = app::run_direct_episode(w, 1, "rbpf");
+    EXPECT_EQ(r.outcome, sim::Outcome::kGoal) << name;
+    EXPECT_LE(r.ate_rmse_m, 0.05) << name;
+    EXPECT_LE(3.0 * r.ate_rmse_m, r.odom_ate_rmse_m) << name;
+    ASSERT_TRUE(r.map.has_value());
+    const app::MapQuality q = app::evaluate_map(*r.map, w, r.X_WR_true, w.lidar.beams);
+    EXPECT_GE(q.precision, 0.9) << name;
+    EXPECT_GE(q.recall, 0.9) << name;
+    EXPECT_GT(q.occupied_cells, 100) << name;
+    // The evaluation can fail: the same map judged against another world does.
+    const app::MapQuality wrong = app::evaluate_map(*r.map, world(std::string(name) == "two_static" ? "dynamic" : "two_static"),
+                                                    r.X_WR_true, w.lidar.beams);
+    EXPECT_LT(wrong.precision, 0.9) << name;
+  }
+}
+
+TEST(RbpfSlam, SameSeedSameEstimates) {
+  const sim::WorldSpec w = world("four_static");
+  const auto a = app::run_direct_episode(w, 7, "rbpf");
+  const auto b = app::run_direct_episode(w, 7, "rbpf");
+  ASSERT_EQ(a.X_WR_est.size(), b.X_WR_est.size());
+  for (size_t i = 0; i < a.X_WR_est.size(); ++i) {
+    ASSERT_EQ(a.X_WR_est[i].x, b.X_WR_est[i].x) << i;
+    ASSERT_EQ(a.X_WR_est[i].yaw, b.X_WR_est[i].yaw) << i;
+  }
+}
+
+// Drives four_static with the goal seeker on the SLAM estimate, passing each step's scan
+// and odometry through `corrupt` first. Returns the largest position error after step 20.
+template <class F>
+double run_with_faults(RbpfSlam& slam, F corrupt, std::uint64_t seed = 2) {
+  const sim::WorldSpec w = world("four_static");
+  sim::Simulator sim(w, seed);
+  nav::GoalSeeker seeker;
+  slam.initialize(w.robot.start);
+  double worst = 0.0;
+  for (int k = 0; !sim.last_result().done() && k < 200; ++k) {
+    sensors::LaserScan scan = sim.scan();
+    sensors::OdometryReading odom = sim.odometry();
+    corrupt(k, scan, odom);
+    const PoseEstimate e = slam.update(scan, odom);
+    EXPECT_TRUE(std::isfinite(e.X_MR.x) && std::isfinite(e.X_MR.y) && std::isfinite(e.X_MR.yaw));
+    for (double c : e.covariance) EXPECT_TRUE(std::isfinite(c));
+    const Pose2& t = sim.ground_truth().X_WR;
+    if (k > 20) worst = std::max(worst, std::hypot(e.X_MR.x - t.x, e.X_MR.y - t.y));
+    const nav::Twist cmd = seeker.command(e.X_MR, w.goal.position, sim.scan());
+    sim.step({cmd.v_mps, cmd.omega_radps});
+  }
+  return worst;
+}
+
+TEST(RbpfSlam, ScansWithNanInfOrTheWrongBeamCountAreNotUsed) {
+  RbpfSlam slam(RbpfParams{}, 1);
+  const double worst = run_with_faults(slam, [](int k, sensors::LaserScan& s, sensors::OdometryReading&) {
+    if (k >= 10 && k < 14) std::fill(s.ranges_m.begin(), s.ranges_m.end(), std::nanf(""));
+    if (k >= 20 && k < 24)
+      std::fill(s.ranges_m.begin(), s.ranges_m.end(), std::numeric_limits<float>::infinity());
+    if (k == 30) s.ranges_m.resize(180);  // a scan from another lidar
+    if (k >= 40 && k < 44)  // half the beams NaN, in one block: still usable
+      for (size_t i = 0; i < s.ranges_m.size() / 2; ++i) s.ranges_m[i] = std::nanf("");
+    if (k == 50)  // every other beam NaN: exactly the beams the likelihood would read
+      for (size_t i = 0; i < s.ranges_m.size(); i += 2) s.ranges_m[i] = std::nanf("");
+  });
+  EXPECT_EQ(slam.stats().rejected_scans, 10u);
+  EXPECT_LT(worst, 0.1);
+}
+
+TEST(RbpfSlam, OdometryJumpsAreIgnoredAndSlipIsCorrectedByTheScans) {
+  RbpfSlam slam(RbpfParams{}, 1);
+  Pose2 offset{};
+  const double worst = run_with_faults(slam, [&](int k, sensors::LaserScan&, sensors::OdometryReading& o) {
+    if (k == 15) offset = offset * Pose2{3.0, -2.0, 1.0};  // a kidnapped odometry: 3.6 m jump
+    if (k >= 30 && k < 35) offset = offset * Pose2{0.04, 0.0, 0.02};  // a slip burst
+    o.X_OR = offset * o.X_OR;
+  });
+  EXPECT_EQ(slam.stats().odometry_jumps, 1u);
+  EXPECT_LT(worst, 0.15);
+}
+
+TEST(RbpfSlam, SettingsAreStrict) {
+  const RbpfParams d = parse_rbpf_params("", "empty.yaml");
+  EXPECT_EQ(d.particles, 30);
+  const RbpfParams p = parse_rbpf_params("particles: 12\nalgorithm: standard\n", "s.yaml");
+  EXPECT_EQ(p.particles, 12);
+  EXPECT_EQ(p.algorithm, "standard");
+  auto expect_error = [](const std::string& text, const std::string& needle) {
+    try {
+      parse_rbpf_params(text, "slam.yaml");
+      FAIL() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("slam.yaml"), std::string::npos) << e.what();
+    }
+  };
+  expect_error("particle: 10\n", "unknown key 'particle' - did you mean 'particles'?");
+  expect_error("particles: 0\n", "particles");
+  expect_error("algorithm: magic\n", "algorithm");
+  expect_error("resolution_m: .nan\n", "resolution_m");
+  expect_error("resample_ess: 2\n", "resample_ess");
+  expect_error("icp_skip_covariance: maybe\n", "icp_skip_covariance");
+  expect_error("particles: [\n", "malformed YAML");
+  EXPECT_THROW(load_rbpf_params("/nonexistent/slam.yaml"), ConfigError);
+}
+
+const std::string kTelecom =
+    "/usr/share/mrpt/datasets/2006-01ENE-21-SENA_Telecom Faculty_one_loop_only.rawlog";
+
+TEST(Rawlog, ReadsMrptsRealRobotDataset) {
+  const Rawlog log = read_rawlog(kTelecom);
+  EXPECT_EQ(log.format, "actions-observations");
+  EXPECT_EQ(log.steps.size(), 225u);
+  EXPECT_GT(log.steps.front().scan.ranges_m.size(), 100u);
+  EXPECT_GT(std::hypot(log.steps.back().odom.X_OR.x, log.steps.back().odom.X_OR.y), 10.0);
+}
+
+TEST(Rawlog, MissingTruncatedOrForeignFilesAreClearErrors) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string cut = (dir / "activeslam_cut.rawlog").string();
+  {
+    std::ifstream in(kTelecom, std::ios::binary);
+    std::vector<char> bytes(100000);
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(cut, std::ios::binary).write(bytes.data(), in.gcount());
+  }
+  const std::string text = (dir / "activeslam_text.rawlog").string();
+  std::ofstream(text) << "this is not a rawlog\n";
+  const std::string empty = (dir / "activeslam_empty.rawlog").string();
+  std::ofstream(empty).close();
+  for (const auto& [path, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"/nonexistent/x.rawlog", "no such rawlog"},
+           {cut, "truncated or corrupt"},
+           {text, "not a rawlog"},
+           {empty, "rawlog"},
+           {dir.string(), "directory"}}) {
+    try {
+      read_rawlog(path);
+      FAIL() << "accepted " << path;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove(cut);
+  std::filesystem::remove(text);
+  std::filesystem::remove(empty);
+  EXPECT_THROW(read_ground_truth_txt("/nonexistent/gt.txt"), ConfigError);
+}
+
+}  // namespace
+}  // namespace activeslam::slam
