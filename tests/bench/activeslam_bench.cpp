@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "activeslam/app/episode.hpp"
+#include "activeslam/slam/rbpf_slam.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
 
@@ -55,18 +56,56 @@ BENCHMARK(BM_SimStep)->Arg(90)->Arg(180)->Arg(360)->Arg(720);
 void BM_EpisodeDirect(benchmark::State& state) {
   const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
   int steps = 0;
-  for (auto _ : state) steps += app::run_direct_episode(w, 1).steps;
+  for (auto _ : state) steps += app::run_direct_episode(w, 1, "dead_reckoning").steps;
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EpisodeDirect)->Unit(benchmark::kMillisecond);
 
 void BM_EpisodeLockstepBus(benchmark::State& state) {
   const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
+  app::LockstepOptions o;
+  o.nav = app::nav_params_for(w);
+  o.nav->estimator = "dead_reckoning";
   int steps = 0;
-  for (auto _ : state) steps += app::run_lockstep_episode(w, 1).steps;
+  for (auto _ : state) steps += app::run_lockstep_episode(w, 1, o).steps;
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EpisodeLockstepBus)->Unit(benchmark::kMillisecond);
+
+// One particle-filter update (optimal proposal, 360-beam scan) with N particles: the filter is
+// told to update on every call; the simulator's step between calls is not timed.
+void BM_SlamUpdate(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(360);
+  sim::Simulator sim(w, 1);
+  slam::RbpfParams p;
+  p.particles = static_cast<int>(state.range(0));
+  p.localize_lin_m = 1e-3;
+  p.localize_ang_rad = 1e-3;
+  slam::RbpfSlam slam(p, 1);
+  slam.initialize(w.robot.start);
+  for (auto _ : state) {
+    state.PauseTiming();
+    // A circle of 0.2 m radius near the start: clear of everything, so it runs forever.
+    sim.step({0.1, 0.5});
+    state.ResumeTiming();
+    slam.update(sim.scan(), sim.odometry());
+  }
+  if (sim.last_result().done()) state.SkipWithError("the robot hit something");
+  state.counters["ms_per_particle"] = benchmark::Counter(
+      static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate |
+                                               benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_SlamUpdate)->Arg(10)->Arg(30)->Arg(100)->Unit(benchmark::kMillisecond);
+
+// The full stack in one process at dt 0.2 s: simulator, FastSLAM with 30 particles and the
+// planner, over the in-process LCM bus (four_static, seed 1, to the goal).
+void BM_FullStackRbpf30(benchmark::State& state) {
+  const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
+  double sim_s = 0;
+  for (auto _ : state) sim_s += app::run_lockstep_episode(w, 1).sim_time_s;
+  state.counters["real_time_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FullStackRbpf30)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
