@@ -243,7 +243,9 @@ void RbpfSlam::initialize(const Pose2& X_MR) {
   g.likelihoodOpts.LF_zHit = static_cast<float>(p.lf_z_hit);
   g.likelihoodOpts.LF_zRandom = static_cast<float>(p.lf_z_random);
   g.likelihoodOpts.LF_maxRange = static_cast<float>(p.max_insert_distance_m);
-  g.likelihoodOpts.enableLikelihoodCache = true;
+  // The cache is a grid-sized array that is refilled after every insertion, in every
+  // particle: refilling it cost more (memset: 45% of all instructions) than it saved.
+  g.likelihoodOpts.enableLikelihoodCache = false;
   o.mapsInitializers.push_back(g);
   o.predictionOptions.pfOptimalProposal_mapSelection = 0;  // scan matching against the grid
   auto& icp = o.predictionOptions.icp_params;

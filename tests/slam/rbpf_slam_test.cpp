@@ -104,6 +104,25 @@ TEST(RbpfSlam, OdometryJumpsAreIgnoredAndSlipIsCorrectedByTheScans) {
   EXPECT_LT(worst, 0.15);
 }
 
+TEST(RbpfSlam, TheDocumentedSettingsFileIsTheDefaults) {
+  const RbpfParams d;
+  const RbpfParams f = load_rbpf_params(ACTIVESLAM_WORLDS_DIR "/../docs/slam.yaml");
+  EXPECT_EQ(f.particles, d.particles);
+  EXPECT_EQ(f.algorithm, d.algorithm);
+  EXPECT_EQ(f.resampling, d.resampling);
+  EXPECT_DOUBLE_EQ(f.resolution_m, d.resolution_m);
+  EXPECT_DOUBLE_EQ(f.localize_lin_m, d.localize_lin_m);
+  EXPECT_DOUBLE_EQ(f.localize_ang_rad, d.localize_ang_rad);
+  EXPECT_DOUBLE_EQ(f.insert_lin_m, d.insert_lin_m);
+  EXPECT_DOUBLE_EQ(f.icp_threshold_dist_m, d.icp_threshold_dist_m);
+  EXPECT_EQ(f.icp_decimation, d.icp_decimation);
+  EXPECT_EQ(f.lf_decimation, d.lf_decimation);
+  EXPECT_DOUBLE_EQ(f.lf_std_hit_m, d.lf_std_hit_m);
+  EXPECT_DOUBLE_EQ(f.motion_xy_per_m, d.motion_xy_per_m);
+  EXPECT_DOUBLE_EQ(f.max_step_translation_m, d.max_step_translation_m);
+  EXPECT_DOUBLE_EQ(f.min_valid_fraction, d.min_valid_fraction);
+}
+
 TEST(RbpfSlam, SettingsAreStrict) {
   const RbpfParams d = parse_rbpf_params("", "empty.yaml");
   EXPECT_EQ(d.particles, 30);

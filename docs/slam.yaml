@@ -1,0 +1,35 @@
+# FastSLAM settings (activeslam_run/activeslam_nav/activeslam_replay/activeslam_rawlog
+# --slam-config FILE). Every key is optional; these are the defaults, tuned for the simulated
+# Turtlebot2 (dt 0.2 s, 360-beam lidar, 6-7 m rooms). Unknown keys are errors.
+particles: 30                  # particles (MRPT's own default is 1)
+algorithm: optimal             # optimal (pfOptimalProposal) | standard | auxiliary
+resampling: systematic         # multinomial | residual | stratified | systematic
+resample_ess: 0.5              # resample when ESS / particles falls below this
+resolution_m: 0.05             # grid cell, m
+localize_lin_m: 0.2            # run the filter after this much travel, m ...
+localize_ang_rad: 0.17         # ... or this much turning, rad
+insert_lin_m: 0.3              # insert the scan into the maps after this much travel, m ...
+insert_ang_rad: 0.35           # ... or this much turning, rad
+icp_max_iterations: 40         # scan matching of the optimal proposal
+icp_threshold_dist_m: 0.3      # initial correspondence distance, m (MRPT: 0.75; the search
+                               # window it sets is where the time goes)
+icp_threshold_ang_rad: 0.0026  # its growth with range, rad
+icp_smallest_threshold_dist_m: 0.1
+icp_decimation: 10             # use every n-th point for correspondences
+icp_skip_covariance: false
+lf_std_hit_m: 0.05             # likelihood field: std of a hit, m
+lf_max_corr_m: 0.3             # farthest correspondence, m
+lf_decimation: 4               # use every n-th beam
+lf_z_hit: 0.95
+lf_z_random: 0.05
+max_occupancy_certainty: 0.65  # occupancy update per hit (0.5..1)
+max_insert_distance_m: 12.0    # returns farther than this are not inserted (set from the lidar)
+motion_xy_per_m: 0.15          # odometry model: std of x, y per metre, m/m
+motion_phi_per_m_rad: 0.1      # std of yaw per metre, rad/m
+motion_phi_per_rad: 0.1        # std of yaw per radian turned
+motion_min_xy_m: 0.005
+motion_min_phi_rad: 0.005
+min_valid_fraction: 0.1        # scans with fewer valid beams (overall, or among those the
+                               # likelihood reads) are not used
+max_step_translation_m: 0.5    # a larger odometry step between two scans is a jump: ignored
+max_step_rotation_rad: 1.5
