@@ -49,3 +49,7 @@ add_test(NAME bus.realtime COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/realtime_test
 add_test(NAME bus.replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/replay_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.logplayer
   bus.realtime PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+
+# FastSLAM on MRPT's real-robot dataset.
+add_test(NAME slam.rawlog.telecom COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/rawlog_cli_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 300)

@@ -41,13 +41,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
       ->capture_default_str();
   cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
+  cli.add_option("--map-rate-hz", params.map_rate_hz, "MAP publishing rate (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cli.add_flag("--exit-at-episode-end", exit_at_end, "exit when an EVENT ends the episode");
   cli.add_option("--max-s", max_s, "exit after this many seconds (0: never)");
   CLI11_PARSE(cli, argc, argv);
 
   if (!slam_config.empty()) {
     try {
-      params.slam = slam::load_rbpf_params(slam_config);
+      params.slam = slam::load_rbpf_params(slam_config, params.slam);
     } catch (const ConfigError& e) {
       std::cerr << "activeslam_nav: invalid SLAM settings: " << e.what() << '\n';
       return 2;

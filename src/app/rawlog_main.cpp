@@ -23,22 +23,27 @@ int main(int argc, char** argv) {
   std::string rawlog_path, out_dir, gt_path, slam_config;
   std::uint64_t seed = 1;
   double max_range_m = 20.0;
+  std::size_t max_scans = 0;
   cli.add_option("--rawlog", rawlog_path, "MRPT rawlog file")->required();
   cli.add_option("--out", out_dir, "output folder")->required();
   cli.add_option("--gt", gt_path, "ground truth 'timestamp x y yaw' (default: RAWLOG.GT.txt if present)");
   cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
   cli.add_option("--seed", seed, "seed of the particle filter")->capture_default_str();
   cli.add_option("--max-range", max_range_m, "use returns up to this range, m")->capture_default_str();
+  cli.add_option("--max-scans", max_scans, "use only the first N scans (0: all)");
   CLI11_PARSE(cli, argc, argv);
 
   slam::Rawlog log;
   slam::RbpfParams params;
-  // Recorded datasets step farther between scans than the 0.2 s control period.
+  // Recorded datasets step farther between scans than the 0.2 s control period, and their
+  // odometry is worse than the simulated Turtlebot's: MRPT's own scan-matching window.
   params.max_step_translation_m = 3.0;
   params.max_step_rotation_rad = 3.0;
+  params.icp_threshold_dist_m = 0.75;
+  params.icp_decimation = 5;
   std::vector<std::pair<double, Pose2>> gt;
   try {
-    if (!slam_config.empty()) params = slam::load_rbpf_params(slam_config);
+    if (!slam_config.empty()) params = slam::load_rbpf_params(slam_config, params);
     log = slam::read_rawlog(rawlog_path);
     if (gt_path.empty() && fs::exists(rawlog_path + ".GT.txt")) gt_path = rawlog_path + ".GT.txt";
     if (!gt_path.empty()) gt = slam::read_ground_truth_txt(gt_path);
@@ -47,6 +52,7 @@ int main(int argc, char** argv) {
     std::cerr << "activeslam_rawlog: " << e.what() << '\n';
     return 2;
   }
+  if (max_scans > 0 && log.steps.size() > max_scans) log.steps.resize(max_scans);
   params.X_RL = log.X_RL;
   params.max_insert_distance_m = max_range_m;
 

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   params.estimator = estimator;
   if (!slam_config.empty()) {
     try {
-      params.slam = slam::load_rbpf_params(slam_config);
+      params.slam = slam::load_rbpf_params(slam_config, params.slam);
     } catch (const ConfigError& e) {
       std::cerr << "activeslam_replay: invalid SLAM settings: " << e.what() << '\n';
       return 2;

@@ -83,9 +83,7 @@ int main(int argc, char** argv) {
   nav.estimator = estimator;
   if (!slam_config.empty()) {
     try {
-      const double range = nav.slam.max_insert_distance_m;
-      nav.slam = slam::load_rbpf_params(slam_config);
-      (void)range;
+      nav.slam = slam::load_rbpf_params(slam_config, nav.slam);
     } catch (const ConfigError& e) {
       std::cerr << "activeslam_run: invalid SLAM settings: " << e.what() << '\n';
       return 2;

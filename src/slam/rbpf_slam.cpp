@@ -88,7 +88,8 @@ Pose2 to_pose2(const mrpt::math::TPose3D& p) { return {p.x, p.y, wrap_angle(p.ya
 
 }  // namespace
 
-RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source) {
+RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source,
+                             const RbpfParams& base) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -96,7 +97,7 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1), "",
                       "malformed YAML: " + e.msg);
   }
-  RbpfParams p;
+  RbpfParams p = base;
   if (!root || root.IsNull()) return p;  // an empty file: all defaults
   common::MapReader r(root, "", source);
   r.expect_keys({"particles", "algorithm", "resampling", "resample_ess", "resolution_m",
@@ -154,12 +155,12 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
   return p;
 }
 
-RbpfParams load_rbpf_params(const std::string& path) {
+RbpfParams load_rbpf_params(const std::string& path, const RbpfParams& base) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path, "", "cannot open the SLAM settings file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_rbpf_params(ss.str(), path);
+  return parse_rbpf_params(ss.str(), path, base);
 }
 
 struct RbpfSlam::Impl {

@@ -53,9 +53,11 @@ struct RbpfParams {
   Pose2 X_RL;
 };
 
-/// Reads a slam YAML file strictly (unknown keys are errors). Throws ConfigError.
-RbpfParams load_rbpf_params(const std::string& path);
-RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source);
+/// Reads a slam YAML file strictly (unknown keys are errors); keys it does not set keep
+/// their value in `base`. Throws ConfigError.
+RbpfParams load_rbpf_params(const std::string& path, const RbpfParams& base = {});
+RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source,
+                             const RbpfParams& base = {});
 
 class RbpfSlam : public PoseEstimator {
  public:
