@@ -8,21 +8,14 @@
 #include <iostream>
 #include <memory>
 
+#include "activeslam/app/cli.hpp"
 #include "activeslam/app/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/log.hpp"
 
 using namespace activeslam;
 
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-std::int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
+using app::wall_utime;
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_nav: pose estimate and goal seeking over LCM"};
@@ -35,12 +28,8 @@ int main(int argc, char** argv) {
   cli.add_option("--stale-timeout-s", params.stale_timeout_s,
                  "stop the robot when SCAN or ODOM are older than this")
       ->capture_default_str();
-  std::string slam_config;
-  cli.add_option("--seed", params.seed, "seed of the particle filter")->capture_default_str();
-  cli.add_option("--estimator", params.estimator, "rbpf (FastSLAM) or dead_reckoning")
-      ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
-      ->capture_default_str();
-  cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
+  app::NavOptions nav_options;
+  nav_options.add_to(cli, params);
   cli.add_option("--map-rate-hz", params.map_rate_hz, "MAP publishing rate (0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -48,23 +37,15 @@ int main(int argc, char** argv) {
   cli.add_option("--max-s", max_s, "exit after this many seconds (0: never)");
   CLI11_PARSE(cli, argc, argv);
 
-  if (!slam_config.empty()) {
-    try {
-      params.slam = slam::load_rbpf_params(slam_config, params.slam);
-    } catch (const ConfigError& e) {
-      std::cerr << "activeslam_nav: invalid SLAM settings: " << e.what() << '\n';
-      return 2;
-    }
-  }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  if (!nav_options.apply(params, "activeslam_nav")) return 2;
+  app::install_stop_handlers();
   try {
     bus::Bus bus(url);
     std::unique_ptr<bus::LogWriter> log;
     if (!log_path.empty()) log = std::make_unique<bus::LogWriter>(bus, log_path, wall_utime);
     app::NavNode node(bus, params, wall_utime);
     const auto t0 = std::chrono::steady_clock::now();
-    while (!g_stop) {
+    while (!app::g_stop_requested) {
       bus.handle(20);
       node.check_inputs();
       if (exit_at_end && node.episode_over()) break;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <set>
 
+#include "activeslam/app/cli.hpp"
 #include "activeslam/app/episode.hpp"
 #include "activeslam/app/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
@@ -21,23 +22,23 @@ namespace ch = bus::channel;
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_replay: re-run estimation and planning on an LCM log"};
-  std::string log_path, world_arg, out_log, slam_config, estimator = "rbpf";
+  std::string log_path, world_arg, out_log;
   std::optional<std::uint64_t> seed;
+  app::NavParams params;
+  app::NavOptions nav_options;
   cli.add_option("--log", log_path, "LCM event log to replay")->required();
   cli.add_option("--world", world_arg,
                  "world the log was recorded in (lidar mount, robot size, noise model)");
   cli.add_option("--out-log", out_log, "write the replayed inputs and new outputs here");
   cli.add_option("--seed", seed, "seed of the particle filter (default: the run's, from EVENT)");
-  cli.add_option("--estimator", estimator, "rbpf (FastSLAM) or dead_reckoning")
-      ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
-      ->capture_default_str();
-  cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
+  nav_options.add_to(cli, params, /*with_seed=*/false);
   CLI11_PARSE(cli, argc, argv);
 
-  app::NavParams params;
   if (!world_arg.empty()) {
     try {
+      const std::string estimator = params.estimator;
       params = app::nav_params_for(sim::load_world_file(sim::resolve_world_path(world_arg)));
+      params.estimator = estimator;
     } catch (const sim::WorldError& e) {
       std::cerr << "activeslam_replay: invalid world: " << e.what() << '\n';
       return 2;
@@ -52,15 +53,7 @@ int main(int argc, char** argv) {
   }
   if (!log.error.empty())
     std::cerr << "activeslam_replay: warning: " << log.error << "; replaying what came before\n";
-  params.estimator = estimator;
-  if (!slam_config.empty()) {
-    try {
-      params.slam = slam::load_rbpf_params(slam_config, params.slam);
-    } catch (const ConfigError& e) {
-      std::cerr << "activeslam_replay: invalid SLAM settings: " << e.what() << '\n';
-      return 2;
-    }
-  }
+  if (!nav_options.apply(params, "activeslam_replay")) return 2;
   if (!seed) {
     // The run's seed travels in its EVENT messages.
     for (const auto& ev : log.events) {

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <unistd.h>
 
+#include "activeslam/app/cli.hpp"
 #include "activeslam/app/episode.hpp"
 #include "activeslam/app/map_quality.hpp"
 #include "activeslam/app/outputs.hpp"
@@ -41,7 +42,7 @@ std::string default_out_dir(const std::string& world, std::uint64_t seed) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_run: drive a simulated Turtlebot2 to the goal of a world"};
-  std::string world_arg, out_dir, mirror_url, slam_config, estimator = "rbpf";
+  std::string world_arg, out_dir, mirror_url;
   std::uint64_t seed = 1;
   int max_steps = 0;
   bool validate = false, quiet = false, no_log = false;
@@ -54,10 +55,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
   cli.add_flag("--quiet", quiet, "no progress line or summary");
-  cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, see docs/slam.md)");
-  cli.add_option("--estimator", estimator, "rbpf (FastSLAM) or dead_reckoning")
-      ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
-      ->capture_default_str();
+  app::NavParams nav;  // the world's settings are filled in once it is read
+  app::NavOptions nav_options;
+  nav_options.add_to(cli, nav, /*with_seed=*/false);  // --seed seeds the whole run
   cli.add_flag("--no-log", no_log, "do not record run.lcmlog (recorded by default)");
   cli.add_option("--lcm-url", mirror_url,
                  "the components talk in-process (memq://, lock-step); also publish all their "
@@ -78,17 +78,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (max_steps > 0) world.max_steps = max_steps;
-  app::NavParams nav = app::nav_params_for(world);
-  nav.seed = seed;
-  nav.estimator = estimator;
-  if (!slam_config.empty()) {
-    try {
-      nav.slam = slam::load_rbpf_params(slam_config, nav.slam);
-    } catch (const ConfigError& e) {
-      std::cerr << "activeslam_run: invalid SLAM settings: " << e.what() << '\n';
-      return 2;
-    }
+  {
+    const std::string estimator = nav.estimator;
+    nav = app::nav_params_for(world);
+    nav.seed = seed;
+    nav.estimator = estimator;
   }
+  if (!nav_options.apply(nav, "activeslam_run")) return 2;
 
   const bool tty = isatty(STDERR_FILENO);
   auto progress = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {

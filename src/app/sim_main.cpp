@@ -12,6 +12,7 @@
 #include <memory>
 #include <thread>
 
+#include "activeslam/app/cli.hpp"
 #include "activeslam/app/outputs.hpp"
 #include "activeslam/app/sim_node.hpp"
 #include "activeslam/bus/log.hpp"
@@ -20,15 +21,7 @@
 using namespace activeslam;
 using Clock = std::chrono::steady_clock;
 
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-std::int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
+using app::wall_utime;
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_sim: the simulated Turtlebot2 over LCM"};
@@ -62,8 +55,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (max_steps > 0) world.max_steps = max_steps;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  app::install_stop_handlers();
 
   try {
     bus::Bus bus(url);
@@ -80,10 +72,10 @@ int main(int argc, char** argv) {
       poses.push_back(node.simulator().ground_truth().X_WR);
     };
 
-    while (!node.simulator().last_result().done() && !g_stop) {
+    while (!node.simulator().last_result().done() && !app::g_stop_requested) {
       node.publish_observation();
       if (realtime) {
-        while (Clock::now() < next_tick && !g_stop) {
+        while (Clock::now() < next_tick && !app::g_stop_requested) {
           const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - Clock::now());
           bus.handle(static_cast<int>(std::max<std::int64_t>(1, left.count())));
         }
@@ -94,7 +86,7 @@ int main(int argc, char** argv) {
       }
       const auto start = Clock::now();
       auto last_publish = start;
-      while (!node.has_answer() && !g_stop) {
+      while (!node.has_answer() && !app::g_stop_requested) {
         bus.handle(20);
         if (Clock::now() - last_publish > republish) {  // a planner that started late
           node.publish_observation();
@@ -107,7 +99,7 @@ int main(int argc, char** argv) {
           return 1;
         }
       }
-      if (g_stop) break;
+      if (app::g_stop_requested) break;
       node.step();
       record();
     }
@@ -123,5 +115,5 @@ int main(int argc, char** argv) {
     std::cerr << "activeslam_sim: " << e.what() << '\n';
     return 1;
   }
-  return g_stop ? 130 : 0;
+  return app::g_stop_requested ? 130 : 0;
 }

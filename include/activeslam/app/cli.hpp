@@ -1,0 +1,57 @@
+#pragma once
+// What the executables share: the wall clock, a stop flag set by SIGINT and SIGTERM, and
+// the --estimator/--slam-config/--seed options of the navigation stack.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <string>
+
+#include "activeslam/app/nav_node.hpp"
+
+namespace activeslam::app {
+
+/// µs since the Unix epoch.
+inline std::int64_t wall_utime() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+/// Set by SIGINT or SIGTERM once install_stop_handlers() ran.
+inline volatile std::sig_atomic_t g_stop_requested = 0;
+inline void install_stop_handlers() {
+  auto on_signal = [](int) { g_stop_requested = 1; };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+/// Adds --estimator and --slam-config (and --seed unless `with_seed` is false) for `params`.
+struct NavOptions {
+  std::string slam_config;
+  void add_to(CLI::App& cli, NavParams& params, bool with_seed = true) {
+    if (with_seed)
+      cli.add_option("--seed", params.seed, "seed of the particle filter")->capture_default_str();
+    cli.add_option("--estimator", params.estimator, "rbpf (FastSLAM) or dead_reckoning")
+        ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
+        ->capture_default_str();
+    cli.add_option("--slam-config", slam_config,
+                   "particle filter settings (YAML; docs/slam.yaml lists every key)");
+  }
+  /// Layers the --slam-config file over params.slam. Prints "<tool>: invalid SLAM settings:
+  /// ..." and returns false when it cannot be used.
+  bool apply(NavParams& params, const char* tool) const {
+    if (slam_config.empty()) return true;
+    try {
+      params.slam = slam::load_rbpf_params(slam_config, params.slam);
+      return true;
+    } catch (const ConfigError& e) {
+      std::cerr << tool << ": invalid SLAM settings: " << e.what() << '\n';
+      return false;
+    }
+  }
+};
+
+}  // namespace activeslam::app
