@@ -194,3 +194,38 @@ TEST(Rawlog, MissingTruncatedOrForeignFilesAreClearErrors) {
 
 }  // namespace
 }  // namespace activeslam::slam
+
+namespace activeslam::slam {
+namespace {
+
+// A kidnapped robot: carried to another place, its odometry restarting there (a jump,
+// ignored). The scans no longer fit the map; the filter must not run away with them.
+TEST(RbpfSlam, AKidnappedRobotDoesNotMakeTheMapRunAway) {
+  const sim::WorldSpec w = world("four_static");
+  RbpfSlam slam(RbpfParams{}, 1);
+  slam.initialize(w.robot.start);
+  sim::Simulator sim(w, 1);
+  for (int k = 0; k < 40; ++k) {
+    slam.update(sim.scan(), sim.odometry());
+    sim.step({0.1, 0.5});
+  }
+  sim::WorldSpec moved = w;
+  moved.robot.start = {4.8, 1.2, 2.0};
+  sim::Simulator sim2(moved, 2);
+  for (int k = 0; k < 60; ++k) {
+    const PoseEstimate e = slam.update(sim2.scan(), sim2.odometry());
+    ASSERT_TRUE(std::isfinite(e.X_MR.x) && std::isfinite(e.X_MR.y));
+    // Wherever it believes it is, it stays within reach of the room.
+    ASSERT_LT(std::hypot(e.X_MR.x - 3.0, e.X_MR.y - 3.0), 10.0) << "step " << k;
+    sim2.step({0.1, 0.5});
+  }
+  EXPECT_GE(slam.stats().odometry_jumps, 1u);
+  const auto m = slam.map();
+  ASSERT_TRUE(m.has_value());
+  // The grid starts at 10 x 10 m around the start; it may grow, not run away.
+  EXPECT_LE(m->width * m->resolution_m, 30.0);
+  EXPECT_LE(m->height * m->resolution_m, 30.0);
+}
+
+}  // namespace
+}  // namespace activeslam::slam
