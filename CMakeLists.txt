@@ -64,6 +64,7 @@ add_library(activeslam_core
   src/sim/random_world.cpp
   src/sim/static_geometry.cpp
   src/nav/goal_seeker.cpp
+  src/policy/observation.cpp
   src/bus/bus.cpp
   src/bus/messages.cpp
   src/bus/log.cpp

@@ -1,0 +1,58 @@
+#include "activeslam/policy/observation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace activeslam::policy {
+
+ObservationBuilder::ObservationBuilder(const ObservationParams& p) : p_(p) {
+  if (p.sectors < 1 || p.stack < 1 || !(p.clip_range_m > 0) || !(p.goal_distance_max_m > 0))
+    throw std::invalid_argument("ObservationParams: sectors and stack must be >= 1, "
+                                "clip_range_m and goal_distance_max_m > 0");
+}
+
+int ObservationBuilder::size() const { return p_.sectors * p_.stack + (p_.with_goal ? 2 : 0); }
+
+void ObservationBuilder::reset() { frames_.clear(); }
+
+std::vector<float> ObservationBuilder::sectors(const sensors::LaserScan& scan,
+                                               const Pose2& X_RL) const {
+  std::vector<float> out(static_cast<size_t>(p_.sectors), static_cast<float>(p_.clip_range_m));
+  const double width = 2 * kPi / p_.sectors;
+  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    double r = scan.ranges_m[i];
+    if (std::isnan(r)) continue;
+    if (r == -std::numeric_limits<float>::infinity()) r = 0.0;
+    r = std::min(r, p_.clip_range_m);  // +inf included
+    // The beam's direction in the robot frame (the mount's offset is small next to a sector).
+    const double a = wrap_angle(X_RL.yaw + scan.angle_min_rad + i * scan.angle_increment_rad);
+    const int k = std::min(p_.sectors - 1, static_cast<int>((a + kPi) / width));
+    out[static_cast<size_t>(k)] = std::min(out[static_cast<size_t>(k)], static_cast<float>(r));
+  }
+  for (auto& v : out) v = static_cast<float>(v / p_.clip_range_m);
+  return out;
+}
+
+const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& scan,
+                                                   const Pose2& X_RL, const Pose2& X_WR,
+                                                   const Vec2& goal_W) {
+  std::vector<float> f = sectors(scan, X_RL);
+  if (frames_.empty())
+    frames_.assign(static_cast<size_t>(p_.stack), f);
+  else {
+    frames_.push_front(std::move(f));
+    frames_.pop_back();
+  }
+  obs_.clear();
+  for (const auto& fr : frames_) obs_.insert(obs_.end(), fr.begin(), fr.end());
+  if (p_.with_goal) {
+    const Vec2 g = X_WR.inverse().transform(goal_W);
+    obs_.push_back(static_cast<float>(std::min(1.0, std::hypot(g.x, g.y) / p_.goal_distance_max_m)));
+    obs_.push_back(static_cast<float>(std::atan2(g.y, g.x) / kPi));
+  }
+  return obs_;
+}
+
+}  // namespace activeslam::policy

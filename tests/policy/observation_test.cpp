@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "activeslam/policy/observation.hpp"
+
+namespace activeslam::policy {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+sensors::LaserScan scan_of(std::vector<float> ranges) {
+  sensors::LaserScan s;
+  s.angle_min_rad = -kPi;
+  s.angle_increment_rad = 2 * kPi / static_cast<double>(ranges.size());
+  s.range_min_m = 0.15;
+  s.range_max_m = 12;
+  s.ranges_m = std::move(ranges);
+  return s;
+}
+
+TEST(Observation, SectorsAreMinPooledAndNormalised) {
+  ObservationParams p;
+  p.sectors = 4;
+  p.clip_range_m = 2.0;
+  const ObservationBuilder b(p);
+  // 8 beams at -180, -135, ..., 135 deg: two per sector.
+  const auto s = b.sectors(scan_of({1.0f, 0.5f, kInf, 3.0f, 1.5f, std::nanf(""), -kInf, 1.0f}));
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_FLOAT_EQ(s[0], 0.25f);  // min(1.0, 0.5) / 2
+  EXPECT_FLOAT_EQ(s[1], 1.0f);   // +inf and 3.0 clip to 2
+  EXPECT_FLOAT_EQ(s[2], 0.75f);  // 1.5, the NaN skipped
+  EXPECT_FLOAT_EQ(s[3], 0.0f);   // -inf: touching
+}
+
+TEST(Observation, MountYawRotatesTheSectors) {
+  ObservationParams p;
+  p.sectors = 4;
+  p.clip_range_m = 2.0;
+  const ObservationBuilder b(p);
+  std::vector<float> r(8, kInf);
+  r[4] = 1.0f;  // straight ahead of the laser
+  EXPECT_FLOAT_EQ(b.sectors(scan_of(r))[2], 0.5f);               // [0, 90) deg
+  EXPECT_FLOAT_EQ(b.sectors(scan_of(r), {0, 0, kPi / 2})[3], 0.5f);  // laser looks left
+}
+
+TEST(Observation, FramesStackNewestFirstAndTheGoalIsInTheRobotFrame) {
+  ObservationParams p;
+  p.sectors = 2;
+  p.stack = 3;
+  p.clip_range_m = 1.0;
+  p.goal_distance_max_m = 4.0;
+  ObservationBuilder b(p);
+  EXPECT_EQ(b.size(), 8);
+  auto o = b.push(scan_of({0.2f, 0.4f}), {}, {0, 0, kPi / 2}, {0.0, 2.0});
+  ASSERT_EQ(o.size(), 8u);
+  EXPECT_EQ(std::vector<float>(o.begin(), o.begin() + 7),
+            (std::vector<float>{0.2f, 0.4f, 0.2f, 0.4f, 0.2f, 0.4f, 0.5f}));
+  EXPECT_NEAR(o[7], 0.0f, 1e-6);  // the robot faces the goal
+  o = b.push(scan_of({0.6f, 0.8f}), {}, {0, 0, 0}, {0.0, 2.0});
+  EXPECT_FLOAT_EQ(o[0], 0.6f);
+  EXPECT_FLOAT_EQ(o[2], 0.2f);
+  EXPECT_FLOAT_EQ(o[4], 0.2f);
+  EXPECT_FLOAT_EQ(o[7], 0.5f);  // goal to the left: +90 deg = +0.5
+  b.reset();
+  o = b.push(scan_of({1.0f, 1.0f}), {}, {0, 0, 0}, {-8.0, 0.0});
+  EXPECT_FLOAT_EQ(o[2], 1.0f);   // the stack is refilled after reset
+  EXPECT_FLOAT_EQ(o[6], 1.0f);   // 8 m, clipped
+  EXPECT_NEAR(std::fabs(o[7]), 1.0f, 1e-6);  // behind
+  EXPECT_THROW(ObservationBuilder(ObservationParams{0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace activeslam::policy
