@@ -22,7 +22,7 @@ namespace ch = bus::channel;
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_replay: re-run estimation and planning on an LCM log"};
-  std::string log_path, world_arg, out_log;
+  std::string log_path, world_arg, out_log, mirror_url;
   std::optional<std::uint64_t> seed;
   app::NavParams params;
   app::NavOptions nav_options;
@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   cli.add_option("--world", world_arg,
                  "world the log was recorded in (lidar mount, robot size, noise model)");
   cli.add_option("--out-log", out_log, "write the replayed inputs and new outputs here");
+  cli.add_option("--lcm-url", mirror_url,
+                 "the replay runs in-process (memq://); also publish its traffic on this URL, "
+                 "e.g. to watch it with lcm-spy (default: none)");
   cli.add_option("--seed", seed, "seed of the particle filter (default: the run's, from EVENT)");
   nav_options.add_to(cli, params, /*with_seed=*/false);
   CLI11_PARSE(cli, argc, argv);
@@ -77,6 +80,13 @@ int main(int argc, char** argv) {
     std::unique_ptr<bus::LogWriter> writer;
     if (!out_log.empty())
       writer = std::make_unique<bus::LogWriter>(bus, out_log, [&clock] { return clock; });
+    std::unique_ptr<bus::Bus> mirror;
+    if (!mirror_url.empty()) {
+      mirror = std::make_unique<bus::Bus>(mirror_url);
+      bus.subscribe_raw(".*", [&mirror](const bus::RawMessage& m) {
+        mirror->publish_raw(m.channel, m.data, m.size);
+      });
+    }
     app::NavNode node(bus, params);
     for (const auto& c : outputs)
       bus.subscribe_raw(c, [&produced](const bus::RawMessage& m) {
