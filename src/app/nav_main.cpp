@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     }
     // Leave the robot standing.
     activeslam::velocity_command_t stop;
-    stop.utime = node.last_pose() ? node.last_pose()->utime : 0;
+    stop.utime = node.planner().last_pose() ? node.planner().last_pose()->utime : 0;
     stop.v_mps = stop.omega_radps = 0.0;
     bus.publish(bus::channel::kCmdVel, stop);
     std::cout << "activeslam_nav: " << node.ticks() << " control steps, " << bus.total_dropped()

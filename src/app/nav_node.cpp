@@ -10,22 +10,6 @@ namespace activeslam::app {
 namespace ch = bus::channel;
 
 namespace {
-activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t utime);
-}
-
-std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
-  if (p.estimator == "rbpf") {
-    slam::RbpfParams sp = p.slam;
-    sp.X_RL = p.X_RL;
-    return std::make_unique<slam::RbpfSlam>(sp, p.seed);
-  }
-  if (p.estimator == "dead_reckoning")
-    return std::make_unique<slam::DeadReckoningEstimator>(p.odometry_noise);
-  throw std::invalid_argument("unknown estimator '" + p.estimator +
-                              "' (known: rbpf, dead_reckoning)");
-}
-
-namespace {
 activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t utime) {
   activeslam::occupancy_grid_t m;
   m.utime = utime;
@@ -42,23 +26,73 @@ activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t u
 }
 }  // namespace
 
-NavNode::NavNode(bus::Bus& bus, const NavParams& params,
-                 std::function<std::int64_t()> wall_clock_utime)
-    : bus_(bus),
-      params_(params),
-      seeker_(params.seeker),
-      estimator_(make_estimator(params)),
-      inputs_({ch::kScan, ch::kOdom}, params.stale_timeout_s,
-              wall_clock_utime ? wall_clock_utime() : 0),
-      clock_(std::move(wall_clock_utime)) {
+std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
+  if (p.estimator == "rbpf") {
+    slam::RbpfParams sp = p.slam;
+    sp.X_RL = p.X_RL;
+    return std::make_unique<slam::RbpfSlam>(sp, p.seed);
+  }
+  if (p.estimator == "dead_reckoning")
+    return std::make_unique<slam::DeadReckoningEstimator>(p.odometry_noise);
+  throw std::invalid_argument("unknown estimator '" + p.estimator +
+                              "' (known: rbpf, dead_reckoning)");
+}
+
+// --- SLAM --------------------------------------------------------------------------------
+
+SlamNode::SlamNode(bus::Bus& bus, const NavParams& params)
+    : bus_(bus), params_(params), estimator_(make_estimator(params)) {
   bus_.subscribe<activeslam::pose_estimate_t>(
       ch::kInitialPose, [this](const activeslam::pose_estimate_t& m) {
         // Latched: repeats carry the same utime and change nothing.
         if (initial_pose_utime_ == m.utime) return;
         initial_pose_utime_ = m.utime;
         estimator_->initialize(bus::pose_of(m));
-        seeker_.reset();
       });
+  bus_.subscribe<activeslam::laser_scan_t>(ch::kScan, [this](const activeslam::laser_scan_t& m) {
+    scan_ = m;
+    maybe_tick();
+  });
+  bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {
+    odom_ = bus::from_lcm(m);
+    maybe_tick();
+  });
+}
+
+void SlamNode::maybe_tick() {
+  if (!scan_ || !odom_ || scan_->utime != odom_->utime || !estimator_->initialized()) return;
+  const std::int64_t utime = scan_->utime;
+  if (last_pose_msg_ && utime == last_pose_msg_->utime) {
+    // The robot repeats a step (its answer may have been lost): the same estimate again,
+    // without running the filter twice on one scan.
+    bus_.publish(ch::kPose, *last_pose_msg_);
+    return;
+  }
+  if (last_pose_msg_ && utime < last_pose_msg_->utime) return;  // old news
+  const slam::PoseEstimate est = estimator_->update(bus::from_lcm(*scan_), *odom_);
+  estimates_.push_back(est);
+  last_pose_msg_ = bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
+                                  est.effective_sample_size);
+  bus_.publish(ch::kPose, *last_pose_msg_);
+  if (params_.map_rate_hz > 0 &&
+      (last_map_utime_ < 0 || utime - last_map_utime_ >= 1e6 / params_.map_rate_hz)) {
+    if (auto grid = estimator_->map()) {
+      bus_.publish(ch::kMap, to_lcm(*grid, utime));
+      last_map_utime_ = utime;
+    }
+  }
+}
+
+// --- planner -----------------------------------------------------------------------------
+
+PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
+                         std::function<std::int64_t()> wall_clock_utime)
+    : bus_(bus),
+      params_(params),
+      seeker_(params.seeker),
+      inputs_({ch::kScan, ch::kOdom}, params.stale_timeout_s,
+              wall_clock_utime ? wall_clock_utime() : 0),
+      clock_(std::move(wall_clock_utime)) {
   bus_.subscribe<activeslam::goal_t>(ch::kGoal, [this](const activeslam::goal_t& m) {
     if (!goal_ || goal_->utime != m.utime || goal_->x_m != m.x_m || goal_->y_m != m.y_m) {
       goal_ = m;
@@ -70,9 +104,12 @@ NavNode::NavNode(bus::Bus& bus, const NavParams& params,
     scan_ = m;
     maybe_tick();
   });
+  // Odometry only for the watchdog: the planner steers on POSE.
   bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {
     inputs_.seen(ch::kOdom, clock_ ? clock_() : m.utime);
-    odom_ = bus::from_lcm(m);
+  });
+  bus_.subscribe<activeslam::pose_estimate_t>(ch::kPose, [this](const activeslam::pose_estimate_t& m) {
+    pose_ = m;
     maybe_tick();
   });
   bus_.subscribe<activeslam::episode_event_t>(ch::kEvent, [this](const activeslam::episode_event_t& e) {
@@ -80,27 +117,19 @@ NavNode::NavNode(bus::Bus& bus, const NavParams& params,
   });
 }
 
-void NavNode::maybe_tick() {
-  if (!scan_ || !odom_ || scan_->utime != odom_->utime) return;
+void PlannerNode::maybe_tick() {
+  if (!scan_ || !pose_ || scan_->utime != pose_->utime || !goal_) return;
   const std::int64_t utime = scan_->utime;
-  if (utime == last_tick_utime_ && last_cmd_) {
-    // The robot asks again: the answer may have been lost on the way (UDP). Same answer.
-    bus_.publish(ch::kCmdVel, *last_cmd_);
+  if (utime == last_tick_utime_) {
+    // Asked again: the answer may have been lost on the way (UDP). Same answer.
+    if (last_cmd_) bus_.publish(ch::kCmdVel, *last_cmd_);
     return;
   }
   if (utime < last_tick_utime_) return;  // old news
-  if (!goal_ || !estimator_->initialized()) return;
   last_tick_utime_ = utime;
   ++ticks_;
-
-  const sensors::LaserScan scan = bus::from_lcm(*scan_);
-  const slam::PoseEstimate est = estimator_->update(scan, *odom_);
-  last_pose_ = est;
-  estimates_.push_back(est);
-  bus_.publish(ch::kPose, bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
-                                         est.effective_sample_size));
-  const nav::Twist t =
-      seeker_.command(est.X_MR, {goal_->x_m, goal_->y_m}, scan, params_.X_RL);
+  const nav::Twist t = seeker_.command(bus::pose_of(*pose_), {goal_->x_m, goal_->y_m},
+                                       bus::from_lcm(*scan_), params_.X_RL);
   activeslam::policy_decision_t p;
   p.utime = utime;
   p.num_q = 0;
@@ -115,16 +144,9 @@ void NavNode::maybe_tick() {
   cmd.omega_radps = t.omega_radps;
   bus_.publish(ch::kCmdVel, cmd);
   last_cmd_ = cmd;
-  if (params_.map_rate_hz > 0 &&
-      (last_map_utime_ < 0 || utime - last_map_utime_ >= 1e6 / params_.map_rate_hz)) {
-    if (auto grid = estimator_->map()) {
-      bus_.publish(ch::kMap, to_lcm(*grid, utime));
-      last_map_utime_ = utime;
-    }
-  }
 }
 
-bool NavNode::check_inputs() {
+bool PlannerNode::check_inputs() {
   if (!clock_) return false;
   const std::int64_t now = clock_();
   for (const auto& line : inputs_.transitions(now))

@@ -106,3 +106,89 @@ TEST(NavNode, StaleInputsStopTheRobotAndFreshOnesResume) {
 
 }  // namespace
 }  // namespace activeslam::app
+
+namespace activeslam::app {
+namespace {
+
+namespace ch = bus::channel;
+
+sensors::LaserScan open_scan(std::int64_t utime) {
+  sensors::LaserScan s;
+  s.utime = utime;
+  s.angle_min_rad = -kPi;
+  s.angle_increment_rad = 2 * kPi / 8;
+  s.range_min_m = 0.15;
+  s.range_max_m = 12;
+  s.ranges_m.assign(8, std::numeric_limits<float>::infinity());
+  return s;
+}
+
+// The planner knows the robot's pose only from POSE messages: whoever sends them.
+TEST(PlannerNode, SteersOnThePoseMessagesItReceives) {
+  bus::Bus b(bus::kInProcessUrl);
+  PlannerNode planner(b, NavParams{});
+  std::vector<activeslam::velocity_command_t> cmds;
+  b.subscribe<activeslam::velocity_command_t>(ch::kCmdVel, [&](const auto& c) { cmds.push_back(c); });
+  activeslam::goal_t g;
+  g.utime = 0;
+  g.x_m = 0;
+  g.y_m = 5;
+  g.tolerance_m = 0.3;
+  g.frame_id = "map";
+  b.publish(ch::kGoal, g);
+  b.publish(ch::kScan, bus::to_lcm(open_scan(0), 0.2));
+  b.publish(ch::kPose, bus::make_pose(0, {0, 0, 0}, {}, 0, 0));  // facing +x: goal on the left
+  b.publish(ch::kScan, bus::to_lcm(open_scan(200000), 0.2));
+  b.publish(ch::kPose, bus::make_pose(200000, {0, 0, kPi}, {}, 0, 0));  // facing -x: on the right
+  b.handle_pending();
+  ASSERT_EQ(cmds.size(), 2u);
+  EXPECT_GT(cmds[0].omega_radps, 0.3);
+  EXPECT_LT(cmds[1].omega_radps, -0.3);
+  EXPECT_EQ(planner.ticks(), 2u);
+}
+
+TEST(SlamNode, PublishesAPoseForEveryStepAndAMapOncePerSecond) {
+  bus::Bus b(bus::kInProcessUrl);
+  NavParams p;
+  p.estimator = "dead_reckoning";  // no map: MAP stays silent
+  SlamNode slam(b, p);
+  int poses = 0, maps = 0;
+  b.subscribe<activeslam::pose_estimate_t>(ch::kPose, [&](const auto&) { ++poses; });
+  b.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [&](const auto&) { ++maps; });
+  b.publish(ch::kInitialPose, bus::make_pose(0, {1, 1, 0}, {}, 0, 0));
+  for (int k = 0; k < 10; ++k) {
+    b.publish(ch::kScan, bus::to_lcm(open_scan(k * 200000), 0.2));
+    sensors::OdometryReading o;
+    o.utime = k * 200000;
+    o.X_OR = {0.05 * k, 0, 0};
+    b.publish(ch::kOdom, bus::to_lcm(o));
+  }
+  b.handle_pending();
+  EXPECT_EQ(poses, 10);
+  EXPECT_EQ(maps, 0);
+  EXPECT_NEAR(slam.estimates().back().X_MR.x, 1.45, 1e-12);
+
+  bus::Bus b2(bus::kInProcessUrl);
+  NavParams q;  // rbpf builds a map
+  SlamNode rbpf(b2, q);
+  int maps2 = 0;
+  b2.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [&](const auto& m) {
+    EXPECT_EQ(m.num_cells, m.width * m.height);
+    ++maps2;
+  });
+  b2.publish(ch::kInitialPose, bus::make_pose(0, {1, 1, 0}, {}, 0, 0));
+  for (int k = 0; k < 11; ++k) {  // 2 s of sensor time
+    sensors::LaserScan s = open_scan(k * 200000);
+    s.ranges_m.assign(360, 2.0f);
+    s.angle_increment_rad = 2 * kPi / 360;
+    b2.publish(ch::kScan, bus::to_lcm(s, 0.2));
+    sensors::OdometryReading o;
+    o.utime = k * 200000;
+    b2.publish(ch::kOdom, bus::to_lcm(o));
+    b2.handle_pending();
+  }
+  EXPECT_EQ(maps2, 3);  // at 0, 1 and 2 s
+}
+
+}  // namespace
+}  // namespace activeslam::app

@@ -1,15 +1,17 @@
 #pragma once
-// The navigation component over LCM: estimates the pose from ODOM (dead reckoning until the
-// particle filter lands) and steers with the goal seeker. It ticks once per control step,
-// when SCAN and ODOM with the same utime have both arrived, and publishes POSE, POLICY and
-// CMD_VEL stamped with that utime. Only robot-side channels are read: never GROUND_TRUTH.
+// The navigation stack over LCM, as two components that talk only through messages:
+//   SlamNode:    SCAN + ODOM (+ INITIAL_POSE)  ->  POSE every control step, MAP at a rate;
+//   PlannerNode: SCAN + POSE (+ GOAL)          ->  CMD_VEL and POLICY every control step.
+// Each ticks once per control step, when its two inputs with the same utime have arrived,
+// and stamps what it publishes with that utime. Neither reads GROUND_TRUTH. NavNode runs both
+// on one bus (activeslam_run, activeslam_nav, activeslam_replay).
 
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <vector>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "activeslam/bus/bus.hpp"
 #include "activeslam/bus/staleness.hpp"
@@ -33,13 +35,34 @@ struct NavParams {
 /// The estimator NavParams asks for. Throws std::invalid_argument on an unknown name.
 std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& params);
 
-class NavNode {
+class SlamNode {
  public:
-  /// `wall_clock_utime`: when given (live robot), the time messages are received is read from
-  /// it and check_inputs() watches for stale inputs; when empty (lock-step in one process),
-  /// message utimes stand in and nothing is ever stale.
-  NavNode(bus::Bus& bus, const NavParams& params,
-          std::function<std::int64_t()> wall_clock_utime = {});
+  SlamNode(bus::Bus& bus, const NavParams& params);
+  const slam::PoseEstimator& estimator() const { return *estimator_; }
+  /// Every estimate published, in order (for the run's trajectory files).
+  const std::vector<slam::PoseEstimate>& estimates() const { return estimates_; }
+  std::uint64_t ticks() const { return estimates_.size(); }
+
+ private:
+  void maybe_tick();
+  bus::Bus& bus_;
+  NavParams params_;
+  std::unique_ptr<slam::PoseEstimator> estimator_;
+  std::vector<slam::PoseEstimate> estimates_;
+  std::optional<activeslam::laser_scan_t> scan_;
+  std::optional<sensors::OdometryReading> odom_;
+  std::optional<std::int64_t> initial_pose_utime_;
+  std::optional<activeslam::pose_estimate_t> last_pose_msg_;
+  std::int64_t last_map_utime_ = -1;
+};
+
+class PlannerNode {
+ public:
+  /// `wall_clock_utime`: when given (live robot), reception times are read from it and
+  /// check_inputs() watches for stale inputs; when empty (lock-step in one process), message
+  /// utimes stand in and nothing is ever stale.
+  PlannerNode(bus::Bus& bus, const NavParams& params,
+              std::function<std::int64_t()> wall_clock_utime = {});
 
   /// Call regularly when live: while SCAN or ODOM are stale it publishes zero velocity
   /// (at most every 0.1 s) and says why, once per transition. Returns true while stale.
@@ -47,32 +70,44 @@ class NavNode {
 
   std::uint64_t ticks() const { return ticks_; }
   bool episode_over() const { return episode_over_; }
-  const std::optional<slam::PoseEstimate>& last_pose() const { return last_pose_; }
-  const slam::PoseEstimator& estimator() const { return *estimator_; }
-  /// Every estimate published, in order (for the run's trajectory files).
-  const std::vector<slam::PoseEstimate>& estimates() const { return estimates_; }
+  /// The last POSE it steered on.
+  const std::optional<activeslam::pose_estimate_t>& last_pose() const { return pose_; }
 
  private:
   void maybe_tick();
-
   bus::Bus& bus_;
   NavParams params_;
   nav::GoalSeeker seeker_;
-  std::unique_ptr<slam::PoseEstimator> estimator_;
-  std::vector<slam::PoseEstimate> estimates_;
-  std::int64_t last_map_utime_ = -1;
   bus::StalenessMonitor inputs_;
+  std::function<std::int64_t()> clock_;
   std::optional<activeslam::laser_scan_t> scan_;
-  std::optional<sensors::OdometryReading> odom_;
+  std::optional<activeslam::pose_estimate_t> pose_;
   std::optional<activeslam::goal_t> goal_;
-  std::optional<std::int64_t> initial_pose_utime_;
   std::int64_t last_tick_utime_ = -1;
-  std::optional<slam::PoseEstimate> last_pose_;
   std::optional<activeslam::velocity_command_t> last_cmd_;
   std::uint64_t ticks_ = 0;
   bool episode_over_ = false;
-  std::function<std::int64_t()> clock_;
   std::int64_t last_stop_utime_ = 0;
+};
+
+/// SlamNode and PlannerNode on one bus.
+class NavNode {
+ public:
+  NavNode(bus::Bus& bus, const NavParams& params,
+          std::function<std::int64_t()> wall_clock_utime = {})
+      : slam_(bus, params), planner_(bus, params, std::move(wall_clock_utime)) {}
+
+  bool check_inputs() { return planner_.check_inputs(); }
+  std::uint64_t ticks() const { return planner_.ticks(); }
+  bool episode_over() const { return planner_.episode_over(); }
+  const slam::PoseEstimator& estimator() const { return slam_.estimator(); }
+  const std::vector<slam::PoseEstimate>& estimates() const { return slam_.estimates(); }
+  const SlamNode& slam() const { return slam_; }
+  const PlannerNode& planner() const { return planner_; }
+
+ private:
+  SlamNode slam_;
+  PlannerNode planner_;
 };
 
 }  // namespace activeslam::app
