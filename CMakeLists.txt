@@ -65,6 +65,7 @@ add_library(activeslam_core
   src/sim/static_geometry.cpp
   src/nav/goal_seeker.cpp
   src/policy/observation.cpp
+  src/policy/actions.cpp
   src/bus/bus.cpp
   src/bus/messages.cpp
   src/bus/log.cpp

@@ -12,6 +12,7 @@ add_executable(activeslam_tests
   sim/random_world_test.cpp
   nav/goal_seeker_test.cpp
   policy/observation_test.cpp
+  policy/actions_test.cpp
   app/episode_test.cpp
   app/nav_node_test.cpp
   bus/bus_test.cpp

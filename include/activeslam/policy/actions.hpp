@@ -1,0 +1,49 @@
+#pragma once
+// The paper's discrete action space and rewards (Wen et al. 2020, sec. 4.1-4.2), shared by
+// training (through the Python binding), evaluation and the robot.
+
+#include <array>
+
+#include "activeslam/common/pose2.hpp"
+
+namespace activeslam::policy {
+
+struct Action {
+  double v_mps;
+  double omega_radps;
+};
+
+/// The ten actions: v in {0.4, 0.2} m/s times omega in {pi/6, pi/12, 0, -pi/12, -pi/6} rad/s,
+/// in the paper's order (action 0 = the paper's action 1: 0.4 m/s, pi/6 rad/s).
+constexpr int kNumActions = 10;
+inline constexpr std::array<Action, kNumActions> kActions{{
+    {0.4, kPi / 6}, {0.4, kPi / 12}, {0.4, 0.0}, {0.4, -kPi / 12}, {0.4, -kPi / 6},
+    {0.2, kPi / 6}, {0.2, kPi / 12}, {0.2, 0.0}, {0.2, -kPi / 12}, {0.2, -kPi / 6},
+}};
+
+/// Throws std::out_of_range for an index outside [0, 10).
+const Action& action(int index);
+
+enum class RewardKind {
+  kPaper,  ///< r = v cos(omega) dt per step; -10 and the end on collision (sec. 4.2)
+  kGoal,   ///< progress toward the goal, a bonus on arrival, the collision penalty
+};
+
+struct RewardParams {
+  double collision_penalty = -10.0;   ///< the paper's
+  double progress_weight = 10.0;      ///< goal: per metre closer to the goal
+  double arrival_bonus = 10.0;        ///< goal: on reaching it
+  double step_cost = -0.01;           ///< goal: per step, so that dawdling costs
+};
+
+struct StepOutcome {
+  double v_mps = 0.0, omega_radps = 0.0, dt_s = 0.2;
+  bool collided = false;
+  bool reached_goal = false;
+  double goal_distance_before_m = 0.0;
+  double goal_distance_after_m = 0.0;
+};
+
+double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p = {});
+
+}  // namespace activeslam::policy

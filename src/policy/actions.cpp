@@ -1,0 +1,24 @@
+#include "activeslam/policy/actions.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace activeslam::policy {
+
+const Action& action(int index) {
+  if (index < 0 || index >= kNumActions)
+    throw std::out_of_range("action index " + std::to_string(index) + " is not in [0, " +
+                            std::to_string(kNumActions) + ")");
+  return kActions[static_cast<size_t>(index)];
+}
+
+double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p) {
+  if (s.collided) return p.collision_penalty;
+  if (kind == RewardKind::kPaper) return s.v_mps * std::cos(s.omega_radps) * s.dt_s;
+  double r = p.progress_weight * (s.goal_distance_before_m - s.goal_distance_after_m) + p.step_cost;
+  if (s.reached_goal) r += p.arrival_bonus;
+  return r;
+}
+
+}  // namespace activeslam::policy

@@ -1,0 +1,43 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "activeslam/policy/actions.hpp"
+
+namespace activeslam::policy {
+namespace {
+
+TEST(Actions, TheTenActionsOfThePaper) {
+  EXPECT_DOUBLE_EQ(action(0).v_mps, 0.4);
+  EXPECT_DOUBLE_EQ(action(0).omega_radps, kPi / 6);
+  EXPECT_DOUBLE_EQ(action(2).omega_radps, 0.0);
+  EXPECT_DOUBLE_EQ(action(9).v_mps, 0.2);
+  EXPECT_DOUBLE_EQ(action(9).omega_radps, -kPi / 6);
+  for (int i = 0; i < kNumActions; ++i) {
+    EXPECT_DOUBLE_EQ(action(i).omega_radps, -action(4 - i % 5 + (i / 5) * 5).omega_radps) << i;
+  }
+  EXPECT_THROW(action(10), std::out_of_range);
+  EXPECT_THROW(action(-1), std::out_of_range);
+}
+
+TEST(Rewards, PaperAndGoalRewards) {
+  StepOutcome s;
+  s.v_mps = 0.4;
+  s.omega_radps = kPi / 6;
+  EXPECT_NEAR(reward(RewardKind::kPaper, s), 0.4 * std::cos(kPi / 6) * 0.2, 1e-12);
+  s.collided = true;
+  EXPECT_DOUBLE_EQ(reward(RewardKind::kPaper, s), -10.0);
+  EXPECT_DOUBLE_EQ(reward(RewardKind::kGoal, s), -10.0);
+  s.collided = false;
+  s.goal_distance_before_m = 2.0;
+  s.goal_distance_after_m = 1.92;
+  EXPECT_NEAR(reward(RewardKind::kGoal, s), 10.0 * 0.08 - 0.01, 1e-12);
+  s.reached_goal = true;
+  EXPECT_NEAR(reward(RewardKind::kGoal, s), 10.0 * 0.08 - 0.01 + 10.0, 1e-12);
+  s.reached_goal = false;
+  s.goal_distance_after_m = 2.08;  // moving away costs
+  EXPECT_LT(reward(RewardKind::kGoal, s), 0.0);
+}
+
+}  // namespace
+}  // namespace activeslam::policy
