@@ -76,6 +76,7 @@ add_library(activeslam_core
   src/slam/rawlog.cpp
   src/app/outputs.cpp
   src/app/map_quality.cpp
+  src/app/training_env.cpp
   src/app/sim_node.cpp
   src/app/nav_node.cpp
 )
@@ -101,6 +102,20 @@ target_link_libraries(activeslam_rawlog PRIVATE activeslam_core CLI11::CLI11 nlo
 
 add_executable(activeslam_replay src/app/replay_main.cpp)
 target_link_libraries(activeslam_replay PRIVATE activeslam_core CLI11::CLI11)
+
+# Python binding for training (pybind11 from Debian, against Debian's python3).
+option(ACTIVESLAM_BUILD_PYTHON "Build the Python binding activeslam_py" ON)
+if(ACTIVESLAM_BUILD_PYTHON)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the binding is built for")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  set_target_properties(activeslam_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # NO_EXTRAS: no LTO (its serial-compilation warnings) and no stripping.
+  pybind11_add_module(activeslam_py NO_EXTRAS python/activeslam_py.cpp)
+  target_link_libraries(activeslam_py PRIVATE activeslam_core)
+  set_target_properties(activeslam_py PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+endif()
 
 if(ACTIVESLAM_BUILD_TESTS)
   enable_testing()

@@ -55,3 +55,10 @@ set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.l
 # FastSLAM on MRPT's real-robot dataset.
 add_test(NAME slam.rawlog.telecom COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/rawlog_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 300)
+
+# The Python binding under Gymnasium's env checker, with the venv tools/setup.sh makes.
+if(ACTIVESLAM_BUILD_PYTHON)
+  add_test(NAME python.env COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_env.py)
+  set_tests_properties(python.env PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    FAIL_REGULAR_EXPRESSION "FAIL ")
+endif()

@@ -10,6 +10,7 @@ PKGS=(
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev nlohmann-json3-dev
   iproute2 util-linux
+  pybind11-dev python3-dev python3-venv
 )
 
 missing=()
@@ -26,4 +27,17 @@ if ((${#missing[@]})); then
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 else
   echo "setup: all Debian packages present"
+fi
+
+# Python tools (training, tests of the Python binding): a virtual environment in .venv,
+# on Debian's python3, which the binding is built for.
+cd "$(dirname "$0")/.."
+if [ ! -x .venv/bin/python ]; then
+  echo "setup: creating .venv"
+  /usr/bin/python3 -m venv .venv
+fi
+if ! .venv/bin/python -c "import gymnasium, numpy" 2>/dev/null || [ tools/requirements.txt -nt .venv/.installed ]; then
+  echo "setup: installing tools/requirements.txt into .venv"
+  .venv/bin/pip install -q -r tools/requirements.txt
+  touch .venv/.installed
 fi

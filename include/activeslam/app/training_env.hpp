@@ -1,0 +1,56 @@
+#pragma once
+// The simulator as a reinforcement-learning environment: discrete actions, the observation
+// the deployed policy sees, the paper's or the goal-directed reward. Bound to Python
+// (build/python/activeslam_py) and wrapped as a Gymnasium environment in tools/.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "activeslam/policy/actions.hpp"
+#include "activeslam/policy/observation.hpp"
+#include "activeslam/sim/random_world.hpp"
+#include "activeslam/sim/simulator.hpp"
+
+namespace activeslam::app {
+
+struct TrainingEnvParams {
+  std::string world;                 ///< world file or name; empty: a random world per episode
+  sim::RandomWorldParams random;     ///< for random worlds
+  policy::ObservationParams observation;
+  policy::RewardKind reward = policy::RewardKind::kGoal;
+  policy::RewardParams reward_params;
+};
+
+struct EnvStep {
+  std::vector<float> observation;
+  double reward = 0.0;
+  bool terminated = false;  ///< collision, or (goal reward) the goal reached
+  bool truncated = false;   ///< max_steps, or (paper reward) the goal reached: no penalty
+  std::string outcome;      ///< running, goal, collision, timeout
+};
+
+class TrainingEnv {
+ public:
+  /// Throws WorldError for a bad world.
+  explicit TrainingEnv(const TrainingEnvParams& params);
+  ~TrainingEnv();
+  /// A new episode. Random worlds are drawn from `seed`, which also seeds the sensors.
+  std::vector<float> reset(std::uint64_t seed);
+  /// Throws std::out_of_range for a bad action and std::logic_error after the episode ended.
+  EnvStep step(int action);
+  int observation_size() const { return builder_.size(); }
+  const sim::Simulator& simulator() const;
+
+ private:
+  std::vector<float> observe();
+  TrainingEnvParams p_;
+  std::optional<sim::WorldSpec> fixed_world_;
+  std::unique_ptr<sim::Simulator> sim_;
+  policy::ObservationBuilder builder_;
+  bool over_ = true;
+};
+
+}  // namespace activeslam::app

@@ -1,0 +1,111 @@
+// Python binding of the training environment (pybind11): one environment, and a vector of
+// environments stepped in one call.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "activeslam/app/training_env.hpp"
+
+namespace py = pybind11;
+using namespace activeslam;
+
+namespace {
+
+app::TrainingEnvParams make_params(const std::string& world, const std::string& reward,
+                                   int sectors, int stack, bool with_goal) {
+  app::TrainingEnvParams p;
+  p.world = world;
+  if (reward == "paper") p.reward = policy::RewardKind::kPaper;
+  else if (reward == "goal") p.reward = policy::RewardKind::kGoal;
+  else throw std::invalid_argument("reward must be 'paper' or 'goal', got '" + reward + "'");
+  p.observation.sectors = sectors;
+  p.observation.stack = stack;
+  p.observation.with_goal = with_goal;
+  return p;
+}
+
+py::array_t<float> to_array(const std::vector<float>& v) {
+  return py::array_t<float>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+// N environments; step() takes N actions and returns arrays, resetting finished ones.
+class VecEnv {
+ public:
+  VecEnv(int n, const app::TrainingEnvParams& p, std::uint64_t seed) {
+    if (n < 1) throw std::invalid_argument("VecEnv needs at least one environment");
+    for (int i = 0; i < n; ++i) envs_.emplace_back(std::make_unique<app::TrainingEnv>(p));
+    next_seed_ = seed;
+  }
+  py::array_t<float> reset() {
+    py::array_t<float> obs({static_cast<py::ssize_t>(envs_.size()),
+                            static_cast<py::ssize_t>(envs_[0]->observation_size())});
+    auto o = obs.mutable_unchecked<2>();
+    for (size_t i = 0; i < envs_.size(); ++i) {
+      const auto v = envs_[i]->reset(next_seed_++);
+      for (size_t k = 0; k < v.size(); ++k) o(i, k) = v[k];
+    }
+    return obs;
+  }
+  py::tuple step(const std::vector<int>& actions) {
+    if (actions.size() != envs_.size())
+      throw std::invalid_argument("expected " + std::to_string(envs_.size()) + " actions, got " +
+                                  std::to_string(actions.size()));
+    const auto n = static_cast<py::ssize_t>(envs_.size());
+    py::array_t<float> obs({n, static_cast<py::ssize_t>(envs_[0]->observation_size())});
+    py::array_t<double> rew(n);
+    py::array_t<bool> term(n), trunc(n);
+    auto o = obs.mutable_unchecked<2>();
+    auto r = rew.mutable_unchecked<1>();
+    auto te = term.mutable_unchecked<1>();
+    auto tr = trunc.mutable_unchecked<1>();
+    for (size_t i = 0; i < envs_.size(); ++i) {
+      app::EnvStep s = envs_[i]->step(actions[i]);
+      r(i) = s.reward;
+      te(i) = s.terminated;
+      tr(i) = s.truncated;
+      // Auto-reset, as Gymnasium's vector environments do; the returned observation is the
+      // first of the next episode.
+      if (s.terminated || s.truncated) s.observation = envs_[i]->reset(next_seed_++);
+      for (size_t k = 0; k < s.observation.size(); ++k) o(i, k) = s.observation[k];
+    }
+    return py::make_tuple(obs, rew, term, trunc);
+  }
+  int size() const { return static_cast<int>(envs_.size()); }
+
+ private:
+  std::vector<std::unique_ptr<app::TrainingEnv>> envs_;
+  std::uint64_t next_seed_ = 0;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(activeslam_py, m) {
+  m.doc() = "activeslam's simulator as a training environment";
+  m.attr("num_actions") = policy::kNumActions;
+  m.def("action", [](int i) { const auto& a = policy::action(i); return py::make_tuple(a.v_mps, a.omega_radps); });
+  py::class_<app::TrainingEnv>(m, "Env")
+      .def(py::init([](const std::string& world, const std::string& reward, int sectors,
+                       int stack, bool with_goal) {
+             return std::make_unique<app::TrainingEnv>(make_params(world, reward, sectors, stack, with_goal));
+           }),
+           py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
+           py::arg("stack") = 3, py::arg("with_goal") = true)
+      .def_property_readonly("observation_size", &app::TrainingEnv::observation_size)
+      .def("reset", [](app::TrainingEnv& e, std::uint64_t seed) { return to_array(e.reset(seed)); },
+           py::arg("seed"))
+      .def("step", [](app::TrainingEnv& e, int a) {
+        const app::EnvStep s = e.step(a);
+        return py::make_tuple(to_array(s.observation), s.reward, s.terminated, s.truncated, s.outcome);
+      });
+  py::class_<VecEnv>(m, "VecEnv")
+      .def(py::init([](int n, const std::string& world, const std::string& reward, int sectors,
+                       int stack, bool with_goal, std::uint64_t seed) {
+             return std::make_unique<VecEnv>(n, make_params(world, reward, sectors, stack, with_goal), seed);
+           }),
+           py::arg("n"), py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
+           py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0)
+      .def("reset", &VecEnv::reset)
+      .def("step", &VecEnv::step)
+      .def_property_readonly("num_envs", &VecEnv::size);
+  py::register_exception<sim::WorldError>(m, "WorldError", PyExc_ValueError);
+}

@@ -1,0 +1,60 @@
+#include "activeslam/app/training_env.hpp"
+
+#include <stdexcept>
+
+#include "activeslam/sim/world_io.hpp"
+
+namespace activeslam::app {
+
+TrainingEnv::TrainingEnv(const TrainingEnvParams& params)
+    : p_(params), builder_(params.observation) {
+  if (!p_.world.empty()) fixed_world_ = sim::load_world_file(sim::resolve_world_path(p_.world));
+}
+
+TrainingEnv::~TrainingEnv() = default;
+
+const sim::Simulator& TrainingEnv::simulator() const {
+  if (!sim_) throw std::logic_error("TrainingEnv: reset() first");
+  return *sim_;
+}
+
+std::vector<float> TrainingEnv::observe() {
+  const auto& w = sim_->world();
+  // Training reads the true pose for the goal's bearing; the robot uses the SLAM estimate.
+  return builder_.push(sim_->scan(), w.lidar.X_RL, sim_->ground_truth().X_WR, w.goal.position);
+}
+
+std::vector<float> TrainingEnv::reset(std::uint64_t seed) {
+  const sim::WorldSpec w = fixed_world_ ? *fixed_world_ : sim::generate_random_world(p_.random, seed);
+  sim_ = std::make_unique<sim::Simulator>(w, seed);
+  builder_.reset();
+  over_ = false;
+  return observe();
+}
+
+EnvStep TrainingEnv::step(int index) {
+  if (!sim_ || over_) throw std::logic_error("TrainingEnv::step: the episode is over; reset()");
+  const policy::Action& a = policy::action(index);
+  const auto& w = sim_->world();
+  const Pose2 before = sim_->ground_truth().X_WR;
+  const sim::StepResult& r = sim_->step({a.v_mps, a.omega_radps});
+  const Pose2& after = sim_->ground_truth().X_WR;
+  policy::StepOutcome o;
+  o.v_mps = a.v_mps;
+  o.omega_radps = a.omega_radps;
+  o.dt_s = w.dt_s;
+  o.collided = r.outcome == sim::Outcome::kCollision;
+  o.reached_goal = r.outcome == sim::Outcome::kGoal;
+  o.goal_distance_before_m = distance({before.x, before.y}, w.goal.position);
+  o.goal_distance_after_m = distance({after.x, after.y}, w.goal.position);
+  EnvStep s;
+  s.reward = policy::reward(p_.reward, o, p_.reward_params);
+  s.outcome = sim::to_string(r.outcome);
+  s.terminated = o.collided || (o.reached_goal && p_.reward == policy::RewardKind::kGoal);
+  s.truncated = !s.terminated && r.done();
+  over_ = r.done();
+  s.observation = observe();
+  return s;
+}
+
+}  // namespace activeslam::app

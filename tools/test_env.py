@@ -1,0 +1,86 @@
+"""Tests of the Python binding and the Gymnasium environment (run by ctest)."""
+import math
+import sys
+
+import numpy as np
+from gymnasium.utils.env_checker import check_env
+
+sys.path.insert(0, __file__.rsplit("/", 1)[0])
+import activeslam_env  # noqa: E402
+from activeslam_env import ActiveSlamEnv, activeslam_py  # noqa: E402
+
+
+def test_passes_gymnasiums_env_checker():
+    check_env(ActiveSlamEnv(world="four_static"), skip_render_check=True)
+    check_env(ActiveSlamEnv(world="", reward="paper", with_goal=False), skip_render_check=True)
+
+
+def test_same_seed_same_episode_and_random_worlds_differ():
+    def run(seed, world=""):
+        env = ActiveSlamEnv(world=world)
+        obs, _ = env.reset(seed=seed)
+        trace = [obs]
+        for k in range(40):
+            obs, r, term, trunc, _ = env.step(k % 10)
+            trace.append(obs)
+            if term or trunc:
+                break
+        return np.concatenate(trace)
+    assert np.array_equal(run(3), run(3))
+    assert not np.array_equal(run(3), run(4))
+
+
+def test_paper_reward_and_collision():
+    env = ActiveSlamEnv(world="two_static", reward="paper")
+    env.reset(seed=1)
+    # Straight ahead at 0.4 m/s: v cos(0) dt = 0.08 per step, until the cylinder ends it.
+    total, steps = 0.0, 0
+    while True:
+        obs, r, term, trunc, info = env.step(2)
+        steps += 1
+        if term or trunc:
+            break
+        assert math.isclose(r, 0.08, rel_tol=1e-9)
+    assert term and not trunc and info["outcome"] == "collision" and r == -10.0
+
+
+def test_vector_env_steps_many_and_auto_resets():
+    vec = activeslam_py.VecEnv(4, world="four_static", seed=10)
+    obs = vec.reset()
+    assert obs.shape == (4, 24 * 3 + 2)
+    done_any = False
+    for _ in range(100):
+        obs, rew, term, trunc = vec.step([2, 2, 7, 7])
+        assert obs.shape == (4, 74) and rew.shape == (4,)
+        done_any |= bool(term.any() or trunc.any())
+    assert done_any  # straight ahead collides within 100 steps, and the env went on
+
+
+def test_bad_input_is_a_clear_error():
+    env = ActiveSlamEnv(world="four_static")
+    env.reset(seed=0)
+    for bad in (10, -1):
+        try:
+            env.step(bad)
+            raise AssertionError("accepted action %d" % bad)
+        except (IndexError, ValueError) as e:
+            assert "action index" in str(e)
+    try:
+        ActiveSlamEnv(world="/nonexistent.yaml")
+        raise AssertionError("accepted a missing world")
+    except ValueError as e:
+        assert "/nonexistent.yaml" in str(e)
+
+
+if __name__ == "__main__":
+    tests = [v for k, v in sorted(globals().items()) if k.startswith("test_")]
+    failed = 0
+    for t in tests:
+        try:
+            t()
+            print("PASS", t.__name__)
+        except Exception as e:  # report every failure, then fail the run
+            failed += 1
+            print("FAIL", t.__name__, type(e).__name__, e)
+    print("%d passed, %d failed" % (len(tests) - failed, failed))
+    sys.exit(1 if failed else 0)
