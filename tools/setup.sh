@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PKGS=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ca-certificates
   libbox2d-dev libeigen3-dev libopencv-dev libmrpt-dev mrpt-common
   liblcm-dev liblcm-bin
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
