@@ -10,6 +10,17 @@ namespace {
 
 namespace ch = bus::channel;
 
+sensors::LaserScan open_scan(std::int64_t utime) {
+  sensors::LaserScan s;
+  s.utime = utime;
+  s.angle_min_rad = -kPi;
+  s.angle_increment_rad = 2 * kPi / 8;
+  s.range_min_m = 0.15;
+  s.range_max_m = 12;
+  s.ranges_m.assign(8, std::numeric_limits<float>::infinity());
+  return s;
+}
+
 struct Rig {
   bus::Bus bus{bus::kInProcessUrl};
   std::int64_t clock = 0;
@@ -36,14 +47,7 @@ struct Rig {
   }
 
   void send_step(std::int64_t utime) {
-    sensors::LaserScan s;
-    s.utime = utime;
-    s.angle_min_rad = -kPi;
-    s.angle_increment_rad = 2 * kPi / 8;
-    s.range_min_m = 0.15;
-    s.range_max_m = 12;
-    s.ranges_m.assign(8, std::numeric_limits<float>::infinity());
-    bus.publish(ch::kScan, bus::to_lcm(s, 0.2));
+    bus.publish(ch::kScan, bus::to_lcm(open_scan(utime), 0.2));
     sensors::OdometryReading o;
     o.utime = utime;
     bus.publish(ch::kOdom, bus::to_lcm(o));
@@ -111,17 +115,6 @@ namespace activeslam::app {
 namespace {
 
 namespace ch = bus::channel;
-
-sensors::LaserScan open_scan(std::int64_t utime) {
-  sensors::LaserScan s;
-  s.utime = utime;
-  s.angle_min_rad = -kPi;
-  s.angle_increment_rad = 2 * kPi / 8;
-  s.range_min_m = 0.15;
-  s.range_max_m = 12;
-  s.ranges_m.assign(8, std::numeric_limits<float>::infinity());
-  return s;
-}
 
 // The planner knows the robot's pose only from POSE messages: whoever sends them.
 TEST(PlannerNode, SteersOnThePoseMessagesItReceives) {
