@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "activeslam/app/metrics.hpp"
 #include "activeslam/app/sim_node.hpp"
 #include "activeslam/bus/log.hpp"
 #include "activeslam/common/hash.hpp"
@@ -88,20 +89,6 @@ class Recorder {
 
 namespace {
 
-double rmse(const std::vector<Pose2>& a, const std::vector<Pose2>& b) {
-  const size_t n = std::min(a.size(), b.size());
-  if (n == 0) return 0.0;
-  double s = 0.0;
-  for (size_t i = 0; i < n; ++i) s += std::pow(a[i].x - b[i].x, 2) + std::pow(a[i].y - b[i].y, 2);
-  return std::sqrt(s / n);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 // Fills the estimation side of a record: estimates are at the utimes of steps 0..n-1.
 void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& est,
                    const slam::PoseEstimator& estimator) {
@@ -114,11 +101,11 @@ void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& es
                            rec.X_WR_true.begin() + std::min(rec.X_WR_true.size(), est.size()));
   std::vector<Pose2> odom(rec.X_WR_odom.begin(),
                           rec.X_WR_odom.begin() + std::min(rec.X_WR_odom.size(), est.size()));
-  rec.ate_online_rmse_m = rmse(rec.X_WR_est, truth);
-  rec.odom_ate_rmse_m = rmse(odom, truth);
+  rec.ate_online_rmse_m = position_rmse_m(rec.X_WR_est, truth);
+  rec.odom_ate_rmse_m = position_rmse_m(odom, truth);
   if (const auto* rbpf = dynamic_cast<const slam::RbpfSlam*>(&estimator)) {
     for (const auto& [t, p] : rbpf->most_likely_trajectory()) rec.X_WR_slam.push_back(p);
-    rec.ate_rmse_m = rmse(rec.X_WR_slam, truth);
+    rec.ate_rmse_m = position_rmse_m(rec.X_WR_slam, truth);
     rec.slam_update_ms_median = median(rbpf->stats().update_ms);
   } else {
     rec.X_WR_slam = rec.X_WR_est;

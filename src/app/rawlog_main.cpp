@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "activeslam/app/metrics.hpp"
 #include "activeslam/app/outputs.hpp"
 #include "activeslam/slam/rawlog.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
@@ -85,15 +86,9 @@ int main(int argc, char** argv) {
       while (j + 1 < gt.size() && std::fabs(gt[j + 1].first - t) <= std::fabs(gt[j].first - t)) ++j;
       gt_at.push_back(gt[j].second);
     }
-    for (size_t k = 0; k < est.size(); ++k) {
-      ate += std::pow(est[k].x - gt_at[k].x, 2) + std::pow(est[k].y - gt_at[k].y, 2);
-      odom_ate += std::pow(odom[k].x - gt_at[k].x, 2) + std::pow(odom[k].y - gt_at[k].y, 2);
-    }
-    ate = std::sqrt(ate / est.size());
-    odom_ate = std::sqrt(odom_ate / est.size());
+    ate = app::position_rmse_m(est, gt_at);
+    odom_ate = app::position_rmse_m(odom, gt_at);
   }
-  std::vector<double> ms = slam.stats().update_ms;
-  std::sort(ms.begin(), ms.end());
   const Pose2 last = est.back();
   try {
     app::write_tum(out_dir + "/trajectory_slam.tum", utime, est);
@@ -112,7 +107,7 @@ int main(int argc, char** argv) {
         {"final_pose", {{"x_m", last.x}, {"y_m", last.y}, {"yaw_deg", last.yaw * 180 / kPi}}},
         {"final_odometry", {{"x_m", odom.back().x}, {"y_m", odom.back().y},
                             {"yaw_deg", odom.back().yaw * 180 / kPi}}},
-        {"slam_update_ms_median", ms.empty() ? 0.0 : ms[ms.size() / 2]},
+        {"slam_update_ms_median", app::median(slam.stats().update_ms)},
         {"wall_time_s", wall_s},
     };
     if (!gt_at.empty()) {

@@ -38,14 +38,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(cli, argc, argv);
 
   if (!world_arg.empty()) {
-    try {
-      const std::string estimator = params.estimator;
-      params = app::nav_params_for(sim::load_world_file(sim::resolve_world_path(world_arg)));
-      params.estimator = estimator;
-    } catch (const sim::WorldError& e) {
-      std::cerr << "activeslam_replay: invalid world: " << e.what() << '\n';
-      return 2;
-    }
+    const auto world = app::load_world_or_report(world_arg, "activeslam_replay");
+    if (!world) return 2;
+    const std::string estimator = params.estimator;
+    params = app::nav_params_for(*world);
+    params.estimator = estimator;
   }
   bus::LogContents log;
   try {

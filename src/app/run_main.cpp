@@ -64,13 +64,9 @@ int main(int argc, char** argv) {
                  "traffic on this URL, e.g. to watch with lcm-spy (default: none)");
   CLI11_PARSE(cli, argc, argv);
 
-  sim::WorldSpec world;
-  try {
-    world = sim::load_world_file(sim::resolve_world_path(world_arg));
-  } catch (const sim::WorldError& e) {
-    std::cerr << "activeslam_run: invalid world: " << e.what() << '\n';
-    return 2;
-  }
+  const auto loaded = app::load_world_or_report(world_arg, "activeslam_run");
+  if (!loaded) return 2;
+  sim::WorldSpec world = *loaded;
   if (validate) {
     if (!quiet)
       std::cout << world.source << ": valid (" << world.obstacles.size() << " obstacles, room "

@@ -47,13 +47,9 @@ int main(int argc, char** argv) {
   cli.add_flag("--quiet", quiet, "no summary");
   CLI11_PARSE(cli, argc, argv);
 
-  sim::WorldSpec world;
-  try {
-    world = sim::load_world_file(sim::resolve_world_path(world_arg));
-  } catch (const sim::WorldError& e) {
-    std::cerr << "activeslam_sim: invalid world: " << e.what() << '\n';
-    return 2;
-  }
+  const auto loaded = app::load_world_or_report(world_arg, "activeslam_sim");
+  if (!loaded) return 2;
+  sim::WorldSpec world = *loaded;
   if (max_steps > 0) world.max_steps = max_steps;
   app::install_stop_handlers();
 

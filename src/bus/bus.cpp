@@ -64,7 +64,7 @@ std::uint64_t Bus::total_handler_errors() const {
 void Bus::drop(const std::string& channel, ChannelStats& st, const std::string& why) {
   ++st.dropped;
   st.last_error = why;
-  warn(channel, st.dropped + st.handler_errors,
+  warn(st.dropped + st.handler_errors,
        "warning: dropped a message on " + channel + ": " + why + " (" +
            std::to_string(st.dropped) + " dropped on " + channel + " so far)");
 }
@@ -76,13 +76,12 @@ void Bus::call(const std::string& channel, ChannelStats& st, const std::function
   } catch (const std::exception& e) {
     ++st.handler_errors;
     st.last_error = e.what();
-    warn(channel, st.dropped + st.handler_errors,
+    warn(st.dropped + st.handler_errors,
          "warning: the handler of a message on " + channel + " failed: " + e.what());
   }
 }
 
-void Bus::warn(const std::string& channel, std::uint64_t nth, const std::string& text) {
-  (void)channel;
+void Bus::warn(std::uint64_t nth, const std::string& text) {
   if (nth <= 5 || nth % 1000 == 0) warn_(text);
 }
 

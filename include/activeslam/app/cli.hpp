@@ -7,9 +7,12 @@
 #include <chrono>
 #include <csignal>
 #include <cstdint>
+#include <iostream>
+#include <optional>
 #include <string>
 
 #include "activeslam/app/nav_node.hpp"
+#include "activeslam/sim/world_io.hpp"
 
 namespace activeslam::app {
 
@@ -26,6 +29,17 @@ inline void install_stop_handlers() {
   auto on_signal = [](int) { g_stop_requested = 1; };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+}
+
+/// Reads a --world argument (resolve_world_path, load_world_file). On a bad world prints
+/// "<tool>: invalid world: <file>: <field>: ..." and returns nothing.
+inline std::optional<sim::WorldSpec> load_world_or_report(const std::string& arg, const char* tool) {
+  try {
+    return sim::load_world_file(sim::resolve_world_path(arg));
+  } catch (const sim::WorldError& e) {
+    std::cerr << tool << ": invalid world: " << e.what() << '\n';
+    return std::nullopt;
+  }
 }
 
 /// Adds --estimator and --slam-config (and --seed unless `with_seed` is false) for `params`.

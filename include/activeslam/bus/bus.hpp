@@ -139,7 +139,7 @@ class Bus {
 
   void drop(const std::string& channel, ChannelStats& st, const std::string& why);
   void call(const std::string& channel, ChannelStats& st, const std::function<void()>& f);
-  void warn(const std::string& channel, std::uint64_t nth, const std::string& text);
+  void warn(std::uint64_t nth, const std::string& text);
 
   std::string url_;
   std::unique_ptr<lcm::LCM> lcm_;
