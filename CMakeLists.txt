@@ -20,7 +20,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mrpt-slam REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Threads REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 
 add_compile_options(-Wall -Wextra)
 
@@ -66,6 +67,7 @@ add_library(activeslam_core
   src/nav/goal_seeker.cpp
   src/policy/observation.cpp
   src/policy/actions.cpp
+  src/policy/q_policy.cpp
   src/bus/bus.cpp
   src/bus/messages.cpp
   src/bus/log.cpp
@@ -81,9 +83,10 @@ add_library(activeslam_core
   src/app/nav_node.cpp
 )
 target_include_directories(activeslam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn)
 target_compile_definitions(activeslam_core PRIVATE
-  ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds")
+  ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
+    ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 add_executable(activeslam_run src/app/run_main.cpp)
 target_link_libraries(activeslam_run PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -99,6 +102,9 @@ target_link_libraries(activeslam_nav PRIVATE activeslam_core CLI11::CLI11)
 
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
 target_link_libraries(activeslam_rawlog PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(activeslam_policy_eval src/app/policy_eval_main.cpp)
+target_link_libraries(activeslam_policy_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(activeslam_replay src/app/replay_main.cpp)
 target_link_libraries(activeslam_replay PRIVATE activeslam_core CLI11::CLI11)
@@ -127,5 +133,6 @@ if(ACTIVESLAM_BUILD_BENCH)
   add_executable(activeslam_bench tests/bench/activeslam_bench.cpp)
   target_link_libraries(activeslam_bench PRIVATE activeslam_core benchmark::benchmark)
   target_compile_definitions(activeslam_bench PRIVATE
-    ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds")
+    ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
+    ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 endif()

@@ -12,8 +12,21 @@ using namespace activeslam;
 namespace {
 
 app::TrainingEnvParams make_params(const std::string& world, const std::string& reward,
-                                   int sectors, int stack, bool with_goal) {
+                                   int sectors, int stack, bool with_goal,
+                                   const py::dict& reward_params = {}) {
   app::TrainingEnvParams p;
+  for (const auto& kv : reward_params) {
+    const std::string k = py::str(kv.first);
+    const double v = kv.second.cast<double>();
+    if (k == "collision_penalty") p.reward_params.collision_penalty = v;
+    else if (k == "progress_weight") p.reward_params.progress_weight = v;
+    else if (k == "arrival_bonus") p.reward_params.arrival_bonus = v;
+    else if (k == "step_cost") p.reward_params.step_cost = v;
+    else if (k == "clearance_safe_m") p.reward_params.clearance_safe_m = v;
+    else if (k == "clearance_weight") p.reward_params.clearance_weight = v;
+    else throw std::invalid_argument("unknown reward parameter '" + k + "' (known: collision_penalty, "
+                                     "progress_weight, arrival_bonus, step_cost, clearance_safe_m, clearance_weight)");
+  }
   p.world = world;
   if (reward == "paper") p.reward = policy::RewardKind::kPaper;
   else if (reward == "goal") p.reward = policy::RewardKind::kGoal;
@@ -24,8 +37,10 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
   return p;
 }
 
+// Shapes are passed as containers throughout: pybind11 2.10's array_t(count, ptr) gives
+// stride 0, every element reading the first.
 py::array_t<float> to_array(const std::vector<float>& v) {
-  return py::array_t<float>(static_cast<py::ssize_t>(v.size()), v.data());
+  return py::array_t<float>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())}, v.data());
 }
 
 // N environments; step() takes N actions and returns arrays, resetting finished ones.
@@ -34,6 +49,7 @@ class VecEnv {
   VecEnv(int n, const app::TrainingEnvParams& p, std::uint64_t seed) {
     if (n < 1) throw std::invalid_argument("VecEnv needs at least one environment");
     for (int i = 0; i < n; ++i) envs_.emplace_back(std::make_unique<app::TrainingEnv>(p));
+    final_.resize(static_cast<size_t>(n));
     next_seed_ = seed;
   }
   py::array_t<float> reset() {
@@ -52,8 +68,10 @@ class VecEnv {
                                   std::to_string(actions.size()));
     const auto n = static_cast<py::ssize_t>(envs_.size());
     py::array_t<float> obs({n, static_cast<py::ssize_t>(envs_[0]->observation_size())});
-    py::array_t<double> rew(n);
-    py::array_t<bool> term(n), trunc(n);
+    const std::vector<py::ssize_t> shape{n};
+    py::array_t<double> rew(shape);
+    py::array_t<bool> term(shape), trunc(shape);
+    py::list outcomes;
     auto o = obs.mutable_unchecked<2>();
     auto r = rew.mutable_unchecked<1>();
     auto te = term.mutable_unchecked<1>();
@@ -63,17 +81,31 @@ class VecEnv {
       r(i) = s.reward;
       te(i) = s.terminated;
       tr(i) = s.truncated;
+      outcomes.append(s.outcome);
       // Auto-reset, as Gymnasium's vector environments do; the returned observation is the
-      // first of the next episode.
-      if (s.terminated || s.truncated) s.observation = envs_[i]->reset(next_seed_++);
+      // first of the next episode, and the finished one's last is kept for final_observation.
+      if (s.terminated || s.truncated) {
+        final_[i] = s.observation;
+        s.observation = envs_[i]->reset(next_seed_++);
+      }
       for (size_t k = 0; k < s.observation.size(); ++k) o(i, k) = s.observation[k];
     }
-    return py::make_tuple(obs, rew, term, trunc);
+    return py::make_tuple(obs, rew, term, trunc, outcomes);
+  }
+  // The last observation of environment i's most recent finished episode.
+  py::array_t<float> final_observation(int i) const {
+    if (i < 0 || i >= size())
+      throw std::out_of_range("environment index " + std::to_string(i) + " is not in [0, " +
+                              std::to_string(size()) + ")");
+    if (final_[static_cast<size_t>(i)].empty())
+      throw std::logic_error("environment " + std::to_string(i) + " has not finished an episode");
+    return to_array(final_[static_cast<size_t>(i)]);
   }
   int size() const { return static_cast<int>(envs_.size()); }
 
  private:
   std::vector<std::unique_ptr<app::TrainingEnv>> envs_;
+  std::vector<std::vector<float>> final_;
   std::uint64_t next_seed_ = 0;
 };
 
@@ -82,6 +114,13 @@ class VecEnv {
 PYBIND11_MODULE(activeslam_py, m) {
   m.doc() = "activeslam's simulator as a training environment";
   m.attr("num_actions") = policy::kNumActions;
+  {
+    const policy::RewardParams d;
+    m.attr("default_reward_params") = py::dict(
+        py::arg("collision_penalty") = d.collision_penalty, py::arg("progress_weight") = d.progress_weight,
+        py::arg("arrival_bonus") = d.arrival_bonus, py::arg("step_cost") = d.step_cost,
+        py::arg("clearance_safe_m") = d.clearance_safe_m, py::arg("clearance_weight") = d.clearance_weight);
+  }
   m.def("action", [](int i) { const auto& a = policy::action(i); return py::make_tuple(a.v_mps, a.omega_radps); });
   py::class_<app::TrainingEnv>(m, "Env")
       .def(py::init([](const std::string& world, const std::string& reward, int sectors,
@@ -99,13 +138,16 @@ PYBIND11_MODULE(activeslam_py, m) {
       });
   py::class_<VecEnv>(m, "VecEnv")
       .def(py::init([](int n, const std::string& world, const std::string& reward, int sectors,
-                       int stack, bool with_goal, std::uint64_t seed) {
-             return std::make_unique<VecEnv>(n, make_params(world, reward, sectors, stack, with_goal), seed);
+                       int stack, bool with_goal, std::uint64_t seed, const py::dict& reward_params) {
+             return std::make_unique<VecEnv>(
+                 n, make_params(world, reward, sectors, stack, with_goal, reward_params), seed);
            }),
            py::arg("n"), py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
-           py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0)
+           py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0,
+           py::arg("reward_params") = py::dict())
       .def("reset", &VecEnv::reset)
-      .def("step", &VecEnv::step)
+      .def("step", &VecEnv::step, "-> (observations, rewards, terminated, truncated, outcomes)")
+      .def("final_observation", &VecEnv::final_observation, py::arg("index"))
       .def_property_readonly("num_envs", &VecEnv::size);
   py::register_exception<sim::WorldError>(m, "WorldError", PyExc_ValueError);
 }

@@ -13,6 +13,7 @@ add_executable(activeslam_tests
   nav/goal_seeker_test.cpp
   policy/observation_test.cpp
   policy/actions_test.cpp
+  policy/q_policy_test.cpp
   app/episode_test.cpp
   app/nav_node_test.cpp
   bus/bus_test.cpp
@@ -22,6 +23,7 @@ add_executable(activeslam_tests
 target_link_libraries(activeslam_tests PRIVATE activeslam_core GTest::gtest_main)
 target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+  ACTIVESLAM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   ACTIVESLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(activeslam_tests DISCOVERY_TIMEOUT 60)
 

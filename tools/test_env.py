@@ -50,10 +50,30 @@ def test_vector_env_steps_many_and_auto_resets():
     assert obs.shape == (4, 24 * 3 + 2)
     done_any = False
     for _ in range(100):
-        obs, rew, term, trunc = vec.step([2, 2, 7, 7])
-        assert obs.shape == (4, 74) and rew.shape == (4,)
+        obs, rew, term, trunc, outcomes = vec.step([2, 2, 7, 7])
+        assert obs.shape == (4, 74) and rew.shape == (4,) and len(outcomes) == 4
+        for i in np.flatnonzero(term | trunc):
+            assert outcomes[i] in ("collision", "goal", "timeout")
+            # The finished episode's last frame differs from the next episode's first.
+            assert not np.array_equal(vec.final_observation(int(i)), obs[i])
         done_any |= bool(term.any() or trunc.any())
     assert done_any  # straight ahead collides within 100 steps, and the env went on
+
+
+def test_vector_env_elements_are_their_own():
+    # Different random worlds and actions give different rewards in each slot (a stride-0
+    # array once made every slot read the last environment's value).
+    vec = activeslam_py.VecEnv(3, world="", seed=10**9)
+    vec.reset()
+    _, rew, term, trunc, _ = vec.step([0, 2, 4])
+    assert rew.strides == (8,) and term.strides == (1,) and trunc.strides == (1,)
+    assert len(set(rew.tolist())) == 3
+    for i, seed in enumerate(range(10**9, 10**9 + 3)):
+        env = activeslam_py.Env(world="")
+        obs = env.reset(seed)
+        assert obs.strides == (4,) and len(set(obs.tolist())) > 3
+        assert np.array_equal(obs, activeslam_py.VecEnv(1, world="", seed=seed).reset()[0])
+        assert env.step([0, 2, 4][i])[1] == rew[i]
 
 
 def test_bad_input_is_a_clear_error():

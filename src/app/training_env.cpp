@@ -27,6 +27,7 @@ std::vector<float> TrainingEnv::observe() {
 std::vector<float> TrainingEnv::reset(std::uint64_t seed) {
   const sim::WorldSpec w = fixed_world_ ? *fixed_world_ : sim::generate_random_world(p_.random, seed);
   sim_ = std::make_unique<sim::Simulator>(w, seed);
+  sim_->set_goal_ends_episode(p_.reward == policy::RewardKind::kGoal);
   builder_.reset();
   over_ = false;
   return observe();
@@ -47,10 +48,12 @@ EnvStep TrainingEnv::step(int index) {
   o.reached_goal = r.outcome == sim::Outcome::kGoal;
   o.goal_distance_before_m = distance({before.x, before.y}, w.goal.position);
   o.goal_distance_after_m = distance({after.x, after.y}, w.goal.position);
+  // The true clearance: the reward is for training only, the policy never sees it.
+  if (p_.reward_params.clearance_weight != 0.0) o.clearance_m = sim_->clearance_m();
   EnvStep s;
   s.reward = policy::reward(p_.reward, o, p_.reward_params);
   s.outcome = sim::to_string(r.outcome);
-  s.terminated = o.collided || (o.reached_goal && p_.reward == policy::RewardKind::kGoal);
+  s.terminated = o.collided || o.reached_goal;  // goals end only goal-reward episodes
   s.truncated = !s.terminated && r.done();
   over_ = r.done();
   s.observation = observe();

@@ -18,6 +18,7 @@ double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p) {
   if (kind == RewardKind::kPaper) return s.v_mps * std::cos(s.omega_radps) * s.dt_s;
   double r = p.progress_weight * (s.goal_distance_before_m - s.goal_distance_after_m) + p.step_cost;
   if (s.reached_goal) r += p.arrival_bonus;
+  if (s.clearance_m < p.clearance_safe_m) r -= p.clearance_weight * (p.clearance_safe_m - s.clearance_m);
   return r;
 }
 

@@ -66,6 +66,7 @@ struct Simulator::Impl : sensors::RayCaster {
   GroundTruth truth;
   sensors::LaserScan scan;
   double v_applied = 0.0, omega_applied = 0.0;
+  bool goal_ends_episode = true;
 
   Impl(const WorldSpec& w)
       : world(w), lidar(w.lidar), odometry(w.odometry) {
@@ -264,7 +265,7 @@ struct Simulator::Impl : sensors::RayCaster {
     if (hit) {
       result.outcome = Outcome::kCollision;
       result.collided_with = fixture_labels.at(hit->GetUserData().pointer - 2);
-    } else if (to_goal <= world.goal.tolerance_m) {
+    } else if (goal_ends_episode && to_goal <= world.goal.tolerance_m) {
       result.outcome = Outcome::kGoal;
     } else if (result.step >= world.max_steps) {
       result.outcome = Outcome::kTimeout;
@@ -280,6 +281,8 @@ Simulator::Simulator(const WorldSpec& world, std::uint64_t seed)
 Simulator::~Simulator() = default;
 
 void Simulator::reset(std::uint64_t seed) { impl_->build(seed); }
+
+void Simulator::set_goal_ends_episode(bool ends) { impl_->goal_ends_episode = ends; }
 
 const StepResult& Simulator::step(const VelocityCommand& cmd) {
   impl_->step(cmd);

@@ -28,7 +28,7 @@ struct EnvStep {
   std::vector<float> observation;
   double reward = 0.0;
   bool terminated = false;  ///< collision, or (goal reward) the goal reached
-  bool truncated = false;   ///< max_steps, or (paper reward) the goal reached: no penalty
+  bool truncated = false;   ///< max_steps (the paper reward has no goal: it runs to here)
   std::string outcome;      ///< running, goal, collision, timeout
 };
 

@@ -34,6 +34,11 @@ struct RewardParams {
   double progress_weight = 10.0;      ///< goal: per metre closer to the goal
   double arrival_bonus = 10.0;        ///< goal: on reaching it
   double step_cost = -0.01;           ///< goal: per step, so that dawdling costs
+  /// goal: a penalty of clearance_weight * (clearance_safe_m - clearance) per step while the
+  /// robot's surface is closer than clearance_safe_m to an obstacle (0 switches it off). The
+  /// collision penalty alone arrives too late to teach keeping a margin.
+  double clearance_safe_m = 0.0;
+  double clearance_weight = 0.0;      ///< per metre inside clearance_safe_m
 };
 
 struct StepOutcome {
@@ -42,6 +47,7 @@ struct StepOutcome {
   bool reached_goal = false;
   double goal_distance_before_m = 0.0;
   double goal_distance_after_m = 0.0;
+  double clearance_m = 1e9;           ///< robot surface to the nearest obstacle, after the step
 };
 
 double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p = {});

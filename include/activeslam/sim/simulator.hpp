@@ -64,6 +64,10 @@ class Simulator : public sensors::RayCaster {
   /// std::logic_error when the episode is already over.
   const StepResult& step(const VelocityCommand& cmd);
 
+  /// Whether reaching the goal ends the episode (default true). The paper's obstacle-
+  /// avoidance task has no goal: with its reward an episode runs to collision or max_steps.
+  void set_goal_ends_episode(bool ends);
+
   const WorldSpec& world() const;
   const StepResult& last_result() const;
   const GroundTruth& ground_truth() const;

@@ -1,0 +1,63 @@
+#pragma once
+// A trained Q-network (ONNX, run through OpenCV's DNN module) and its model card. The card
+// is a YAML file beside the network (models/d3qn_goal.yaml for models/d3qn_goal.onnx) that
+// says what the network expects: the observation layout and normalisation, the action table,
+// the reward it was trained on. Loading checks the card against the network and against this
+// build's action table, so a stale or swapped model fails at start-up with a clear error
+// instead of steering the robot with the wrong inputs.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "activeslam/policy/actions.hpp"
+#include "activeslam/policy/observation.hpp"
+
+namespace activeslam::policy {
+
+struct ModelCard {
+  std::string name;                ///< e.g. d3qn_goal
+  std::string algo;                ///< dqn | ddqn | d3qn
+  RewardKind reward = RewardKind::kGoal;
+  std::string onnx_path;           ///< resolved against the card's folder
+  std::uint64_t onnx_fnv1a64 = 0;  ///< of the ONNX file's bytes
+  int observation_size = 0;
+  ObservationParams observation;
+  std::vector<Action> actions;     ///< must equal kActions
+  std::string card_path;
+};
+
+/// Reads a card strictly (unknown keys rejected by name). Throws ConfigError naming the file,
+/// field and value.
+ModelCard load_model_card(const std::string& card_path);
+
+/// "models/d3qn_goal.onnx", "models/d3qn_goal.yaml" or "models/d3qn_goal" -> the card's path.
+std::string card_path_for(const std::string& model_path);
+
+class QPolicy {
+ public:
+  /// Loads the card and its network. Throws ConfigError on a missing, corrupt or mismatched
+  /// model: a missing file, an unreadable ONNX file, a hash that differs from the card's, an
+  /// input size or output count that differs from the card's, an action table that differs
+  /// from this build's.
+  explicit QPolicy(const std::string& model_path);
+  ~QPolicy();
+  QPolicy(QPolicy&&) noexcept;
+  QPolicy& operator=(QPolicy&&) noexcept;
+
+  const ModelCard& card() const;
+
+  /// Q-values of one observation. Throws std::invalid_argument on a wrong size or a
+  /// non-finite entry (the builder never makes one; a bug upstream must not steer).
+  std::array<float, kNumActions> q_values(const std::vector<float>& observation);
+  /// The greedy action.
+  int act(const std::vector<float>& observation);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace activeslam::policy

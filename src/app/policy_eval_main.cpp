@@ -1,0 +1,158 @@
+// activeslam_policy_eval: runs a trained Q-network (ONNX through OpenCV DNN, the same
+// QPolicy the robot runs) greedily on held-out random worlds, with the ground-truth pose, and
+// reports how often it reaches the goal, collides or times out. Both cores: the episodes are
+// split between threads, each with its own environment and network; the result does not
+// depend on the thread count.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "activeslam/app/training_env.hpp"
+#include "activeslam/common/config_error.hpp"
+#include "activeslam/policy/q_policy.hpp"
+
+using namespace activeslam;
+
+namespace {
+
+struct EpisodeResult {
+  std::uint64_t seed = 0;
+  std::string outcome;
+  int steps = 0;
+  double reward = 0.0;
+  double min_clearance_m = 0.0;
+  int people = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"activeslam_policy_eval: a trained policy on held-out random worlds"};
+  std::string model, out;
+  int episodes = 200, threads = 2;
+  // Training world seeds are seed * 10^9 + k for small run seeds; these start far above.
+  std::uint64_t seed_base = 1ULL << 62;
+  sim::RandomWorldParams worlds;
+  cli.add_option("--model", model, "model: models/NAME.onnx, its card NAME.yaml, or NAME")->required();
+  cli.add_option("--episodes", episodes, "episodes (one random world each)")->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  cli.add_option("--seed-base", seed_base, "first world seed (training never uses seeds >= 2^62)")
+      ->capture_default_str();
+  cli.add_option("--threads", threads, "worker threads")->capture_default_str()->check(CLI::Range(1, 64));
+  cli.add_option("--people-max", worlds.people_max, "most walking people per world")->capture_default_str();
+  cli.add_option("--static-max", worlds.static_max, "most static obstacles per world")->capture_default_str();
+  cli.add_option("--out", out, "write the results as JSON here");
+  bool quiet = false;
+  cli.add_flag("--quiet", quiet, "no progress line");
+  CLI11_PARSE(cli, argc, argv);
+
+  policy::ModelCard card;
+  try {
+    card = policy::QPolicy(model).card();  // loads and checks once before the threads start
+  } catch (const std::exception& e) {
+    std::cerr << "activeslam_policy_eval: " << e.what() << '\n';
+    return 2;
+  }
+  app::TrainingEnvParams env_params;
+  env_params.random = worlds;
+  env_params.observation = card.observation;
+  env_params.reward = card.reward;
+
+  std::vector<EpisodeResult> results(static_cast<size_t>(episodes));
+  std::atomic<int> next{0}, done{0};
+  std::mutex err_mu;
+  std::string error;
+  auto worker = [&] {
+    try {
+      policy::QPolicy q(model);
+      app::TrainingEnv env(env_params);
+      for (int i = next++; i < episodes; i = next++) {
+        EpisodeResult r;
+        r.seed = seed_base + static_cast<std::uint64_t>(i);
+        std::vector<float> obs = env.reset(r.seed);
+        for (const auto& o : env.simulator().world().obstacles)
+          r.people += o.type == sim::ObstacleType::kPerson;
+        r.min_clearance_m = env.simulator().clearance_m();
+        while (true) {
+          app::EnvStep s = env.step(q.act(obs));
+          r.reward += s.reward;
+          ++r.steps;
+          r.min_clearance_m = std::min(r.min_clearance_m, env.simulator().clearance_m());
+          if (s.terminated || s.truncated) {
+            r.outcome = s.outcome;
+            break;
+          }
+          obs = std::move(s.observation);
+        }
+        results[static_cast<size_t>(i)] = r;
+        const int d = ++done;
+        if (!quiet && (d % 20 == 0 || d == episodes)) std::cerr << "\r" << d << "/" << episodes << std::flush;
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(err_mu);
+      error = e.what();
+      next = episodes;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (!quiet) std::cerr << '\n';
+  if (!error.empty()) {
+    std::cerr << "activeslam_policy_eval: " << error << '\n';
+    return 1;
+  }
+
+  int goal = 0, collision = 0, timeout = 0, with_people = 0, collided_with_people = 0;
+  double steps = 0, reward = 0, clearance = 0;
+  nlohmann::json per = nlohmann::json::array();
+  for (const auto& r : results) {
+    goal += r.outcome == "goal";
+    collision += r.outcome == "collision";
+    timeout += r.outcome == "timeout";
+    with_people += r.people > 0;
+    collided_with_people += r.people > 0 && r.outcome == "collision";
+    steps += r.steps;
+    reward += r.reward;
+    clearance += r.min_clearance_m;
+    per.push_back({{"seed", r.seed}, {"outcome", r.outcome}, {"steps", r.steps},
+                   {"reward", r.reward}, {"min_clearance_m", r.min_clearance_m}, {"people", r.people}});
+  }
+  const double n = episodes;
+  nlohmann::json j = {
+      {"model", card.name}, {"algo", card.algo},
+      {"reward", card.reward == policy::RewardKind::kGoal ? "goal" : "paper"},
+      {"episodes", episodes}, {"seed_base", seed_base},
+      {"worlds", {{"static_min", worlds.static_min}, {"static_max", worlds.static_max},
+                  {"people_min", worlds.people_min}, {"people_max", worlds.people_max}}},
+      {"success_rate", goal / n}, {"collision_rate", collision / n}, {"timeout_rate", timeout / n},
+      // The paper reward has no goal: surviving is reaching max_steps without a collision.
+      {"survival_rate", (n - collision) / n},
+      {"episodes_with_people", with_people}, {"collisions_with_people_present", collided_with_people},
+      {"mean_steps", steps / n}, {"mean_reward", reward / n}, {"mean_min_clearance_m", clearance / n},
+      {"per_episode", per}};
+  std::cout << std::fixed << std::setprecision(3) << card.name << " (" << card.algo << ", "
+            << j["reward"].get<std::string>() << " reward) on " << episodes
+            << " held-out worlds from seed " << seed_base << ":\n"
+            << "  goal " << goal / n << "  collision " << collision / n << "  timeout "
+            << timeout / n << "  mean steps " << steps / n << "  mean reward " << reward / n
+            << "  mean min clearance " << clearance / n << " m\n";
+  if (!out.empty()) {
+    std::ofstream f(out);
+    f << j.dump(2) << '\n';
+    if (!f) {
+      std::cerr << "activeslam_policy_eval: cannot write " << out << '\n';
+      return 1;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,217 @@
+#include "activeslam/policy/q_policy.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include "../common/yaml_reader.hpp"
+#include "activeslam/common/hash.hpp"
+
+namespace activeslam::policy {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string hex64(std::uint64_t v) {
+  std::ostringstream s;
+  s << "0x" << std::hex;
+  s.width(16);
+  s.fill('0');
+  s << v;
+  return s.str();
+}
+
+std::string read_bytes(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", "cannot open the " + what);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+std::string card_path_for(const std::string& model_path) {
+  fs::path p(model_path);
+  // A bare name ("d3qn_goal") is looked up in the source tree's models/ folder.
+  if (!fs::exists(p) && p.parent_path().empty() && !p.has_extension()) {
+#ifdef ACTIVESLAM_MODELS_DIR
+    p = fs::path(ACTIVESLAM_MODELS_DIR) / p;
+#endif
+  }
+  if (p.extension() == ".yaml") return p.string();
+  if (p.extension() == ".onnx") return p.replace_extension(".yaml").string();
+  return p.string() + ".yaml";
+}
+
+ModelCard load_model_card(const std::string& card_path) {
+  const std::string text = read_bytes(card_path, "model card (a YAML file beside the .onnx)");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(card_path + ":" + std::to_string(e.mark.line + 1), "",
+                      "malformed YAML: " + e.msg);
+  }
+  if (!root || !root.IsMap()) throw ConfigError(card_path, "", "a model card must be a YAML map");
+  common::MapReader r(root, "", card_path);
+  r.expect_keys({"format", "name", "onnx", "onnx_fnv1a64", "algo", "reward", "reward_params",
+                 "observation", "actions", "outputs", "training", "export", "evaluation"});
+  ModelCard c;
+  c.card_path = card_path;
+  const std::string format = r.string("format");
+  if (format != "activeslam-policy-1")
+    r.fail("format", "expected activeslam-policy-1", r.get("format"));
+  c.name = r.string("name");
+  c.algo = r.string("algo");
+  if (c.algo != "dqn" && c.algo != "ddqn" && c.algo != "d3qn")
+    r.fail("algo", "expected dqn, ddqn or d3qn", r.get("algo"));
+  const std::string reward = r.string("reward");
+  if (reward == "paper") c.reward = RewardKind::kPaper;
+  else if (reward == "goal") c.reward = RewardKind::kGoal;
+  else r.fail("reward", "expected paper or goal", r.get("reward"));
+  const std::string onnx = r.string("onnx");
+  c.onnx_path = (fs::path(card_path).parent_path() / onnx).string();
+  {
+    const std::string h = r.string("onnx_fnv1a64");
+    try {
+      size_t used = 0;
+      if (h.rfind("0x", 0) != 0) throw std::invalid_argument("no 0x");
+      c.onnx_fnv1a64 = std::stoull(h.substr(2), &used, 16);
+      if (used != h.size() - 2) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      r.fail("onnx_fnv1a64", "expected a 64-bit hex number like 0x0123456789abcdef",
+             r.get("onnx_fnv1a64"));
+    }
+  }
+
+  common::MapReader o = r.map("observation");
+  o.expect_keys({"size", "sectors", "clip_range_m", "stack", "with_goal", "goal_distance_max_m",
+                 "layout"});
+  c.observation_size = o.integer("size", 0, 1, 100000);
+  if (!o.has("size")) o.fail_missing("size");
+  for (const char* k : {"sectors", "stack", "with_goal", "clip_range_m", "goal_distance_max_m"})
+    if (!o.has(k)) o.fail_missing(k);
+  c.observation.sectors = o.integer("sectors", 0, 1, 4096);
+  c.observation.stack = o.integer("stack", 0, 1, 64);
+  c.observation.with_goal = o.boolean("with_goal", true);
+  c.observation.clip_range_m = o.positive("clip_range_m");
+  c.observation.goal_distance_max_m = o.positive("goal_distance_max_m");
+  const int expected = ObservationBuilder(c.observation).size();
+  if (expected != c.observation_size)
+    o.fail(o.field("size"),
+           "does not match sectors * stack (+ 2 with the goal) = " + std::to_string(expected),
+           o.get("size"));
+
+  YAML::Node acts = r.get("actions");
+  if (!acts.IsSequence() || acts.size() != static_cast<size_t>(kNumActions))
+    r.fail("actions", "expected the " + std::to_string(kNumActions) + " [v_mps, omega_radps] pairs",
+           acts);
+  for (size_t i = 0; i < acts.size(); ++i) {
+    const std::string f = "actions[" + std::to_string(i) + "]";
+    const auto v = r.numbers(acts[i], f, 2);
+    const Action& mine = kActions[i];
+    // A network trained on another action table would pick the right index for the wrong
+    // motion: refuse it.
+    if (std::abs(v[0] - mine.v_mps) > 1e-6 || std::abs(v[1] - mine.omega_radps) > 1e-6)
+      r.fail(f, "differs from this build's action table (" + std::to_string(mine.v_mps) + ", " +
+                    std::to_string(mine.omega_radps) + ")",
+             acts[i]);
+    c.actions.push_back({v[0], v[1]});
+  }
+  if (r.integer("outputs", -1, 1, 1000) != kNumActions) {
+    if (!r.has("outputs")) r.fail_missing("outputs");
+    r.fail("outputs", "expected " + std::to_string(kNumActions), r.get("outputs"));
+  }
+  // Informational sections: free-form, but they must be maps if present.
+  for (const char* k : {"reward_params", "training", "export", "evaluation"})
+    if (r.has(k) && !r.get(k).IsMap()) r.fail(k, "expected a map", r.get(k));
+  return c;
+}
+
+struct QPolicy::Impl {
+  ModelCard card;
+  cv::dnn::Net net;
+  cv::Mat input;
+};
+
+QPolicy::QPolicy(const std::string& model_path) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.card = load_model_card(card_path_for(model_path));
+  const std::string bytes = read_bytes(m.card.onnx_path, "ONNX network named by the card");
+  const std::uint64_t h = fnv1a(bytes.data(), bytes.size());
+  if (h != m.card.onnx_fnv1a64)
+    throw ConfigError(m.card.onnx_path, "onnx_fnv1a64",
+                      "the network's hash " + hex64(h) + " differs from its card's " +
+                          hex64(m.card.onnx_fnv1a64) + " (" + m.card.card_path +
+                          "): a network and card from different exports");
+  try {
+    m.net = cv::dnn::readNetFromONNX(bytes.data(), bytes.size());
+  } catch (const cv::Exception& e) {
+    throw ConfigError(m.card.onnx_path, "", std::string("OpenCV cannot read the network: ") + e.what());
+  }
+  if (m.net.empty()) throw ConfigError(m.card.onnx_path, "", "OpenCV read an empty network");
+  m.net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  m.net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  m.input = cv::Mat(1, m.card.observation_size, CV_32F, cv::Scalar(0.5f));
+  // The card's shapes against the network's: one trial forward of an input of the card's size.
+  cv::Mat out;
+  try {
+    m.net.setInput(m.input);
+    out = m.net.forward();
+  } catch (const cv::Exception& e) {
+    throw ConfigError(m.card.onnx_path, "observation.size",
+                      "the network rejects an input of the card's size " +
+                          std::to_string(m.card.observation_size) + ": " + e.what());
+  }
+  if (out.total() != static_cast<size_t>(kNumActions))
+    throw ConfigError(m.card.onnx_path, "outputs",
+                      "the network gives " + std::to_string(out.total()) +
+                          " outputs for one observation, the card and this build " +
+                          std::to_string(kNumActions));
+  for (size_t i = 0; i < out.total(); ++i)
+    if (!std::isfinite(out.ptr<float>()[i]))
+      throw ConfigError(m.card.onnx_path, "", "the network returns non-finite Q-values "
+                        "(an ONNX opset OpenCV 4.6 runs incorrectly? export with opset 13-17)");
+}
+
+QPolicy::~QPolicy() = default;
+QPolicy::QPolicy(QPolicy&&) noexcept = default;
+QPolicy& QPolicy::operator=(QPolicy&&) noexcept = default;
+
+const ModelCard& QPolicy::card() const { return impl_->card; }
+
+std::array<float, kNumActions> QPolicy::q_values(const std::vector<float>& obs) {
+  Impl& m = *impl_;
+  if (obs.size() != static_cast<size_t>(m.card.observation_size))
+    throw std::invalid_argument("QPolicy: observation of size " + std::to_string(obs.size()) +
+                                ", the model " + m.card.name + " expects " +
+                                std::to_string(m.card.observation_size));
+  float* in = m.input.ptr<float>();
+  for (size_t i = 0; i < obs.size(); ++i) {
+    if (!std::isfinite(obs[i]))
+      throw std::invalid_argument("QPolicy: observation[" + std::to_string(i) + "] is " +
+                                  std::to_string(obs[i]));
+    in[i] = obs[i];
+  }
+  m.net.setInput(m.input);
+  const cv::Mat out = m.net.forward();
+  std::array<float, kNumActions> q{};
+  for (int i = 0; i < kNumActions; ++i) q[static_cast<size_t>(i)] = out.ptr<float>()[i];
+  return q;
+}
+
+int QPolicy::act(const std::vector<float>& obs) {
+  const auto q = q_values(obs);
+  int best = 0;
+  for (int i = 1; i < kNumActions; ++i)
+    if (q[static_cast<size_t>(i)] > q[static_cast<size_t>(best)]) best = i;
+  return best;
+}
+
+}  // namespace activeslam::policy

@@ -1,0 +1,195 @@
+#include "activeslam/policy/q_policy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "activeslam/common/config_error.hpp"
+#include "activeslam/common/hash.hpp"
+
+namespace activeslam::policy {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kModels = ACTIVESLAM_MODELS_DIR;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+void spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+
+std::string hex(std::uint64_t v) {
+  std::ostringstream s;
+  s << "0x" << std::hex;
+  s.width(16);
+  s.fill('0');
+  s << v;
+  return s.str();
+}
+
+// Every shipped model against PyTorch's Q-values for the same inputs (written at export).
+TEST(QPolicy, OpenCvReproducesPyTorchsQValuesForEveryShippedModel) {
+  int models = 0;
+  for (const char* required : {"d3qn_goal", "d3qn_paper"})
+    EXPECT_TRUE(fs::exists(kModels / (std::string(required) + ".yaml"))) << required;
+  for (const auto& e : fs::directory_iterator(kModels)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++models;
+    QPolicy q(e.path().string());
+    const int n = q.card().observation_size;
+    std::ifstream ref(kModels / (e.path().stem().string() + ".reference.csv"));
+    ASSERT_TRUE(ref) << "no reference for " << e.path();
+    std::string line;
+    int rows = 0;
+    double worst = 0.0;
+    while (std::getline(ref, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::vector<float> v;
+      std::stringstream ss(line);
+      for (std::string tok; std::getline(ss, tok, ',');) v.push_back(std::stof(tok));
+      ASSERT_EQ(v.size(), static_cast<size_t>(n + kNumActions)) << e.path();
+      const std::vector<float> obs(v.begin(), v.begin() + n);
+      const auto qv = q.q_values(obs);
+      for (int a = 0; a < kNumActions; ++a) {
+        const double d = std::abs(qv[static_cast<size_t>(a)] - v[static_cast<size_t>(n + a)]);
+        worst = std::max(worst, d);
+        EXPECT_LT(d, 1e-4) << e.path() << " row " << rows << " action " << a;
+      }
+      ++rows;
+    }
+    EXPECT_GE(rows, 32) << e.path();
+    std::cout << e.path().filename().string() << ": " << rows << " rows, max |dQ| " << worst << '\n';
+  }
+  EXPECT_GE(models, 2);
+}
+
+TEST(QPolicy, ActIsTheArgmaxAndBadObservationsThrow) {
+  QPolicy q((kModels / "d3qn_goal.onnx").string());
+  EXPECT_EQ(q.card().name, "d3qn_goal");
+  EXPECT_EQ(q.card().algo, "d3qn");
+  EXPECT_EQ(q.card().reward, RewardKind::kGoal);
+  std::vector<float> obs(static_cast<size_t>(q.card().observation_size), 0.8f);
+  const auto qv = q.q_values(obs);
+  const int a = q.act(obs);
+  for (float v : qv) EXPECT_LE(v, qv[static_cast<size_t>(a)]);
+  obs[3] = std::nanf("");
+  EXPECT_THROW(q.q_values(obs), std::invalid_argument);
+  obs.pop_back();
+  EXPECT_THROW(q.q_values(obs), std::invalid_argument);
+}
+
+TEST(QPolicy, CardPathForModelNames) {
+  EXPECT_EQ(card_path_for("x/m.onnx"), "x/m.yaml");
+  EXPECT_EQ(card_path_for("x/m.yaml"), "x/m.yaml");
+  EXPECT_EQ(card_path_for("d3qn_goal"), (kModels / "d3qn_goal.yaml").string());
+}
+
+// Bad models: a copy of the shipped one in a temporary folder, broken one way at a time.
+class BadModel : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("activeslam_bad_model_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    onnx_ = slurp(kModels / "d3qn_goal.onnx");
+    card_ = slurp(kModels / "d3qn_goal.yaml");
+    spit(dir_ / "m.onnx", onnx_);
+    card_ = replace(card_, "onnx: d3qn_goal.onnx", "onnx: m.onnx");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static std::string replace(std::string s, const std::string& from, const std::string& to) {
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) s.replace(at, from.size(), to);
+    return s;
+  }
+  // Loads dir_/m.yaml with `card`; returns the error message (empty if it loaded).
+  std::string load(const std::string& card) {
+    spit(dir_ / "m.yaml", card);
+    try {
+      QPolicy q((dir_ / "m.onnx").string());
+      return "";
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+  }
+  fs::path dir_;
+  std::string onnx_, card_;
+};
+
+TEST_F(BadModel, TheUnbrokenCopyLoads) { EXPECT_EQ(load(card_), ""); }
+
+TEST_F(BadModel, MissingCardOrNetwork) {
+  try {
+    QPolicy q((dir_ / "none.onnx").string());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("none.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("model card"), std::string::npos) << e.what();
+  }
+  fs::remove(dir_ / "m.onnx");
+  const std::string m = load(card_);
+  EXPECT_NE(m.find("m.onnx"), std::string::npos) << m;
+  EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
+}
+
+TEST_F(BadModel, ANetworkFromAnotherExportIsRefusedByItsHash) {
+  std::string other = onnx_;
+  other[other.size() / 2] ^= 0x01;  // one flipped bit in a weight
+  spit(dir_ / "m.onnx", other);
+  const std::string m = load(card_);
+  EXPECT_NE(m.find("onnx_fnv1a64"), std::string::npos) << m;
+  EXPECT_NE(m.find("differs from its card"), std::string::npos) << m;
+}
+
+TEST_F(BadModel, ACorruptNetworkIsAClearError) {
+  const std::string garbage = "this is not an ONNX protobuf \x01\x02\x03 at all";
+  spit(dir_ / "m.onnx", garbage);
+  const std::string h = hex(fnv1a(garbage.data(), garbage.size()));
+  const auto at = card_.find("onnx_fnv1a64: \"");
+  const std::string card = card_.substr(0, at) + "onnx_fnv1a64: \"" + h + "\"" +
+                           card_.substr(card_.find('\n', at));
+  const std::string m = load(card);
+  EXPECT_NE(m.find("OpenCV cannot read the network"), std::string::npos) << m;
+}
+
+TEST_F(BadModel, ACardWhoseInputSizeTheNetworkRejects) {
+  // 12 sectors: the card is self-consistent (12 * 3 + 2 = 38) but the network wants 74.
+  std::string card = replace(card_, "  sectors: 24", "  sectors: 12");
+  card = replace(card, "  size: 74", "  size: 38");
+  const std::string m = load(card);
+  EXPECT_NE(m.find("observation.size"), std::string::npos) << m;
+  EXPECT_NE(m.find("rejects an input of the card's size 38"), std::string::npos) << m;
+}
+
+TEST_F(BadModel, ACardThatContradictsItself) {
+  const std::string m = load(replace(card_, "  size: 74", "  size: 75"));
+  EXPECT_NE(m.find("observation.size"), std::string::npos) << m;
+  EXPECT_NE(m.find("74"), std::string::npos) << m;
+}
+
+TEST_F(BadModel, AnotherActionTable) {
+  const std::string m = load(replace(card_, "  - [0.4, 0.5235987755982988]", "  - [0.3, 0.5235987755982988]"));
+  EXPECT_NE(m.find("actions[0]"), std::string::npos) << m;
+  EXPECT_NE(m.find("action table"), std::string::npos) << m;
+}
+
+TEST_F(BadModel, UnknownKeysWrongOutputsAndMalformedYaml) {
+  std::string m = load(card_ + "temperature: 3\n");
+  EXPECT_NE(m.find("unknown key 'temperature'"), std::string::npos) << m;
+  m = load(replace(card_, "outputs: 10", "outputs: 9"));
+  EXPECT_NE(m.find("outputs"), std::string::npos) << m;
+  m = load(replace(card_, "format: activeslam-policy-1", "format: [unclosed"));
+  EXPECT_NE(m.find("malformed YAML"), std::string::npos) << m;
+  m = load(replace(card_, "algo: d3qn", "algo: ppo"));
+  EXPECT_NE(m.find("algo"), std::string::npos) << m;
+  EXPECT_NE(m.find("ppo"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace activeslam::policy

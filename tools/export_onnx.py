@@ -1,0 +1,210 @@
+"""Export a trained Q-network (tools/train_dqn.py's q.pt) to ONNX for OpenCV 4.6's DNN module,
+with its model card and parity reference.
+
+  .venv/bin/python tools/export_onnx.py runs/d3qn_goal_s1/q.pt --name d3qn_goal \
+      [--evaluation eval.json] [--out-dir models]
+
+writes models/NAME.onnx, models/NAME.yaml (the card the C++ loader checks) and
+models/NAME.reference.csv (observations and PyTorch's Q-values, for the parity test that
+runs without torch).
+
+Why the network is rewritten before export: OpenCV 4.6 throws in forward() on the dueling
+aggregation as torch exports it (an [N,1] + [N,10] broadcast), and returns NaN for opset 18.
+Q = V + A - mean(A) is linear in the streams' last hidden layers, so it folds exactly into one
+linear layer over the two streams' concatenated hidden units: the exported graph is a plain
+MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+
+import numpy as np
+import torch
+import torch.nn as nn
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from train_dqn import Settings, activeslam_py, make_network  # noqa: E402
+
+OPSET = 17
+CARD_FORMAT = "activeslam-policy-1"
+
+
+def fnv1a64(data: bytes) -> int:
+    h = 14695981039346656037
+    for b in data:
+        h ^= b
+        h = (h * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def fold(q: nn.Module) -> nn.Sequential:
+    """An equivalent plain MLP: dueling streams merged, the aggregation in the last layer."""
+    layers = [m for m in q.body]
+    if not q.dueling:
+        return nn.Sequential(*layers, q.head)
+    v1, v2 = q.value[0], q.value[2]
+    a1, a2 = q.advantage[0], q.advantage[2]
+    n_actions = a2.out_features
+    hidden = nn.Linear(v1.in_features, v1.out_features + a1.out_features)
+    out = nn.Linear(hidden.out_features, n_actions)
+    with torch.no_grad():
+        hidden.weight.copy_(torch.cat([v1.weight, a1.weight]))
+        hidden.bias.copy_(torch.cat([v1.bias, a1.bias]))
+        # Q_i = v2.w . hv + v2.b + (a2.w_i - mean_j a2.w_j) . ha + a2.b_i - mean_j a2.b_j
+        w_v = v2.weight.expand(n_actions, -1)
+        w_a = a2.weight - a2.weight.mean(dim=0, keepdim=True)
+        out.weight.copy_(torch.cat([w_v, w_a], dim=1))
+        out.bias.copy_(v2.bias + a2.bias - a2.bias.mean())
+    return nn.Sequential(*layers, hidden, nn.ReLU(), out)
+
+
+def reference_observations(s: Settings, n: int, seed: int) -> np.ndarray:
+    """Real observations from random play in random worlds, plus the extremes."""
+    env = activeslam_py.VecEnv(4, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
+                               with_goal=s.reward == "goal", seed=seed)
+    rng = np.random.default_rng(seed)
+    obs = [env.reset()]
+    while sum(len(o) for o in obs) < n - 2:
+        obs.append(env.step(rng.integers(0, activeslam_py.num_actions, 4).tolist())[0])
+    x = np.concatenate(obs)[: n - 2]
+    lo, hi = np.zeros((1, x.shape[1]), np.float32), np.ones((1, x.shape[1]), np.float32)
+    if s.reward == "goal":
+        lo[0, -1] = -1.0
+    return np.concatenate([x, lo, hi]).astype(np.float32)
+
+
+def yaml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)  # a JSON string is a YAML string
+    return str(v)
+
+
+def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_file: str,
+               onnx_hash: int, max_diff: float, evaluation: dict | None) -> None:
+    lines = [
+        f"# Model card of {name}: what the network expects and how it was made.",
+        "# Read by the C++ loader (src/policy/q_policy.cpp), which checks it against the network.",
+        f"format: {CARD_FORMAT}",
+        f"name: {name}",
+        f"onnx: {onnx_file}",
+        f'onnx_fnv1a64: "0x{onnx_hash:016x}"',
+        f"algo: {s.algo}",
+        f"reward: {s.reward}",
+        "reward_params:  # see README, Rewards",
+        f"  collision_penalty: {yaml_value(s.collision_penalty)}",
+    ]
+    if s.reward == "goal":
+        lines += [f"  progress_weight: {yaml_value(s.progress_weight)}  # per metre closer",
+                  f"  arrival_bonus: {yaml_value(s.arrival_bonus)}",
+                  f"  step_cost: {yaml_value(s.step_cost)}"]
+    else:
+        lines += ["  per_step: \"v cos(omega) dt\"", "  max_steps: 500"]
+    layout = (f"[{s.stack} frames newest first] x [{s.sectors} lidar sectors, sector 0 from -pi "
+              f"(behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]]")
+    if s.reward == "goal":
+        layout += " + [goal distance / goal_distance_max_m clipped to 1, goal bearing / pi]"
+    lines += [
+        "observation:",
+        f"  size: {n_obs}",
+        f"  sectors: {s.sectors}",
+        "  clip_range_m: 3.5",
+        f"  stack: {s.stack}",
+        f"  with_goal: {yaml_value(s.reward == 'goal')}",
+        "  goal_distance_max_m: 8.0",
+        f"  layout: {yaml_value(layout)}",
+        "actions:  # [v_mps, omega_radps], index = network output",
+    ]
+    for i in range(activeslam_py.num_actions):
+        v, w = activeslam_py.action(i)
+        lines.append(f"  - [{yaml_value(float(v))}, {yaml_value(float(w))}]")
+    lines += [
+        f"outputs: {activeslam_py.num_actions}",
+        "training:",
+        f"  steps: {ck['step']}",
+        f"  episodes: {ck['episodes']}",
+        f"  seed: {s.seed}",
+        f"  wall_time_s: {ck.get('wall_s', 0.0):.0f}",
+        f"  world_seeds: {yaml_value(f'{s.seed} * 10^9 + k, k = 0, 1, ...')}",
+        f"  settings: {yaml_value(json.dumps({k: v for k, v in vars(s).items() if k not in ('out', 'resume', 'progress')}))}",
+        f"  torch: {yaml_value(torch.__version__)}",
+        "export:",
+        f"  opset: {OPSET}",
+        "  exporter: \"torch.onnx.export, dynamo=False\"",
+        "  graph: \"plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer\"",
+        f"  max_abs_diff_folded_vs_trained: {max_diff:.3g}",
+    ]
+    if evaluation:
+        lines.append("evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)")
+        for k in ("episodes", "seed_base", "success_rate", "collision_rate", "timeout_rate",
+                  "survival_rate", "mean_steps", "mean_min_clearance_m"):
+            if k in evaluation:
+                lines.append(f"  {k}: {yaml_value(evaluation[k])}")
+        w = evaluation.get("worlds", {})
+        lines.append(f"  worlds: {yaml_value(json.dumps(w))}")
+        if "command" in evaluation:
+            lines.append(f"  command: {yaml_value(evaluation['command'])}")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("checkpoint", help="q.pt written by tools/train_dqn.py")
+    p.add_argument("--name", required=True, help="model name, e.g. d3qn_goal")
+    p.add_argument("--out-dir", default=os.path.join(os.path.dirname(__file__), "..", "models"))
+    p.add_argument("--evaluation", help="eval.json from activeslam_policy_eval, for the card")
+    p.add_argument("--reference-count", type=int, default=64)
+    a = p.parse_args()
+
+    ck = torch.load(a.checkpoint, weights_only=False)
+    s = Settings(**ck["settings"])
+    n_obs = ck["n_obs"]
+    q = make_network(s, n_obs)
+    q.load_state_dict(ck["q"])
+    q.eval()
+    flat = fold(q).eval()
+
+    x = torch.from_numpy(reference_observations(s, a.reference_count, seed=12345))
+    with torch.no_grad():
+        q_ref = q(x)
+        max_diff = float((flat(x) - q_ref).abs().max())
+    if not max_diff < 1e-5:
+        raise SystemExit(f"folding changed the Q-values by {max_diff}: a bug in fold()")
+
+    os.makedirs(a.out_dir, exist_ok=True)
+    onnx_file = a.name + ".onnx"
+    onnx_path = os.path.join(a.out_dir, onnx_file)
+    torch.onnx.export(flat, torch.zeros(1, n_obs), onnx_path, opset_version=OPSET, dynamo=False,
+                      input_names=["observation"], output_names=["q_values"])
+    with open(onnx_path, "rb") as f:
+        onnx_hash = fnv1a64(f.read())
+
+    evaluation = None
+    if a.evaluation:
+        with open(a.evaluation) as f:
+            evaluation = json.load(f)
+        if evaluation.get("model") != a.name:
+            raise SystemExit(f"{a.evaluation} evaluates '{evaluation.get('model')}', not '{a.name}'")
+    write_card(os.path.join(a.out_dir, a.name + ".yaml"), a.name, s, ck, n_obs, onnx_file,
+               onnx_hash, max_diff, evaluation)
+    # The parity reference: the *trained* network's Q-values, not the folded copy's.
+    ref_path = os.path.join(a.out_dir, a.name + ".reference.csv")
+    with open(ref_path, "w") as f:
+        f.write(f"# {a.name}: {len(x)} observations ({n_obs} floats) then PyTorch's "
+                f"{activeslam_py.num_actions} Q-values, one row each\n")
+        for xi, qi in zip(x.numpy(), q_ref.numpy()):
+            f.write(",".join(f"{v:.9g}" for v in list(xi) + list(qi)) + "\n")
+    print(f"{onnx_path}: {os.path.getsize(onnx_path)} bytes, fnv1a64 0x{onnx_hash:016x}, "
+          f"folded vs trained max |dQ| {max_diff:.2g}; card and {ref_path} written")
+
+
+if __name__ == "__main__":
+    main()

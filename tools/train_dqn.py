@@ -1,0 +1,341 @@
+"""Train DQN, Double DQN or Dueling Double DQN (D3QN) on activeslam's simulator, on CPU.
+
+One file, CleanRL style: the settings are the dataclass below (every field is a flag:
+`--algo d3qn --reward goal --total-steps 400000`), seeding happens in one place (`seed_all`),
+and the run folder gets TensorBoard events, `losses.csv`, `episodes.csv`, checkpoints and the
+final `q.pt`. `--resume` continues from the run folder's last checkpoint.
+
+  dqn   Q(s, a) from an MLP; target r + g * max_a' Q_target(s', a')
+  ddqn  the same network; target r + g * Q_target(s', argmax_a' Q(s', a'))   (van Hasselt 2016)
+  d3qn  dueling streams, Q = V + A - mean(A) (Wang 2016), with the double-Q target
+
+The environment is the C++ simulator through build/python/activeslam_py: a vector of
+random worlds stepped in one call, the observation built by the same C++ code the robot
+runs, the paper's ten actions. Training episodes use world seeds seed * 10^9 + k; the
+evaluation (activeslam_policy_eval) uses seeds from 2^62, which training never reaches.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import json
+import os
+import random
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+
+_BUILD = os.environ.get("ACTIVESLAM_BUILD_DIR",
+                        os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build"))
+sys.path.insert(0, os.path.join(_BUILD, "python"))
+import activeslam_py  # noqa: E402  (the binding lives in the build folder)
+
+TRAIN_SEED_STRIDE = 10**9  # world seeds of run `seed` are seed * stride + k
+
+
+@dataclass
+class Settings:
+    algo: str = "d3qn"              # dqn | ddqn | d3qn
+    reward: str = "goal"            # paper | goal
+    seed: int = 1
+    total_steps: int = 400_000      # environment steps, summed over the vector
+    num_envs: int = 16              # worlds stepped in one C++ call
+    collision_penalty: float = -10.0  # reward on collision (both rewards; the paper's -10)
+    progress_weight: float = 10.0   # goal reward: per metre closer to the goal
+    arrival_bonus: float = 10.0     # goal reward: on arrival
+    step_cost: float = -0.01        # goal reward: per step
+    clearance_safe_m: float = 0.0   # goal reward: penalise clearance below this (0: off)
+    clearance_weight: float = 0.0   # goal reward: per metre inside clearance_safe_m
+    sectors: int = 24               # lidar sectors (observation)
+    stack: int = 3                  # stacked frames (observation)
+    hidden: int = 256               # width of the two shared hidden layers
+    stream_hidden: int = 128        # width of each dueling stream's hidden layer
+    buffer_size: int = 300_000
+    batch_size: int = 128
+    learning_rate: float = 5e-4
+    gamma: float = 0.99
+    n_step: int = 1                 # n-step returns (1: the papers' one-step target)
+    learning_starts: int = 5_000    # env steps of random play before the first update
+    updates_per_vector_step: int = 1
+    target_update_steps: int = 4_000  # env steps between hard target-network copies
+    eps_start: float = 1.0
+    eps_end: float = 0.02
+    eps_fraction: float = 0.3       # share of total_steps over which epsilon decays linearly
+    max_grad_norm: float = 10.0
+    log_every_updates: int = 100    # losses.csv and TensorBoard
+    checkpoint_steps: int = 100_000
+    out: str = ""                   # run folder; default runs/<algo>_<reward>_s<seed>
+    resume: bool = False
+    torch_threads: int = 1
+    progress: bool = True
+
+
+def parse_settings(argv=None) -> Settings:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    for f in dataclasses.fields(Settings):
+        flag = "--" + f.name.replace("_", "-")
+        if f.type == "bool" or isinstance(f.default, bool):
+            p.add_argument(flag, action=argparse.BooleanOptionalAction, default=f.default)
+        else:
+            p.add_argument(flag, type=type(f.default), default=f.default)
+    s = Settings(**vars(p.parse_args(argv)))
+    if s.algo not in ("dqn", "ddqn", "d3qn"):
+        p.error(f"--algo must be dqn, ddqn or d3qn, got '{s.algo}'")
+    if s.reward not in ("paper", "goal"):
+        p.error(f"--reward must be paper or goal, got '{s.reward}'")
+    if not s.out:
+        s.out = os.path.join("runs", f"{s.algo}_{s.reward}_s{s.seed}")
+    return s
+
+
+def seed_all(seed: int) -> np.random.Generator:
+    """Every random source of the learner; the environment is seeded by its world seeds."""
+    random.seed(seed)
+    torch.manual_seed(seed)
+    return np.random.default_rng(seed)
+
+
+class QNetwork(nn.Module):
+    """A 2-layer MLP; with `dueling`, a value and an advantage stream on top (Wang 2016)."""
+
+    def __init__(self, n_obs: int, n_actions: int, hidden: int, stream_hidden: int, dueling: bool):
+        super().__init__()
+        self.dueling = dueling
+        self.body = nn.Sequential(nn.Linear(n_obs, hidden), nn.ReLU(),
+                                  nn.Linear(hidden, hidden), nn.ReLU())
+        if dueling:
+            self.value = nn.Sequential(nn.Linear(hidden, stream_hidden), nn.ReLU(),
+                                       nn.Linear(stream_hidden, 1))
+            self.advantage = nn.Sequential(nn.Linear(hidden, stream_hidden), nn.ReLU(),
+                                           nn.Linear(stream_hidden, n_actions))
+        else:
+            self.head = nn.Linear(hidden, n_actions)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        h = self.body(x)
+        if not self.dueling:
+            return self.head(h)
+        a = self.advantage(h)
+        return self.value(h) + a - a.mean(dim=1, keepdim=True)
+
+
+class ReplayBuffer:
+    def __init__(self, size: int, n_obs: int):
+        self.obs = np.zeros((size, n_obs), np.float32)
+        self.next_obs = np.zeros((size, n_obs), np.float32)
+        self.actions = np.zeros(size, np.int64)
+        self.rewards = np.zeros(size, np.float32)
+        # gamma^n for the bootstrap, 0 after a termination (truncation still bootstraps)
+        self.dones = np.zeros(size, np.float32)
+        self.size, self.pos, self.full = size, 0, False
+
+    def add(self, obs, next_obs, actions, rewards, dones):
+        for i in range(len(actions)):
+            self.obs[self.pos] = obs[i]
+            self.next_obs[self.pos] = next_obs[i]
+            self.actions[self.pos] = actions[i]
+            self.rewards[self.pos] = rewards[i]
+            self.dones[self.pos] = dones[i]
+            self.pos = (self.pos + 1) % self.size
+            self.full = self.full or self.pos == 0
+
+    def __len__(self):
+        return self.size if self.full else self.pos
+
+    def sample(self, rng: np.random.Generator, n: int):
+        idx = rng.integers(0, len(self), n)
+        return (torch.from_numpy(self.obs[idx]), torch.from_numpy(self.next_obs[idx]),
+                torch.from_numpy(self.actions[idx]), torch.from_numpy(self.rewards[idx]),
+                torch.from_numpy(self.dones[idx]))
+
+    def state(self):
+        n = len(self)
+        return dict(obs=self.obs[:n], next_obs=self.next_obs[:n], actions=self.actions[:n],
+                    rewards=self.rewards[:n], dones=self.dones[:n], pos=self.pos, full=self.full)
+
+    def load(self, st):
+        n = len(st["actions"])
+        for k in ("obs", "next_obs", "actions", "rewards", "dones"):
+            getattr(self, k)[:n] = st[k]
+        self.pos, self.full = int(st["pos"]), bool(st["full"])
+
+
+class NStep:
+    """Turns each environment's one-step transitions into n-step ones for the buffer."""
+
+    def __init__(self, num_envs: int, n: int, gamma: float):
+        self.n, self.gamma = n, gamma
+        self.pending = [[] for _ in range(num_envs)]  # (obs, action, reward) not yet stored
+
+    def add(self, buf, obs, next_obs, actions, rewards, term, trunc):
+        out = ([], [], [], [], [])
+        for i in range(len(actions)):
+            p = self.pending[i]
+            p.append((obs[i], actions[i], rewards[i]))
+            ended = term[i] or trunc[i]
+            while p and (len(p) == self.n or ended):
+                ret = sum(r * self.gamma**k for k, (_, _, r) in enumerate(p))
+                disc = 0.0 if term[i] else self.gamma ** len(p)
+                for lst, v in zip(out, (p[0][0], next_obs[i], p[0][1], ret, disc)):
+                    lst.append(v)
+                p.pop(0)
+                if not ended:
+                    break
+        if out[0]:
+            buf.add(*(np.asarray(v) for v in out))
+
+
+def epsilon(s: Settings, step: int) -> float:
+    frac = min(1.0, step / max(1.0, s.eps_fraction * s.total_steps))
+    return s.eps_start + frac * (s.eps_end - s.eps_start)
+
+
+def td_target(s: Settings, q, q_target, next_obs, rewards, discounts):
+    with torch.no_grad():
+        q_next_target = q_target(next_obs)
+        if s.algo == "dqn":
+            best = q_next_target.max(dim=1).values
+        else:  # double Q: the online network picks, the target network values
+            a_star = q(next_obs).argmax(dim=1, keepdim=True)
+            best = q_next_target.gather(1, a_star).squeeze(1)
+        return rewards + discounts * best
+
+
+def reward_params(s: Settings) -> dict:
+    return dict(collision_penalty=s.collision_penalty, progress_weight=s.progress_weight,
+                arrival_bonus=s.arrival_bonus, step_cost=s.step_cost,
+                clearance_safe_m=s.clearance_safe_m, clearance_weight=s.clearance_weight)
+
+
+def make_network(s: Settings, n_obs: int) -> QNetwork:
+    return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn")
+
+
+def train(s: Settings) -> str:
+    torch.set_num_threads(s.torch_threads)
+    rng = seed_all(s.seed)
+    os.makedirs(s.out, exist_ok=True)
+    with_goal = s.reward == "goal"
+    envs = activeslam_py.VecEnv(s.num_envs, world="", reward=s.reward, sectors=s.sectors,
+                                stack=s.stack, with_goal=with_goal,
+                                seed=s.seed * TRAIN_SEED_STRIDE, reward_params=reward_params(s))
+    n_obs = s.sectors * s.stack + (2 if with_goal else 0)
+    q, q_target = make_network(s, n_obs), make_network(s, n_obs)
+    q_target.load_state_dict(q.state_dict())
+    opt = torch.optim.Adam(q.parameters(), lr=s.learning_rate)
+    buf = ReplayBuffer(s.buffer_size, n_obs)
+    nstep = NStep(s.num_envs, s.n_step, s.gamma)
+    step, updates, episodes, last_target = 0, 0, 0, 0
+    ckpt_path = os.path.join(s.out, "checkpoint.pt")
+    if s.resume and os.path.exists(ckpt_path):
+        ck = torch.load(ckpt_path, weights_only=False)
+        q.load_state_dict(ck["q"]); q_target.load_state_dict(ck["q_target"])
+        opt.load_state_dict(ck["opt"]); buf.load(ck["buffer"])
+        step, updates, episodes, last_target = ck["step"], ck["updates"], ck["episodes"], ck["last_target"]
+        rng.bit_generator.state = ck["rng"]
+        torch.set_rng_state(ck["torch_rng"])
+        # Episodes in flight at the checkpoint are not saved: the vector restarts on fresh
+        # world seeds past every seed used so far.
+        envs = activeslam_py.VecEnv(s.num_envs, world="", reward=s.reward, sectors=s.sectors,
+                                    stack=s.stack, with_goal=with_goal,
+                                    seed=s.seed * TRAIN_SEED_STRIDE + step + s.num_envs,
+                                    reward_params=reward_params(s))
+        print(f"resumed {ckpt_path} at step {step}")
+    with open(os.path.join(s.out, "settings.json"), "w") as f:
+        json.dump(dataclasses.asdict(s), f, indent=2)
+
+    from torch.utils.tensorboard import SummaryWriter
+    tb = SummaryWriter(os.path.join(s.out, "tb"))
+    mode = "a" if s.resume and step > 0 else "w"
+    loss_f = open(os.path.join(s.out, "losses.csv"), mode, newline="")
+    ep_f = open(os.path.join(s.out, "episodes.csv"), mode, newline="")
+    loss_csv, ep_csv = csv.writer(loss_f), csv.writer(ep_f)
+    if mode == "w":
+        loss_csv.writerow(["step", "update", "loss", "q_mean", "epsilon"])
+        ep_csv.writerow(["step", "episode", "reward", "length", "outcome"])
+
+    from tqdm import tqdm
+    bar = tqdm(total=s.total_steps, initial=step, disable=not s.progress, unit="step",
+               dynamic_ncols=True, mininterval=2.0)
+    obs = envs.reset()
+    ep_reward = np.zeros(s.num_envs)
+    ep_len = np.zeros(s.num_envs, np.int64)
+    recent = []
+    loss_acc, q_acc, n_acc = 0.0, 0.0, 0
+    t0 = time.time()
+    while step < s.total_steps:
+        eps = epsilon(s, step)
+        with torch.no_grad():
+            greedy = q(torch.from_numpy(obs)).argmax(dim=1).numpy()
+        explore = rng.random(s.num_envs) < eps
+        actions = np.where(explore, rng.integers(0, activeslam_py.num_actions, s.num_envs), greedy)
+        next_obs, rewards, term, trunc, outcome = envs.step(actions.tolist())
+        # next_obs of a finished episode is the next episode's first: store the final one.
+        final = next_obs.copy()
+        for i in np.flatnonzero(term | trunc):
+            final[i] = envs.final_observation(int(i))
+        nstep.add(buf, obs, final, actions, rewards, term, trunc)
+        ep_reward += rewards
+        ep_len += 1
+        for i in np.flatnonzero(term | trunc):
+            episodes += 1
+            ep_csv.writerow([step + i + 1, episodes, f"{ep_reward[i]:.4f}", int(ep_len[i]), outcome[i]])
+            tb.add_scalar("episode/reward", ep_reward[i], step)
+            recent = (recent + [(ep_reward[i], outcome[i])])[-100:]
+            ep_reward[i], ep_len[i] = 0.0, 0
+        obs = next_obs
+        step += s.num_envs
+        bar.update(s.num_envs)
+
+        if step >= s.learning_starts:
+            for _ in range(s.updates_per_vector_step):
+                b_obs, b_next, b_act, b_rew, b_done = buf.sample(rng, s.batch_size)
+                target = td_target(s, q, q_target, b_next, b_rew, b_done)
+                q_sa = q(b_obs).gather(1, b_act.unsqueeze(1)).squeeze(1)
+                loss = F.smooth_l1_loss(q_sa, target)
+                opt.zero_grad()
+                loss.backward()
+                nn.utils.clip_grad_norm_(q.parameters(), s.max_grad_norm)
+                opt.step()
+                updates += 1
+                loss_acc += loss.item(); q_acc += q_sa.mean().item(); n_acc += 1
+                if updates % s.log_every_updates == 0:
+                    loss_csv.writerow([step, updates, f"{loss_acc / n_acc:.6f}", f"{q_acc / n_acc:.4f}", f"{eps:.4f}"])
+                    tb.add_scalar("train/loss", loss_acc / n_acc, step)
+                    tb.add_scalar("train/q_mean", q_acc / n_acc, step)
+                    tb.add_scalar("train/epsilon", eps, step)
+                    loss_acc, q_acc, n_acc = 0.0, 0.0, 0
+            if step - last_target >= s.target_update_steps:
+                q_target.load_state_dict(q.state_dict())
+                last_target = step
+        if recent and step % (s.num_envs * 64) == 0:
+            goals = sum(o == "goal" for _, o in recent)
+            hits = sum(o == "collision" for _, o in recent)
+            bar.set_postfix(R=f"{np.mean([r for r, _ in recent]):.2f}", goal=goals,
+                            coll=hits, eps=f"{eps:.2f}", refresh=False)
+        if step % s.checkpoint_steps < s.num_envs or step >= s.total_steps:
+            loss_f.flush(); ep_f.flush()
+            torch.save(dict(q=q.state_dict(), q_target=q_target.state_dict(), opt=opt.state_dict(),
+                            buffer=buf.state(), step=step, updates=updates, episodes=episodes,
+                            last_target=last_target, rng=rng.bit_generator.state,
+                            torch_rng=torch.get_rng_state(), settings=dataclasses.asdict(s)),
+                       ckpt_path + ".tmp")
+            os.replace(ckpt_path + ".tmp", ckpt_path)  # a kill mid-write keeps the last one
+    bar.close()
+    loss_f.close(); ep_f.close(); tb.close()
+    final_path = os.path.join(s.out, "q.pt")
+    torch.save(dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs, step=step,
+                    episodes=episodes, wall_s=time.time() - t0), final_path)
+    print(f"{s.algo} {s.reward} seed {s.seed}: {step} steps, {episodes} episodes, "
+          f"{time.time() - t0:.0f} s -> {final_path}")
+    return final_path
+
+
+if __name__ == "__main__":
+    train(parse_settings())
