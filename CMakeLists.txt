@@ -65,6 +65,7 @@ add_library(activeslam_core
   src/sim/random_world.cpp
   src/sim/static_geometry.cpp
   src/nav/goal_seeker.cpp
+  src/nav/planner.cpp
   src/policy/observation.cpp
   src/policy/actions.cpp
   src/policy/q_policy.cpp

@@ -15,6 +15,7 @@ add_executable(activeslam_tests
   policy/actions_test.cpp
   policy/q_policy_test.cpp
   app/episode_test.cpp
+  app/training_env_test.cpp
   app/nav_node_test.cpp
   bus/bus_test.cpp
   slam/dead_reckoning_test.cpp
@@ -63,4 +64,15 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.env COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_env.py)
   set_tests_properties(python.env PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
+  # Train (dqn, ddqn, d3qn), resume, export and run in C++: the learning pipeline, small.
+  add_test(NAME python.train_smoke COMMAND ${PROJECT_SOURCE_DIR}/tools/smoke_test.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(python.train_smoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "smoke test passed")
 endif()
+
+# The shipped models: parity with PyTorch through the command line, and bad model arguments.
+foreach(m d3qn_goal d3qn_paper)
+  add_test(NAME policy.parity.${m} COMMAND activeslam_policy_eval --model ${PROJECT_SOURCE_DIR}/models/${m}.onnx --parity)
+  set_tests_properties(policy.parity.${m} PROPERTIES PASS_REGULAR_EXPRESSION "within 1e-4")
+endforeach()
+add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_model_cli.sh
+  $<TARGET_FILE:activeslam_policy_eval> ${PROJECT_SOURCE_DIR}/models)

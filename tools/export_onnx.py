@@ -149,8 +149,8 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
                 lines.append(f"  {k}: {yaml_value(evaluation[k])}")
         w = evaluation.get("worlds", {})
         lines.append(f"  worlds: {yaml_value(json.dumps(w))}")
-        if "command" in evaluation:
-            lines.append(f"  command: {yaml_value(evaluation['command'])}")
+        cmd = f"build/activeslam_policy_eval --model models/{name}.onnx --episodes {evaluation['episodes']}"
+        lines.append(f"  command: {yaml_value(cmd)}")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -36,7 +36,7 @@ if [ ! -x .venv/bin/python ]; then
   echo "setup: creating .venv"
   /usr/bin/python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import gymnasium, numpy" 2>/dev/null || [ tools/requirements.txt -nt .venv/.installed ]; then
+if [ ! -e .venv/.installed ] || [ tools/requirements.txt -nt .venv/.installed ]; then
   echo "setup: installing tools/requirements.txt into .venv"
   .venv/bin/pip install -q -r tools/requirements.txt
   touch .venv/.installed

@@ -44,14 +44,14 @@ class Settings:
     algo: str = "d3qn"              # dqn | ddqn | d3qn
     reward: str = "goal"            # paper | goal
     seed: int = 1
-    total_steps: int = 400_000      # environment steps, summed over the vector
+    total_steps: int = 1_200_000     # environment steps, summed over the vector
     num_envs: int = 16              # worlds stepped in one C++ call
     collision_penalty: float = -10.0  # reward on collision (both rewards; the paper's -10)
-    progress_weight: float = 10.0   # goal reward: per metre closer to the goal
+    progress_weight: float = 2.0    # goal reward: per metre closer to the goal
     arrival_bonus: float = 10.0     # goal reward: on arrival
     step_cost: float = -0.01        # goal reward: per step
-    clearance_safe_m: float = 0.0   # goal reward: penalise clearance below this (0: off)
-    clearance_weight: float = 0.0   # goal reward: per metre inside clearance_safe_m
+    clearance_safe_m: float = 0.3   # goal reward: penalise clearance below this (0: off)
+    clearance_weight: float = 5.0   # goal reward: per metre inside clearance_safe_m
     sectors: int = 24               # lidar sectors (observation)
     stack: int = 3                  # stacked frames (observation)
     hidden: int = 256               # width of the two shared hidden layers
@@ -60,7 +60,7 @@ class Settings:
     batch_size: int = 128
     learning_rate: float = 5e-4
     gamma: float = 0.99
-    n_step: int = 1                 # n-step returns (1: the papers' one-step target)
+    n_step: int = 3                 # n-step returns (1: the papers' one-step target)
     learning_starts: int = 5_000    # env steps of random play before the first update
     updates_per_vector_step: int = 1
     target_update_steps: int = 4_000  # env steps between hard target-network copies

@@ -9,14 +9,15 @@
 #include "activeslam/app/sim_node.hpp"
 #include "activeslam/bus/log.hpp"
 #include "activeslam/common/hash.hpp"
-#include "activeslam/nav/goal_seeker.hpp"
+#include "activeslam/bus/channels.hpp"
+#include "activeslam/nav/planner.hpp"
 #include "activeslam/slam/dead_reckoning.hpp"
 
 namespace activeslam::app {
 
 NavParams nav_params_for(const sim::WorldSpec& world) {
   NavParams p;
-  p.seeker.robot_radius_m = world.robot.radius_m;
+  p.planner.seeker.robot_radius_m = world.robot.radius_m;
   p.odometry_noise = world.odometry;
   p.X_RL = world.lidar.X_RL;
   p.slam.max_insert_distance_m = world.lidar.range_max_m;
@@ -47,6 +48,13 @@ class Recorder {
     rec_.steps = sim_.last_result().step;
     if (observer) observer(sim_, rec_);
   }
+
+  void decided(int action, const std::string& mode) {
+    rec_.actions.push_back(action);
+    rec_.modes.push_back(mode);
+    if (rec_.mode.find(mode) == std::string::npos) rec_.mode += (rec_.mode.empty() ? "" : "+") + mode;
+  }
+  void decided(const nav::Decision& d) { decided(d.action, d.mode); }
 
   EpisodeRecord finish() {
     const auto& res = sim_.last_result();
@@ -102,6 +110,9 @@ void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& es
   std::vector<Pose2> odom(rec.X_WR_odom.begin(),
                           rec.X_WR_odom.begin() + std::min(rec.X_WR_odom.size(), est.size()));
   rec.ate_online_rmse_m = position_rmse_m(rec.X_WR_est, truth);
+  if (!rec.X_WR_est.empty() && truth.size() == rec.X_WR_est.size())
+    rec.final_pose_error_m = std::hypot(rec.X_WR_est.back().x - truth.back().x,
+                                        rec.X_WR_est.back().y - truth.back().y);
   rec.odom_ate_rmse_m = position_rmse_m(odom, truth);
   if (const auto* rbpf = dynamic_cast<const slam::RbpfSlam*>(&estimator)) {
     for (const auto& [t, p] : rbpf->most_likely_trajectory()) rec.X_WR_slam.push_back(p);
@@ -114,15 +125,21 @@ void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& es
   rec.map = estimator.map();
 }
 
+void add_planner(EpisodeRecord& rec, const nav::Planner& planner) {
+  if (!planner.forward_us().empty()) rec.policy_forward_us_median = median(planner.forward_us());
+}
+
 }  // namespace
 
 EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
-                                 const std::string& estimator, const StepObserver& observer) {
+                                 const std::string& estimator, const StepObserver& observer,
+                                 const std::string& mode) {
   sim::Simulator sim(world, seed);
   NavParams params = nav_params_for(world);
   params.estimator = estimator;
   params.seed = seed;
-  nav::GoalSeeker seeker(params.seeker);
+  params.planner.mode = mode;
+  const auto planner = nav::make_planner(params.planner);
   const auto est_ptr = make_estimator(params);
   est_ptr->initialize(world.robot.start);
   std::vector<slam::PoseEstimate> estimates;
@@ -130,13 +147,17 @@ EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed
   while (!sim.last_result().done()) {
     const slam::PoseEstimate est = est_ptr->update(sim.scan(), sim.odometry());
     estimates.push_back(est);
-    const nav::Twist t = seeker.command(est.X_MR, world.goal.position, sim.scan(), params.X_RL);
+    const nav::Decision d =
+        planner->decide({sim.scan(), params.X_RL, est.X_MR, world.goal.position});
+    const nav::Twist& t = d.twist;
+    rec.decided(d);
     const Pose2 before = sim.ground_truth().X_WR;
     sim.step({t.v_mps, t.omega_radps});
     rec.stepped(before, observer);
   }
   EpisodeRecord out = rec.finish();
   add_estimates(out, estimates, *est_ptr);
+  add_planner(out, *planner);
   return out;
 }
 
@@ -161,6 +182,9 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   NavNode nav_node(bus, nav);
   const sim::Simulator& sim = sim_node.simulator();
   Recorder rec(sim, seed);
+  bus.subscribe<activeslam::policy_decision_t>(
+      bus::channel::kPolicy,
+      [&rec](const activeslam::policy_decision_t& p) { rec.decided(p.action, p.mode); });
   while (!sim.last_result().done()) {
     sim_node.publish_observation();
     bus.handle_pending();
@@ -175,6 +199,7 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   bus.handle_pending();  // deliver the final EVENT (to the log, too)
   EpisodeRecord out = rec.finish();
   add_estimates(out, nav_node.estimates(), nav_node.estimator());
+  add_planner(out, nav_node.planner().planner());
   return out;
 }
 

@@ -89,14 +89,14 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
                          std::function<std::int64_t()> wall_clock_utime)
     : bus_(bus),
       params_(params),
-      seeker_(params.seeker),
+      planner_(nav::make_planner(params.planner)),
       inputs_({ch::kScan, ch::kOdom}, params.stale_timeout_s,
               wall_clock_utime ? wall_clock_utime() : 0),
       clock_(std::move(wall_clock_utime)) {
   bus_.subscribe<activeslam::goal_t>(ch::kGoal, [this](const activeslam::goal_t& m) {
     if (!goal_ || goal_->utime != m.utime || goal_->x_m != m.x_m || goal_->y_m != m.y_m) {
       goal_ = m;
-      seeker_.reset();
+      planner_->reset();
     }
   });
   bus_.subscribe<activeslam::laser_scan_t>(ch::kScan, [this](const activeslam::laser_scan_t& m) {
@@ -128,15 +128,18 @@ void PlannerNode::maybe_tick() {
   if (utime < last_tick_utime_) return;  // old news
   last_tick_utime_ = utime;
   ++ticks_;
-  const nav::Twist t = seeker_.command(bus::pose_of(*pose_), {goal_->x_m, goal_->y_m},
-                                       bus::from_lcm(*scan_), params_.X_RL);
+  const sensors::LaserScan scan = bus::from_lcm(*scan_);
+  const nav::Decision d = planner_->decide(
+      {scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m}});
+  const nav::Twist& t = d.twist;
   activeslam::policy_decision_t p;
   p.utime = utime;
-  p.num_q = 0;
-  p.action = -1;
+  p.num_q = static_cast<std::int32_t>(d.q_values.size());
+  p.q_values = d.q_values;
+  p.action = d.action;
   p.v_mps = t.v_mps;
   p.omega_radps = t.omega_radps;
-  p.mode = "goal_seeker";
+  p.mode = d.mode;
   bus_.publish(ch::kPolicy, p);
   activeslam::velocity_command_t cmd;
   cmd.utime = utime;

@@ -51,9 +51,25 @@ int main(int argc, char** argv) {
   cli.add_option("--people-max", worlds.people_max, "most walking people per world")->capture_default_str();
   cli.add_option("--static-max", worlds.static_max, "most static obstacles per world")->capture_default_str();
   cli.add_option("--out", out, "write the results as JSON here");
-  bool quiet = false;
+  bool quiet = false, parity = false;
   cli.add_flag("--quiet", quiet, "no progress line");
+  cli.add_flag("--parity", parity,
+               "only check OpenCV DNN against PyTorch's Q-values in NAME.reference.csv (1e-4)");
   CLI11_PARSE(cli, argc, argv);
+  if (parity) {
+    try {
+      policy::QPolicy q(model);
+      const std::string ref = policy::reference_path_for(q.card());
+      const auto c = policy::check_reference(q, ref);
+      const bool ok = c.rows > 0 && c.max_abs_error <= 1e-4;
+      std::cout << q.card().name << ": " << c.rows << " reference rows, max |Q_opencv - Q_torch| = "
+                << c.max_abs_error << (ok ? ", within 1e-4\n" : ", NOT within 1e-4\n");
+      return ok ? 0 : 1;
+    } catch (const std::exception& e) {
+      std::cerr << "activeslam_policy_eval: " << e.what() << '\n';
+      return 2;
+    }
+  }
 
   policy::ModelCard card;
   try {

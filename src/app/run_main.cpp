@@ -75,10 +75,12 @@ int main(int argc, char** argv) {
   }
   if (max_steps > 0) world.max_steps = max_steps;
   {
-    const std::string estimator = nav.estimator;
+    const app::NavParams from_cli = nav;
     nav = app::nav_params_for(world);
     nav.seed = seed;
-    nav.estimator = estimator;
+    nav.estimator = from_cli.estimator;
+    nav.planner.mode = from_cli.planner.mode;
+    nav.planner.model = from_cli.planner.model;
   }
   if (!nav_options.apply(nav, "activeslam_run")) return 2;
 
@@ -86,9 +88,10 @@ int main(int argc, char** argv) {
   auto progress = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {
     if (quiet || (!tty && r.steps % 50 != 0)) return;
     const auto& p = s.ground_truth().X_WR;
-    std::fprintf(stderr, "%sstep %4d  t %6.1f s  to goal %5.2f m  mode goal_seeker%s",
+    std::fprintf(stderr, "%sstep %4d  t %6.1f s  to goal %5.2f m  mode %-12s%s",
                  tty ? "\r" : "", r.steps, s.last_result().t_s,
-                 distance({p.x, p.y}, world.goal.position), tty ? "" : "\n");
+                 distance({p.x, p.y}, world.goal.position),
+                 r.modes.empty() ? "-" : r.modes.back().c_str(), tty ? "" : "\n");
   };
 
   if (out_dir.empty()) out_dir = default_out_dir(world.name, seed);
@@ -128,7 +131,8 @@ int main(int argc, char** argv) {
         {"world", world.name},
         {"world_file", world.source},
         {"seed", seed},
-        {"mode", "goal_seeker"},
+        {"mode", nav.planner.mode},
+        {"model", nav.planner.mode == "d3qn" ? (nav.planner.model.empty() ? "d3qn_goal" : nav.planner.model) : ""},
         {"outcome", sim::to_string(rec.outcome)},
         {"collided_with", rec.collided_with},
         {"steps", rec.steps},
@@ -145,6 +149,8 @@ int main(int argc, char** argv) {
         {"ate_online_rmse_m", rec.ate_online_rmse_m},
         {"odom_ate_rmse_m", rec.odom_ate_rmse_m},
         {"slam_update_ms_median", rec.slam_update_ms_median},
+        {"policy_forward_us_median", rec.policy_forward_us_median},
+        {"final_pose_error_m", rec.final_pose_error_m},
         {"map_precision", mq.precision},
         {"map_recall", mq.recall},
         {"map_coverage", mq.coverage},

@@ -3,12 +3,18 @@
 #include <stdexcept>
 
 #include "activeslam/sim/world_io.hpp"
+#include "activeslam/sim/world_validate.hpp"
 
 namespace activeslam::app {
 
 TrainingEnv::TrainingEnv(const TrainingEnvParams& params)
     : p_(params), builder_(params.observation) {
   if (!p_.world.empty()) fixed_world_ = sim::load_world_file(sim::resolve_world_path(p_.world));
+}
+
+TrainingEnv::TrainingEnv(const TrainingEnvParams& params, const sim::WorldSpec& world)
+    : p_(params), fixed_world_(world), builder_(params.observation) {
+  sim::validate_world(world);
 }
 
 TrainingEnv::~TrainingEnv() = default;
@@ -49,7 +55,8 @@ EnvStep TrainingEnv::step(int index) {
   o.goal_distance_before_m = distance({before.x, before.y}, w.goal.position);
   o.goal_distance_after_m = distance({after.x, after.y}, w.goal.position);
   // The true clearance: the reward is for training only, the policy never sees it.
-  if (p_.reward_params.clearance_weight != 0.0) o.clearance_m = sim_->clearance_m();
+  if (p_.reward == policy::RewardKind::kGoal && p_.reward_params.clearance_weight != 0.0)
+    o.clearance_m = sim_->clearance_m();
   EnvStep s;
   s.reward = policy::reward(p_.reward, o, p_.reward_params);
   s.outcome = sim::to_string(r.outcome);

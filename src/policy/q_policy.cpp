@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -212,6 +213,43 @@ int QPolicy::act(const std::vector<float>& obs) {
   for (int i = 1; i < kNumActions; ++i)
     if (q[static_cast<size_t>(i)] > q[static_cast<size_t>(best)]) best = i;
   return best;
+}
+
+std::string reference_path_for(const ModelCard& card) {
+  fs::path p(card.card_path);
+  return (p.parent_path() / (p.stem().string() + ".reference.csv")).string();
+}
+
+ReferenceCheck check_reference(QPolicy& policy, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "", "cannot open the reference file");
+  const int n = policy.card().observation_size;
+  ReferenceCheck c;
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<float> v;
+    std::stringstream ss(line);
+    try {
+      for (std::string tok; std::getline(ss, tok, ',');) {
+        size_t used = 0;
+        v.push_back(std::stof(tok, &used));
+        if (used != tok.size()) throw std::invalid_argument(tok);
+      }
+    } catch (const std::exception&) {
+      throw ConfigError(path + ":" + std::to_string(line_no), "", "expected comma-separated numbers");
+    }
+    if (v.size() != static_cast<size_t>(n + kNumActions))
+      throw ConfigError(path + ":" + std::to_string(line_no), "",
+                        "expected " + std::to_string(n + kNumActions) + " numbers, got " +
+                            std::to_string(v.size()));
+    const auto q = policy.q_values(std::vector<float>(v.begin(), v.begin() + n));
+    for (int a = 0; a < kNumActions; ++a)
+      c.max_abs_error = std::max(c.max_abs_error, static_cast<double>(std::abs(
+                                                      q[static_cast<size_t>(a)] - v[static_cast<size_t>(n + a)])));
+    ++c.rows;
+  }
+  return c;
 }
 
 }  // namespace activeslam::policy

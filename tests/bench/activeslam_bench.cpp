@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include "activeslam/app/episode.hpp"
+#include "activeslam/policy/observation.hpp"
+#include "activeslam/policy/q_policy.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -108,5 +110,23 @@ void BM_FullStackRbpf30(benchmark::State& state) {
 BENCHMARK(BM_FullStackRbpf30)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
+
+// One decision of the shipped goal-directed D3QN through OpenCV DNN: the observation from a
+// real scan (sectors, stack, goal) and the forward pass. BM_PolicyForward/0 is the forward
+// pass alone.
+void BM_PolicyForward(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(360);
+  sim::Simulator sim(w, 1);
+  policy::QPolicy q(ACTIVESLAM_MODELS_DIR "/d3qn_goal.onnx");
+  policy::ObservationBuilder b(q.card().observation);
+  const bool with_observation = state.range(0) != 0;
+  std::vector<float> obs = b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position);
+  for (auto _ : state) {
+    if (with_observation) obs = b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position);
+    benchmark::DoNotOptimize(q.act(obs));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PolicyForward)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -31,12 +31,27 @@ TEST(Rewards, PaperAndGoalRewards) {
   s.collided = false;
   s.goal_distance_before_m = 2.0;
   s.goal_distance_after_m = 1.92;
-  EXPECT_NEAR(reward(RewardKind::kGoal, s), 10.0 * 0.08 - 0.01, 1e-12);
+  EXPECT_NEAR(reward(RewardKind::kGoal, s), 2.0 * 0.08 - 0.01, 1e-12);
   s.reached_goal = true;
-  EXPECT_NEAR(reward(RewardKind::kGoal, s), 10.0 * 0.08 - 0.01 + 10.0, 1e-12);
+  EXPECT_NEAR(reward(RewardKind::kGoal, s), 2.0 * 0.08 - 0.01 + 10.0, 1e-12);
   s.reached_goal = false;
   s.goal_distance_after_m = 2.08;  // moving away costs
   EXPECT_LT(reward(RewardKind::kGoal, s), 0.0);
+}
+
+TEST(Rewards, GoalRewardPenalisesClearanceInsideTheMarginOnly) {
+  StepOutcome s;
+  s.goal_distance_before_m = s.goal_distance_after_m = 2.0;
+  s.clearance_m = 0.5;
+  EXPECT_NEAR(reward(RewardKind::kGoal, s), -0.01, 1e-12);
+  s.clearance_m = 0.1;  // 0.2 m inside the 0.3 m margin, 5 per metre
+  EXPECT_NEAR(reward(RewardKind::kGoal, s), -0.01 - 5.0 * 0.2, 1e-12);
+  // The paper's reward is the paper's: no clearance term.
+  s.v_mps = 0.2;
+  EXPECT_NEAR(reward(RewardKind::kPaper, s), 0.2 * 0.2, 1e-12);
+  RewardParams off;
+  off.clearance_weight = 0.0;
+  EXPECT_NEAR(reward(RewardKind::kGoal, s, off), -0.01, 1e-12);
 }
 
 }  // namespace

@@ -40,31 +40,33 @@ TEST(QPolicy, OpenCvReproducesPyTorchsQValuesForEveryShippedModel) {
     if (e.path().extension() != ".yaml") continue;
     ++models;
     QPolicy q(e.path().string());
-    const int n = q.card().observation_size;
-    std::ifstream ref(kModels / (e.path().stem().string() + ".reference.csv"));
-    ASSERT_TRUE(ref) << "no reference for " << e.path();
-    std::string line;
-    int rows = 0;
-    double worst = 0.0;
-    while (std::getline(ref, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      std::vector<float> v;
-      std::stringstream ss(line);
-      for (std::string tok; std::getline(ss, tok, ',');) v.push_back(std::stof(tok));
-      ASSERT_EQ(v.size(), static_cast<size_t>(n + kNumActions)) << e.path();
-      const std::vector<float> obs(v.begin(), v.begin() + n);
-      const auto qv = q.q_values(obs);
-      for (int a = 0; a < kNumActions; ++a) {
-        const double d = std::abs(qv[static_cast<size_t>(a)] - v[static_cast<size_t>(n + a)]);
-        worst = std::max(worst, d);
-        EXPECT_LT(d, 1e-4) << e.path() << " row " << rows << " action " << a;
-      }
-      ++rows;
-    }
-    EXPECT_GE(rows, 32) << e.path();
-    std::cout << e.path().filename().string() << ": " << rows << " rows, max |dQ| " << worst << '\n';
+    const ReferenceCheck c = check_reference(q, reference_path_for(q.card()));
+    EXPECT_GE(c.rows, 32) << e.path();
+    EXPECT_LE(c.max_abs_error, 1e-4) << e.path();
+    std::cout << e.path().filename().string() << ": " << c.rows << " rows, max |dQ| "
+              << c.max_abs_error << '\n';
   }
   EXPECT_GE(models, 2);
+}
+
+TEST(QPolicy, AReferenceThatDisagreesIsCaught) {
+  // The check itself must be able to fail: one Q-value in a copy of the reference, moved.
+  QPolicy q((kModels / "d3qn_goal.onnx").string());
+  const fs::path copy = fs::temp_directory_path() / "activeslam_bad_reference.csv";
+  std::ifstream in(reference_path_for(q.card()));
+  std::ofstream out(copy);
+  std::string line;
+  bool changed = false;
+  while (std::getline(in, line)) {
+    if (!changed && !line.empty() && line[0] != '#') {
+      line = line.substr(0, line.rfind(',')) + ",1234.5";
+      changed = true;
+    }
+    out << line << '\n';
+  }
+  out.close();
+  EXPECT_GT(check_reference(q, copy.string()).max_abs_error, 1.0);
+  fs::remove(copy);
 }
 
 TEST(QPolicy, ActIsTheArgmaxAndBadObservationsThrow) {

@@ -53,18 +53,34 @@ struct NavOptions {
         ->capture_default_str();
     cli.add_option("--slam-config", slam_config,
                    "particle filter settings (YAML; docs/slam.yaml lists every key)");
+    cli.add_option("--mode", params.planner.mode,
+                   "planner: d3qn (the goal-directed D3QN) or goal_seeker (reactive)")
+        ->check(CLI::IsMember({"d3qn", "goal_seeker"}))
+        ->capture_default_str();
+    cli.add_option("--model", params.planner.model,
+                   "network for --mode d3qn: models/NAME.onnx, its card, or NAME (default d3qn_goal)");
   }
   /// Layers the --slam-config file over params.slam. Prints "<tool>: invalid SLAM settings:
   /// ..." and returns false when it cannot be used.
+  /// Also loads the planner once (its model), printing "<tool>: cannot use the planner: ..."
+  /// and returning false for a missing, corrupt or mismatched model.
   bool apply(NavParams& params, const char* tool) const {
-    if (slam_config.empty()) return true;
+    if (!slam_config.empty()) {
+      try {
+        params.slam = slam::load_rbpf_params(slam_config, params.slam);
+      } catch (const ConfigError& e) {
+        std::cerr << tool << ": invalid SLAM settings: " << e.what() << '\n';
+        return false;
+      }
+    }
     try {
-      params.slam = slam::load_rbpf_params(slam_config, params.slam);
-      return true;
-    } catch (const ConfigError& e) {
-      std::cerr << tool << ": invalid SLAM settings: " << e.what() << '\n';
+      nav::make_planner(params.planner);
+    } catch (const std::exception& e) {
+      std::cerr << tool << ": cannot use the planner (--mode " << params.planner.mode
+                << "): " << e.what() << '\n';
       return false;
     }
+    return true;
   }
 };
 

@@ -40,6 +40,11 @@ struct EpisodeRecord {
   double slam_update_ms_median = 0.0;
   std::optional<slam::OccupancyGrid> map;
   std::uint64_t trajectory_hash = 0; ///< FNV-1a over poses, odometry and scans of every step
+  std::string mode;                  ///< the planner's mode(s) over the run, e.g. "d3qn"
+  std::vector<int> actions;          ///< per step: the discrete action, -1 for continuous
+  std::vector<std::string> modes;    ///< per step: what decided
+  double policy_forward_us_median = 0.0;  ///< 0 without a network
+  double final_pose_error_m = 0.0;   ///< the last online estimate vs the truth at its time
 };
 
 /// Called after every step (for progress lines); may be empty.
@@ -51,7 +56,8 @@ NavParams nav_params_for(const sim::WorldSpec& world);
 /// Simulator, estimator and goal seeker called directly: the reference for the bus.
 EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
                                  const std::string& estimator = "rbpf",
-                                 const StepObserver& observer = {});
+                                 const StepObserver& observer = {},
+                                 const std::string& mode = "goal_seeker");
 
 struct LockstepOptions {
   std::optional<NavParams> nav;  ///< default: nav_params_for(world), seeded with the run's seed

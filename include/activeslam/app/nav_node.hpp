@@ -15,14 +15,14 @@
 
 #include "activeslam/bus/bus.hpp"
 #include "activeslam/bus/staleness.hpp"
-#include "activeslam/nav/goal_seeker.hpp"
+#include "activeslam/nav/planner.hpp"
 #include "activeslam/slam/dead_reckoning.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
 
 namespace activeslam::app {
 
 struct NavParams {
-  nav::GoalSeekerParams seeker;
+  nav::PlannerParams planner;               ///< mode, model, goal-seeker settings
   std::string estimator = "rbpf";          ///< rbpf (FastSLAM) | dead_reckoning
   slam::RbpfParams slam;                   ///< for rbpf
   double map_rate_hz = 1.0;                ///< MAP publishing rate, in sensor time
@@ -70,6 +70,7 @@ class PlannerNode {
 
   std::uint64_t ticks() const { return ticks_; }
   bool episode_over() const { return episode_over_; }
+  const nav::Planner& planner() const { return *planner_; }
   /// The last POSE it steered on.
   const std::optional<activeslam::pose_estimate_t>& last_pose() const { return pose_; }
 
@@ -77,7 +78,7 @@ class PlannerNode {
   void maybe_tick();
   bus::Bus& bus_;
   NavParams params_;
-  nav::GoalSeeker seeker_;
+  std::unique_ptr<nav::Planner> planner_;
   bus::StalenessMonitor inputs_;
   std::function<std::int64_t()> clock_;
   std::optional<activeslam::laser_scan_t> scan_;

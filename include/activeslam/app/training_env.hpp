@@ -36,6 +36,8 @@ class TrainingEnv {
  public:
   /// Throws WorldError for a bad world.
   explicit TrainingEnv(const TrainingEnvParams& params);
+  /// Every episode in `world` (params.world is ignored). Throws WorldError for a bad world.
+  TrainingEnv(const TrainingEnvParams& params, const sim::WorldSpec& world);
   ~TrainingEnv();
   /// A new episode. Random worlds are drawn from `seed`, which also seeds the sensors.
   std::vector<float> reset(std::uint64_t seed);

@@ -31,14 +31,14 @@ enum class RewardKind {
 
 struct RewardParams {
   double collision_penalty = -10.0;   ///< the paper's
-  double progress_weight = 10.0;      ///< goal: per metre closer to the goal
+  double progress_weight = 2.0;       ///< goal: per metre closer to the goal
   double arrival_bonus = 10.0;        ///< goal: on reaching it
   double step_cost = -0.01;           ///< goal: per step, so that dawdling costs
   /// goal: a penalty of clearance_weight * (clearance_safe_m - clearance) per step while the
   /// robot's surface is closer than clearance_safe_m to an obstacle (0 switches it off). The
   /// collision penalty alone arrives too late to teach keeping a margin.
-  double clearance_safe_m = 0.0;
-  double clearance_weight = 0.0;      ///< per metre inside clearance_safe_m
+  double clearance_safe_m = 0.3;
+  double clearance_weight = 5.0;      ///< per metre inside clearance_safe_m
 };
 
 struct StepOutcome {

@@ -60,4 +60,15 @@ class QPolicy {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The parity check of an export: the network's Q-values on the reference inputs written
+/// beside it (NAME.reference.csv: observation then PyTorch's Q-values, one row each).
+struct ReferenceCheck {
+  int rows = 0;
+  double max_abs_error = 0.0;
+};
+/// Throws ConfigError on a missing or malformed reference file.
+ReferenceCheck check_reference(QPolicy& policy, const std::string& reference_csv);
+/// models/NAME.reference.csv for the card models/NAME.yaml.
+std::string reference_path_for(const ModelCard& card);
+
 }  // namespace activeslam::policy

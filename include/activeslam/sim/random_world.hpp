@@ -18,10 +18,10 @@ struct RandomWorldParams {
   double obstacle_min_m = 0.15;       ///< cylinder radius / half box side / polygon radius
   double obstacle_max_m = 0.45;
   double person_radius_m = 0.25;
-  double person_speed_min_mps = 0.3;
-  double person_speed_max_mps = 0.9;
-  double gap_m = 0.45;                ///< free space kept between static obstacles
-  double start_goal_clearance_m = 0.35;  ///< beyond the robot's radius
+  double person_speed_min_mps = 0.3;  ///< the paper's dynamic world: 0.6
+  double person_speed_max_mps = 0.6;  ///< faster than 1.5x the robot's 0.4 m/s is not avoidable
+  double gap_m = 0.6;                 ///< free space kept between static obstacles
+  double start_goal_clearance_m = 0.5;   ///< beyond the robot's radius: room to turn at 0.2 m/s
   double min_start_goal_distance_m = 3.0;
 };
 

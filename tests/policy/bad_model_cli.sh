@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# activeslam_policy_eval on bad models: each must be refused with a non-zero exit that is not
+# a crash, and a message naming the file and the problem.
+# usage: bad_model_cli.sh ACTIVESLAM_POLICY_EVAL MODELS_DIR
+set -u
+eval_bin=$1; models=$2
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+fail=0
+expect() {  # expect REGEX MODEL
+  out=$("$eval_bin" --model "$2" --episodes 1 --quiet 2>&1); rc=$?
+  if [ "$rc" -eq 0 ] || [ "$rc" -ge 128 ] || ! grep -Eq -- "$1" <<<"$out"; then
+    echo "FAIL: $2: exit $rc, expected /$1/: $out"; fail=1
+  else
+    echo "OK: $2: $out"
+  fi
+}
+expect "nonexistent/m.yaml.*cannot open the model card" /nonexistent/m.onnx
+# A truncated network beside an intact card: the hash catches it before OpenCV reads it.
+cp "$models/d3qn_goal.yaml" "$T/d3qn_goal.yaml"
+head -c 1000 "$models/d3qn_goal.onnx" > "$T/d3qn_goal.onnx"
+expect "d3qn_goal.onnx.*onnx_fnv1a64.*differs from its card" "$T/d3qn_goal.onnx"
+# A card that is not YAML at all.
+printf '\x00\x01binary\xff garbage: [' > "$T/d3qn_goal.yaml"
+expect "d3qn_goal.yaml.*(malformed YAML|must be a YAML map)" "$T/d3qn_goal.onnx"
+# The paper-reward network under the goal-directed network's card.
+cp "$models/d3qn_goal.yaml" "$T/d3qn_goal.yaml"
+cp "$models/d3qn_paper.onnx" "$T/d3qn_goal.onnx"
+expect "differs from its card" "$T/d3qn_goal.onnx"
+exit $fail

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The paper's comparison (its Figs. 3 and 4): DQN, DDQN and D3QN, three seeds each, the same
+# settings and step budget, on the paper's obstacle-avoidance reward; then the plots.
+#   bash tools/compare_algos.sh [STEPS_PER_RUN] [RUNS_DIR]
+# Runs two trainings at a time (JOBS=2, one per core); about 25 min here for 500k steps.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+STEPS=${1:-500000}
+RUNS=${2:-runs/compare}
+JOBS=${JOBS:-2}
+mkdir -p "$RUNS"
+for seed in 1 2 3; do for algo in dqn ddqn d3qn; do echo "$algo $seed"; done; done |
+  xargs -P "$JOBS" -L 1 sh -c '.venv/bin/python tools/train_dqn.py --algo "$0" --reward paper \
+      --seed "$1" --total-steps '"$STEPS"' --out '"$RUNS"'/"$0"_paper_s"$1" --no-progress \
+      > '"$RUNS"'/"$0"_paper_s"$1".log 2>&1 && tail -n 1 '"$RUNS"'/"$0"_paper_s"$1".log'
+.venv/bin/python tools/plot_training.py "$RUNS" --out docs/img

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The learning pipeline end to end, small: train a D3QN for a few thousand steps, resume it,
+# export it to ONNX with its card, and run it in C++ through OpenCV DNN (ctest python.train_smoke).
+set -euo pipefail
+BUILD=${1:?usage: smoke_test.sh BUILD_DIR}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+PY="$ROOT/.venv/bin/python"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+export ACTIVESLAM_BUILD_DIR="$BUILD"
+for algo in dqn ddqn d3qn; do
+  "$PY" "$ROOT/tools/train_dqn.py" --algo $algo --total-steps 3000 --learning-starts 500 \
+      --checkpoint-steps 1600 --num-envs 8 --out "$T/$algo" --no-progress
+done
+# Resume: a longer budget continues from the checkpoint instead of starting over.
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --total-steps 4000 --learning-starts 500 \
+    --checkpoint-steps 1600 --num-envs 8 --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
+grep -q "resumed .* at step 3000" "$T/resume.log"
+test "$(tail -n +2 "$T/d3qn/losses.csv" | wc -l)" -gt 5
+test "$(tail -n +2 "$T/d3qn/episodes.csv" | wc -l)" -gt 5
+ls "$T/d3qn/tb"/events.* >/dev/null
+mkdir "$T/models"
+"$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" --name smoke_d3qn --out-dir "$T/models"
+"$PY" "$ROOT/tools/export_onnx.py" "$T/dqn/q.pt" --name smoke_dqn --out-dir "$T/models"
+for m in smoke_d3qn smoke_dqn; do
+  # OpenCV DNN against PyTorch's Q-values on the exported reference inputs, then episodes.
+  "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --parity | tee "$T/$m.parity"
+  grep -q "within 1e-4" "$T/$m.parity"
+  "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --episodes 4 --quiet --out "$T/$m.json"
+  grep -q '"episodes": 4' "$T/$m.json"
+done
+echo "smoke test passed"
