@@ -13,8 +13,20 @@ namespace {
 
 app::TrainingEnvParams make_params(const std::string& world, const std::string& reward,
                                    int sectors, int stack, bool with_goal,
-                                   const py::dict& reward_params = {}) {
+                                   const py::dict& reward_params = {},
+                                   const py::dict& random_world = {}) {
   app::TrainingEnvParams p;
+  for (const auto& kv : random_world) {
+    const std::string k = py::str(kv.first);
+    auto& r = p.random;
+    if (k == "people_min") r.people_min = kv.second.cast<int>();
+    else if (k == "people_max") r.people_max = kv.second.cast<int>();
+    else if (k == "static_min") r.static_min = kv.second.cast<int>();
+    else if (k == "static_max") r.static_max = kv.second.cast<int>();
+    else if (k == "person_speed_max_mps") r.person_speed_max_mps = kv.second.cast<double>();
+    else throw std::invalid_argument("unknown random-world parameter '" + k + "' (known: people_min, "
+                                     "people_max, static_min, static_max, person_speed_max_mps)");
+  }
   for (const auto& kv : reward_params) {
     const std::string k = py::str(kv.first);
     const double v = kv.second.cast<double>();
@@ -138,13 +150,15 @@ PYBIND11_MODULE(activeslam_py, m) {
       });
   py::class_<VecEnv>(m, "VecEnv")
       .def(py::init([](int n, const std::string& world, const std::string& reward, int sectors,
-                       int stack, bool with_goal, std::uint64_t seed, const py::dict& reward_params) {
+                       int stack, bool with_goal, std::uint64_t seed, const py::dict& reward_params,
+                       const py::dict& random_world) {
              return std::make_unique<VecEnv>(
-                 n, make_params(world, reward, sectors, stack, with_goal, reward_params), seed);
+                 n, make_params(world, reward, sectors, stack, with_goal, reward_params, random_world),
+                 seed);
            }),
            py::arg("n"), py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0,
-           py::arg("reward_params") = py::dict())
+           py::arg("reward_params") = py::dict(), py::arg("random_world") = py::dict())
       .def("reset", &VecEnv::reset)
       .def("step", &VecEnv::step, "-> (observations, rewards, terminated, truncated, outcomes)")
       .def("final_observation", &VecEnv::final_observation, py::arg("index"))

@@ -13,4 +13,10 @@ for seed in 1 2 3; do for algo in dqn ddqn d3qn; do echo "$algo $seed"; done; do
   xargs -P "$JOBS" -L 1 sh -c '.venv/bin/python tools/train_dqn.py --algo "$0" --reward paper \
       --seed "$1" --total-steps '"$STEPS"' --out '"$RUNS"'/"$0"_paper_s"$1" --no-progress \
       > '"$RUNS"'/"$0"_paper_s"$1".log 2>&1 && tail -n 1 '"$RUNS"'/"$0"_paper_s"$1".log'
+# Each final network, exported and evaluated in C++ (OpenCV DNN) on 200 held-out worlds.
+for d in "$RUNS"/*_paper_s*/; do
+  name=$(basename "$d")
+  .venv/bin/python tools/export_onnx.py "$d/q.pt" --name "$name" --out-dir "$d/model" > /dev/null
+  build/activeslam_policy_eval --model "$d/model/$name.onnx" --episodes 200 --quiet --out "$d/eval.json"
+done
 .venv/bin/python tools/plot_training.py "$RUNS" --out docs/img

@@ -157,7 +157,7 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("checkpoint", help="q.pt written by tools/train_dqn.py")
+    p.add_argument("checkpoint", help="q.pt (or checkpoint.pt) written by tools/train_dqn.py")
     p.add_argument("--name", required=True, help="model name, e.g. d3qn_goal")
     p.add_argument("--out-dir", default=os.path.join(os.path.dirname(__file__), "..", "models"))
     p.add_argument("--evaluation", help="eval.json from activeslam_policy_eval, for the card")
@@ -166,7 +166,8 @@ def main() -> None:
 
     ck = torch.load(a.checkpoint, weights_only=False)
     s = Settings(**ck["settings"])
-    n_obs = ck["n_obs"]
+    # q.pt or a checkpoint.pt (which has no n_obs or wall time)
+    n_obs = ck.get("n_obs", s.sectors * s.stack + (2 if s.reward == "goal" else 0))
     q = make_network(s, n_obs)
     q.load_state_dict(ck["q"])
     q.eval()

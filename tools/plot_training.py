@@ -14,7 +14,9 @@ import collections
 import csv
 import glob
 import os
+import json
 import re
+import warnings
 
 import matplotlib
 
@@ -53,6 +55,8 @@ def main():
     p.add_argument("--reward", default="paper")
     p.add_argument("--window", type=int, default=100, help="episodes in the reward average")
     a = p.parse_args()
+    warnings.filterwarnings("ignore", "Mean of empty slice")
+    warnings.filterwarnings("ignore", "All-NaN slice")
 
     runs = collections.defaultdict(list)
     for d in sorted(glob.glob(os.path.join(a.runs, f"*_{a.reward}_s*"))):
@@ -108,8 +112,8 @@ def main():
     finals = {algo: np.nanmean(curves[(algo, "reward")][:, -20:], axis=1)
               for algo, _, _ in ALGOS if (algo, "reward") in curves}
     best = max(np.mean(v) for v in finals.values())
-    lines = [f"| algorithm | seeds | average reward, last 10% of {total} steps | steps to 90% of the best ({0.9 * best:.2f}) |",
-             "|---|---|---|---|"]
+    lines = [f"| algorithm | seeds | average reward, last 10% of {total} steps | steps to 90% of the best ({0.9 * best:.2f}) | held-out survival (C++, 200 worlds) |",
+             "|---|---|---|---|---|"]
     for algo, label, _ in ALGOS:
         if algo not in finals:
             continue
@@ -122,7 +126,15 @@ def main():
         reached = np.isfinite(reach)
         r = (f"{np.nanmean(reach) / 1000:.0f}k +- {np.nanstd(reach) / 1000:.0f}k"
              if reached.all() else f"{reached.sum()} of {len(reach)} seeds reached it")
-        lines.append(f"| {label} | {len(ys)} | {finals[algo].mean():.2f} +- {finals[algo].std():.2f} | {r} |")
+        surv = []
+        for d in runs[algo]:
+            ev = os.path.join(d, "eval.json")
+            if os.path.exists(ev):
+                with open(ev) as f:
+                    surv.append(json.load(f)["survival_rate"])
+        sv = (f"{100 * np.mean(surv):.1f}% +- {100 * np.std(surv):.1f}% ({len(surv)} seeds)"
+              if surv else "not evaluated")
+        lines.append(f"| {label} | {len(ys)} | {finals[algo].mean():.2f} +- {finals[algo].std():.2f} | {r} | {sv} |")
     with open(os.path.join(a.out, "training_summary.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

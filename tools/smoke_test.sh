@@ -10,11 +10,11 @@ trap 'rm -rf "$T"' EXIT
 export ACTIVESLAM_BUILD_DIR="$BUILD"
 for algo in dqn ddqn d3qn; do
   "$PY" "$ROOT/tools/train_dqn.py" --algo $algo --total-steps 3000 --learning-starts 500 \
-      --checkpoint-steps 1600 --num-envs 8 --out "$T/$algo" --no-progress
+      --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --out "$T/$algo" --no-progress
 done
 # Resume: a longer budget continues from the checkpoint instead of starting over.
 "$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --total-steps 4000 --learning-starts 500 \
-    --checkpoint-steps 1600 --num-envs 8 --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
+    --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
 grep -q "resumed .* at step 3000" "$T/resume.log"
 test "$(tail -n +2 "$T/d3qn/losses.csv" | wc -l)" -gt 5
 test "$(tail -n +2 "$T/d3qn/episodes.csv" | wc -l)" -gt 5

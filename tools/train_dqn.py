@@ -52,6 +52,9 @@ class Settings:
     step_cost: float = -0.01        # goal reward: per step
     clearance_safe_m: float = 0.3   # goal reward: penalise clearance below this (0: off)
     clearance_weight: float = 5.0   # goal reward: per metre inside clearance_safe_m
+    people_min: int = 0             # walking people per training world, inclusive range
+    people_max: int = 1
+    init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
     sectors: int = 24               # lidar sectors (observation)
     stack: int = 3                  # stacked frames (observation)
     hidden: int = 256               # width of the two shared hidden layers
@@ -61,6 +64,8 @@ class Settings:
     learning_rate: float = 5e-4
     gamma: float = 0.99
     n_step: int = 3                 # n-step returns (1: the papers' one-step target)
+    reward_scale: float = 1.0       # the learner sees reward * this (logs show the reward);
+                                    # 0.1 keeps the -10 of a collision inside Huber's quadratic part
     learning_starts: int = 5_000    # env steps of random play before the first update
     updates_per_vector_step: int = 1
     target_update_steps: int = 4_000  # env steps between hard target-network copies
@@ -213,6 +218,10 @@ def reward_params(s: Settings) -> dict:
                 clearance_safe_m=s.clearance_safe_m, clearance_weight=s.clearance_weight)
 
 
+def random_world(s: Settings) -> dict:
+    return dict(people_min=s.people_min, people_max=s.people_max)
+
+
 def make_network(s: Settings, n_obs: int) -> QNetwork:
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn")
 
@@ -224,9 +233,12 @@ def train(s: Settings) -> str:
     with_goal = s.reward == "goal"
     envs = activeslam_py.VecEnv(s.num_envs, world="", reward=s.reward, sectors=s.sectors,
                                 stack=s.stack, with_goal=with_goal,
-                                seed=s.seed * TRAIN_SEED_STRIDE, reward_params=reward_params(s))
+                                seed=s.seed * TRAIN_SEED_STRIDE, reward_params=reward_params(s),
+                                random_world=random_world(s))
     n_obs = s.sectors * s.stack + (2 if with_goal else 0)
     q, q_target = make_network(s, n_obs), make_network(s, n_obs)
+    if s.init_from:
+        q.load_state_dict(torch.load(s.init_from, weights_only=False)["q"])
     q_target.load_state_dict(q.state_dict())
     opt = torch.optim.Adam(q.parameters(), lr=s.learning_rate)
     buf = ReplayBuffer(s.buffer_size, n_obs)
@@ -245,7 +257,7 @@ def train(s: Settings) -> str:
         envs = activeslam_py.VecEnv(s.num_envs, world="", reward=s.reward, sectors=s.sectors,
                                     stack=s.stack, with_goal=with_goal,
                                     seed=s.seed * TRAIN_SEED_STRIDE + step + s.num_envs,
-                                    reward_params=reward_params(s))
+                                    reward_params=reward_params(s), random_world=random_world(s))
         print(f"resumed {ckpt_path} at step {step}")
     with open(os.path.join(s.out, "settings.json"), "w") as f:
         json.dump(dataclasses.asdict(s), f, indent=2)
@@ -280,7 +292,7 @@ def train(s: Settings) -> str:
         final = next_obs.copy()
         for i in np.flatnonzero(term | trunc):
             final[i] = envs.final_observation(int(i))
-        nstep.add(buf, obs, final, actions, rewards, term, trunc)
+        nstep.add(buf, obs, final, actions, rewards * s.reward_scale, term, trunc)
         ep_reward += rewards
         ep_len += 1
         for i in np.flatnonzero(term | trunc):

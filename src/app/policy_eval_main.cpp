@@ -31,6 +31,7 @@ struct EpisodeResult {
   double reward = 0.0;
   double min_clearance_m = 0.0;
   int people = 0;
+  std::string collided_with;
 };
 
 }  // namespace
@@ -51,6 +52,10 @@ int main(int argc, char** argv) {
   cli.add_option("--people-max", worlds.people_max, "most walking people per world")->capture_default_str();
   cli.add_option("--static-max", worlds.static_max, "most static obstacles per world")->capture_default_str();
   cli.add_option("--out", out, "write the results as JSON here");
+  std::string trace;
+  cli.add_option("--trace", trace,
+                 "write every step (t, robot x y yaw, action, people x y) as CSV to this file; "
+                 "with --episodes 1 and --seed-base, one episode to look at");
   bool quiet = false, parity = false;
   cli.add_flag("--quiet", quiet, "no progress line");
   cli.add_flag("--parity", parity,
@@ -91,6 +96,17 @@ int main(int argc, char** argv) {
     try {
       policy::QPolicy q(model);
       app::TrainingEnv env(env_params);
+      std::ofstream tf;
+      if (!trace.empty()) tf.open(trace);
+      auto trace_step = [&](int action) {
+        if (!tf.is_open()) return;
+        const auto& gt = env.simulator().ground_truth();
+        tf << gt.utime * 1e-6 << ',' << gt.X_WR.x << ',' << gt.X_WR.y << ',' << gt.X_WR.yaw << ','
+           << action;
+        for (const auto& o : gt.obstacles)
+          if (o.type == sim::ObstacleType::kPerson) tf << ',' << o.X_WO.x << ',' << o.X_WO.y;
+        tf << '\n';
+      };
       for (int i = next++; i < episodes; i = next++) {
         EpisodeResult r;
         r.seed = seed_base + static_cast<std::uint64_t>(i);
@@ -99,12 +115,15 @@ int main(int argc, char** argv) {
           r.people += o.type == sim::ObstacleType::kPerson;
         r.min_clearance_m = env.simulator().clearance_m();
         while (true) {
-          app::EnvStep s = env.step(q.act(obs));
+          const int action = q.act(obs);
+          trace_step(action);
+          app::EnvStep s = env.step(action);
           r.reward += s.reward;
           ++r.steps;
           r.min_clearance_m = std::min(r.min_clearance_m, env.simulator().clearance_m());
           if (s.terminated || s.truncated) {
             r.outcome = s.outcome;
+            r.collided_with = env.simulator().last_result().collided_with;
             break;
           }
           obs = std::move(s.observation);
@@ -119,6 +138,7 @@ int main(int argc, char** argv) {
       next = episodes;
     }
   };
+  if (!trace.empty()) threads = 1;  // one writer
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
@@ -128,7 +148,8 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  int goal = 0, collision = 0, timeout = 0, with_people = 0, collided_with_people = 0;
+  int goal = 0, collision = 0, timeout = 0, with_people = 0, collided_with_people = 0,
+      person_hits = 0;
   double steps = 0, reward = 0, clearance = 0;
   nlohmann::json per = nlohmann::json::array();
   for (const auto& r : results) {
@@ -137,11 +158,13 @@ int main(int argc, char** argv) {
     timeout += r.outcome == "timeout";
     with_people += r.people > 0;
     collided_with_people += r.people > 0 && r.outcome == "collision";
+    person_hits += r.collided_with.find("(person)") != std::string::npos;
     steps += r.steps;
     reward += r.reward;
     clearance += r.min_clearance_m;
     per.push_back({{"seed", r.seed}, {"outcome", r.outcome}, {"steps", r.steps},
-                   {"reward", r.reward}, {"min_clearance_m", r.min_clearance_m}, {"people", r.people}});
+                   {"reward", r.reward}, {"min_clearance_m", r.min_clearance_m}, {"people", r.people},
+                   {"collided_with", r.collided_with}});
   }
   const double n = episodes;
   nlohmann::json j = {
@@ -154,6 +177,7 @@ int main(int argc, char** argv) {
       // The paper reward has no goal: surviving is reaching max_steps without a collision.
       {"survival_rate", (n - collision) / n},
       {"episodes_with_people", with_people}, {"collisions_with_people_present", collided_with_people},
+      {"collisions_with_a_person", person_hits},
       {"mean_steps", steps / n}, {"mean_reward", reward / n}, {"mean_min_clearance_m", clearance / n},
       {"per_episode", per}};
   std::cout << std::fixed << std::setprecision(3) << card.name << " (" << card.algo << ", "
