@@ -35,6 +35,11 @@ foreach(w two_static four_static dynamic)
 endforeach()
 add_test(NAME cli.run.four_static
   COMMAND activeslam_run --world four_static.yaml --seed 3 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
+# End to end with the goal-directed D3QN on the SLAM pose: the goal, and every output parses.
+foreach(w two_static four_static dynamic)
+  add_test(NAME cli.run.d3qn.${w} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_outputs_test.sh
+    $<TARGET_FILE:activeslam_run> ${w} d3qn 3)
+endforeach()
 # Bad world files: each names in its first line what the error must say.
 file(GLOB bad_worlds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/bad_*.yaml)
 foreach(f ${bad_worlds})
@@ -75,4 +80,4 @@ foreach(m d3qn_goal d3qn_paper)
   set_tests_properties(policy.parity.${m} PROPERTIES PASS_REGULAR_EXPRESSION "within 1e-4")
 endforeach()
 add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_model_cli.sh
-  $<TARGET_FILE:activeslam_policy_eval> ${PROJECT_SOURCE_DIR}/models)
+  $<TARGET_FILE:activeslam_policy_eval> ${PROJECT_SOURCE_DIR}/models $<TARGET_FILE:activeslam_run>)

@@ -1,6 +1,9 @@
 #include "activeslam/app/outputs.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <map>
 
 #include <cmath>
 #include <fstream>
@@ -58,6 +61,166 @@ void write_map(const std::string& dir, const slam::OccupancyGrid& g, const std::
   }
   const std::string png = dir + "/" + stem + ".png";
   if (!cv::imwrite(png, img)) throw std::runtime_error("cannot write " + png);
+}
+
+namespace {
+
+// World metres to image pixels: y up in the world, down in the image.
+struct Canvas {
+  double scale, x0, y0;
+  int height;
+  cv::Point px(const Vec2& p) const {
+    return {static_cast<int>(std::lround((p.x - x0) * scale)),
+            static_cast<int>(std::lround(height - (p.y - y0) * scale))};
+  }
+};
+
+void dashed(cv::Mat& img, cv::Point a, cv::Point b, const cv::Scalar& c, int thick) {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = std::max(1, static_cast<int>(len / 8));
+  for (int k = 0; k < n; k += 2) {
+    const double f0 = static_cast<double>(k) / n, f1 = std::min(1.0, (k + 1.0) / n);
+    cv::line(img, {static_cast<int>(a.x + f0 * (b.x - a.x)), static_cast<int>(a.y + f0 * (b.y - a.y))},
+             {static_cast<int>(a.x + f1 * (b.x - a.x)), static_cast<int>(a.y + f1 * (b.y - a.y))}, c,
+             thick, cv::LINE_AA);
+  }
+}
+
+void polyline(cv::Mat& img, const Canvas& cv_, const std::vector<Pose2>& poses,
+              const cv::Scalar& c, int thick) {
+  std::vector<cv::Point> pts;
+  for (const auto& p : poses) pts.push_back(cv_.px({p.x, p.y}));
+  if (pts.size() >= 2) cv::polylines(img, pts, false, c, thick, cv::LINE_AA);
+}
+
+}  // namespace
+
+void write_trajectory_png(const std::string& path, const sim::WorldSpec& w,
+                          const slam::OccupancyGrid* map, const std::vector<Pose2>& truth,
+                          const std::vector<Pose2>& est) {
+  const double margin = 0.4, scale = 100.0;  // px per metre
+  const Canvas c{scale, -margin, -margin,
+                 static_cast<int>(std::lround((w.room.height_m + 2 * margin) * scale))};
+  cv::Mat img(c.height, static_cast<int>(std::lround((w.room.width_m + 2 * margin) * scale)),
+              CV_8UC3, cv::Scalar(255, 255, 255));
+  if (map) {
+    // Each map cell as a filled square: unknown grey, free white, occupied black.
+    for (int y = 0; y < map->height; ++y)
+      for (int x = 0; x < map->width; ++x) {
+        const unsigned char v = pgm_value(map->at(x, y));
+        if (v == 254) continue;
+        const Vec2 lo{map->origin_x_m + x * map->resolution_m, map->origin_y_m + y * map->resolution_m};
+        const Vec2 hi{lo.x + map->resolution_m, lo.y + map->resolution_m};
+        cv::rectangle(img, c.px({lo.x, hi.y}), c.px({hi.x, lo.y}), cv::Scalar(v, v, v), cv::FILLED);
+      }
+  }
+  const cv::Scalar obstacle(200, 120, 0), person(180, 0, 180), red(0, 0, 220), blue(220, 90, 0),
+      green(0, 160, 0);
+  cv::rectangle(img, c.px({0, w.room.height_m}), c.px({w.room.width_m, 0}), obstacle, 2);
+  for (const auto& wall : w.walls) cv::line(img, c.px(wall.from), c.px(wall.to), obstacle, 2);
+  for (const auto& o : w.obstacles) {
+    switch (o.type) {
+      case sim::ObstacleType::kCylinder:
+        cv::circle(img, c.px(o.center), static_cast<int>(o.radius_m * scale), obstacle, 2, cv::LINE_AA);
+        break;
+      case sim::ObstacleType::kBox: {
+        std::vector<cv::Point> pts;
+        const double cy = std::cos(o.yaw_rad), sy = std::sin(o.yaw_rad);
+        for (const auto& [sx, sz] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+          const double dx = sx * o.size_m.x / 2, dy = sz * o.size_m.y / 2;
+          pts.push_back(c.px({o.center.x + cy * dx - sy * dy, o.center.y + sy * dx + cy * dy}));
+        }
+        cv::polylines(img, pts, true, obstacle, 2, cv::LINE_AA);
+        break;
+      }
+      case sim::ObstacleType::kPolygon: {
+        std::vector<cv::Point> pts;
+        for (const auto& p : o.points) pts.push_back(c.px(p));
+        cv::polylines(img, pts, true, obstacle, 2, cv::LINE_AA);
+        break;
+      }
+      case sim::ObstacleType::kPerson:
+        for (size_t k = 0; k + 1 < o.path.size(); ++k) dashed(img, c.px(o.path[k]), c.px(o.path[k + 1]), person, 2);
+        if (o.mode == sim::PathMode::kLoop && o.path.size() > 2)
+          dashed(img, c.px(o.path.back()), c.px(o.path.front()), person, 2);
+        if (!o.path.empty())
+          cv::circle(img, c.px(o.path.front()), static_cast<int>(o.radius_m * scale), person, 1, cv::LINE_AA);
+        break;
+    }
+  }
+  polyline(img, c, est, blue, 2);
+  polyline(img, c, truth, red, 2);
+  cv::circle(img, c.px({w.robot.start.x, w.robot.start.y}), static_cast<int>(w.robot.radius_m * scale),
+             green, cv::FILLED, cv::LINE_AA);
+  cv::circle(img, c.px(w.goal.position), static_cast<int>(w.goal.tolerance_m * scale), green, 2, cv::LINE_AA);
+  cv::drawMarker(img, c.px(w.goal.position), green, cv::MARKER_CROSS, 16, 2);
+  cv::rectangle(img, {2, 2}, {150, 98}, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(img, {2, 2}, {150, 98}, cv::Scalar(120, 120, 120), 1);
+  int y = 18;
+  for (const auto& [label, col] : {std::pair<const char*, cv::Scalar>{"ground truth", red},
+                                   {"SLAM estimate", blue}, {"obstacles", obstacle},
+                                   {"person route", person}, {"start / goal", green}}) {
+    cv::line(img, {8, y - 5}, {30, y - 5}, col, 3);
+    cv::putText(img, label, {36, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    y += 18;
+  }
+  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+}
+
+void write_actions_png(const std::string& path, const std::vector<int>& actions,
+                       const std::vector<std::string>& modes, double dt_s) {
+  const int left = 60, right = 200, top = 20, bottom = 40, row = 22;
+  const int n = static_cast<int>(actions.size());
+  const int plot_w = std::max(300, std::min(1600, n * 4));
+  cv::Mat img(top + 10 * row + bottom, left + plot_w + right, CV_8UC3, cv::Scalar(255, 255, 255));
+  static const cv::Scalar palette[] = {{0, 140, 0}, {200, 90, 0}, {0, 0, 200}, {160, 0, 160}, {0, 140, 200}};
+  std::map<std::string, cv::Scalar> colour;
+  auto y_of = [&](int a) { return top + a * row + row / 2; };
+  cv::putText(img, "action", {4, top - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  for (int a = 0; a < 10; ++a) {
+    cv::line(img, {left, y_of(a)}, {left + plot_w, y_of(a)}, cv::Scalar(230, 230, 230), 1);
+    cv::putText(img, std::to_string(a + 1), {left - 28, y_of(a) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  // The action table beside the rows: v and omega in the paper's terms.
+  static const char* table[] = {"0.4 m/s, +pi/6",  "0.4 m/s, +pi/12", "0.4 m/s, 0", "0.4 m/s, -pi/12",
+                                "0.4 m/s, -pi/6",  "0.2 m/s, +pi/6",  "0.2 m/s, +pi/12", "0.2 m/s, 0",
+                                "0.2 m/s, -pi/12", "0.2 m/s, -pi/6"};
+  for (int a = 0; a < 10; ++a)
+    cv::putText(img, table[a], {left + plot_w + 10, y_of(a) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  cv::Point prev{-1, -1};
+  for (int i = 0; i < n; ++i) {
+    const std::string& m = i < static_cast<int>(modes.size()) ? modes[i] : std::string("?");
+    if (!colour.count(m)) colour[m] = palette[colour.size() % 5];
+    const int x = left + (n > 1 ? i * plot_w / (n - 1) : 0);
+    if (actions[i] < 0 || actions[i] >= 10) {  // a continuous command: a tick at the bottom
+      cv::line(img, {x, top + 10 * row + 2}, {x, top + 10 * row + 8}, colour[m], 1);
+      prev = {-1, -1};
+      continue;
+    }
+    const cv::Point p{x, y_of(actions[i])};
+    if (prev.x >= 0) cv::line(img, prev, p, cv::Scalar(190, 190, 190), 1, cv::LINE_AA);
+    cv::circle(img, p, 3, colour[m], cv::FILLED, cv::LINE_AA);
+    prev = p;
+  }
+  const double t_end = n * dt_s;
+  for (int k = 0; k <= 5; ++k) {
+    const int x = left + k * plot_w / 5;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f s", t_end * k / 5);
+    cv::putText(img, buf, {x - 10, top + 10 * row + 24}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  int lx = left;
+  for (const auto& [m, col] : colour) {
+    cv::circle(img, {lx + 5, top + 10 * row + 34}, 4, col, cv::FILLED);
+    cv::putText(img, m, {lx + 14, top + 10 * row + 38}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+    lx += 20 + 9 * static_cast<int>(m.size());
+  }
+  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace activeslam::app

@@ -122,6 +122,10 @@ int main(int argc, char** argv) {
     app::write_tum((fs::path(out_dir) / "trajectory_odom.tum").string(), rec.utime, rec.X_WR_odom);
     app::write_tum((fs::path(out_dir) / "trajectory_slam.tum").string(), rec.est_utime,
                    rec.X_WR_slam);
+    app::write_trajectory_png((fs::path(out_dir) / "trajectory.png").string(), world,
+                              rec.map ? &*rec.map : nullptr, rec.X_WR_true, rec.X_WR_slam);
+    app::write_actions_png((fs::path(out_dir) / "actions.png").string(), rec.actions, rec.modes,
+                           world.dt_s);
     app::MapQuality mq;
     if (rec.map) {
       app::write_map(out_dir, *rec.map);

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # activeslam_policy_eval on bad models: each must be refused with a non-zero exit that is not
 # a crash, and a message naming the file and the problem.
-# usage: bad_model_cli.sh ACTIVESLAM_POLICY_EVAL MODELS_DIR
+# activeslam_run --mode d3qn must refuse them the same way, before it starts.
+# usage: bad_model_cli.sh ACTIVESLAM_POLICY_EVAL MODELS_DIR ACTIVESLAM_RUN
 set -u
-eval_bin=$1; models=$2
+eval_bin=$1; models=$2; run_bin=$3
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 fail=0
-expect() {  # expect REGEX MODEL
-  out=$("$eval_bin" --model "$2" --episodes 1 --quiet 2>&1); rc=$?
+expect() {  # expect REGEX MODEL [TOOL ARGS...]
+  if [ $# -gt 2 ]; then out=$("${@:3}" --model "$2" 2>&1); rc=$?
+  else out=$("$eval_bin" --model "$2" --episodes 1 --quiet 2>&1); rc=$?; fi
   if [ "$rc" -eq 0 ] || [ "$rc" -ge 128 ] || ! grep -Eq -- "$1" <<<"$out"; then
     echo "FAIL: $2: exit $rc, expected /$1/: $out"; fail=1
   else
@@ -26,4 +28,10 @@ expect "d3qn_goal.yaml.*(malformed YAML|must be a YAML map)" "$T/d3qn_goal.onnx"
 cp "$models/d3qn_goal.yaml" "$T/d3qn_goal.yaml"
 cp "$models/d3qn_paper.onnx" "$T/d3qn_goal.onnx"
 expect "differs from its card" "$T/d3qn_goal.onnx"
+expect "cannot use the planner.*nonexistent/m.yaml.*cannot open the model card" /nonexistent/m.onnx \
+    "$run_bin" --world four_static --mode d3qn --quiet --out "$T/run"
+[ ! -e "$T/run" ] || { echo "FAIL: activeslam_run started a run with a bad model"; fail=1; }
+# The paper-reward network has no goal input: not for --mode d3qn.
+expect "d3qn_paper.yaml.*reward.*trained without the goal" "$models/d3qn_paper.onnx" \
+    "$run_bin" --world four_static --mode d3qn --quiet --out "$T/run"
 exit $fail

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "activeslam/common/pose2.hpp"
+#include "activeslam/sim/world_spec.hpp"
 #include "activeslam/slam/occupancy_grid.hpp"
 
 namespace activeslam::app {
@@ -20,5 +21,18 @@ void write_tum(const std::string& path, const std::vector<std::int64_t>& utime,
 /// free_thresh, negate) and <stem>.png. Throws std::runtime_error naming the file.
 void write_map(const std::string& dir, const slam::OccupancyGrid& grid,
                const std::string& stem = "map");
+
+/// The paper's Figs. 15c-17c: the SLAM map (when there is one), the world's obstacles
+/// (outlines), each person's route (dashed), the ground-truth path (red), the SLAM estimate
+/// (blue), the start (green disc) and the goal (green ring of its tolerance).
+/// Throws std::runtime_error naming the file.
+void write_trajectory_png(const std::string& path, const sim::WorldSpec& world,
+                          const slam::OccupancyGrid* map, const std::vector<Pose2>& X_WR_true,
+                          const std::vector<Pose2>& X_WR_est);
+
+/// The paper's Figs. 11-13: the chosen action (1-10, the paper's numbering) at each step,
+/// coloured by the mode that chose it, with the action table as the legend.
+void write_actions_png(const std::string& path, const std::vector<int>& actions,
+                       const std::vector<std::string>& modes, double dt_s);
 
 }  // namespace activeslam::app
