@@ -66,6 +66,8 @@ add_library(activeslam_core
   src/sim/static_geometry.cpp
   src/nav/goal_seeker.cpp
   src/nav/planner.cpp
+  src/nav/grid_path.cpp
+  src/nav/dwa.cpp
   src/policy/observation.cpp
   src/policy/actions.cpp
   src/policy/q_policy.cpp
@@ -106,6 +108,9 @@ target_link_libraries(activeslam_rawlog PRIVATE activeslam_core CLI11::CLI11 nlo
 
 add_executable(activeslam_policy_eval src/app/policy_eval_main.cpp)
 target_link_libraries(activeslam_policy_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(activeslam_eval src/app/eval_main.cpp)
+target_link_libraries(activeslam_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(activeslam_replay src/app/replay_main.cpp)
 target_link_libraries(activeslam_replay PRIVATE activeslam_core CLI11::CLI11)

@@ -11,7 +11,8 @@ JOBS=${JOBS:-2}
 mkdir -p "$RUNS"
 for seed in 1 2 3; do for algo in dqn ddqn d3qn; do echo "$algo $seed"; done; done |
   xargs -P "$JOBS" -L 1 sh -c '.venv/bin/python tools/train_dqn.py --algo "$0" --reward paper \
-      --seed "$1" --total-steps '"$STEPS"' --out '"$RUNS"'/"$0"_paper_s"$1" --no-progress \
+      --seed "$1" --total-steps '"$STEPS"' --people-max 1 --reward-scale 1 \
+      --lr-final-fraction 1 --validation-episodes 0 --out '"$RUNS"'/"$0"_paper_s"$1" --no-progress \
       > '"$RUNS"'/"$0"_paper_s"$1".log 2>&1 && tail -n 1 '"$RUNS"'/"$0"_paper_s"$1".log'
 # Each final network, exported and evaluated in C++ (OpenCV DNN) on 200 held-out worlds.
 for d in "$RUNS"/*_paper_s*/; do

@@ -107,6 +107,12 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
                   f"  step_cost: {yaml_value(s.step_cost)}"]
     else:
         lines += ["  per_step: \"v cos(omega) dt\"", "  max_steps: 500"]
+    selected = []
+    if "validation" in ck:
+        v = ck["validation"]
+        text = (f"the best of the validation runs every {s.validate_steps} steps: step "
+                f"{v['step']}, score {v['score']:.3f} on {s.validation_episodes} worlds from seed 2^61")
+        selected = [f"  selected: {yaml_value(text)}"]
     layout = (f"[{s.stack} frames newest first] x [{s.sectors} lidar sectors, sector 0 from -pi "
               f"(behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]]")
     if s.reward == "goal":
@@ -131,7 +137,8 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         f"  steps: {ck['step']}",
         f"  episodes: {ck['episodes']}",
         f"  seed: {s.seed}",
-        f"  wall_time_s: {ck.get('wall_s', 0.0):.0f}",
+        f"  wall_time_s: {ck.get('wall_s', 0.0):.0f}  # training time up to this network",
+        *selected,
         f"  world_seeds: {yaml_value(f'{s.seed} * 10^9 + k, k = 0, 1, ...')}",
         f"  settings: {yaml_value(json.dumps({k: v for k, v in vars(s).items() if k not in ('out', 'resume', 'progress')}))}",
         f"  torch: {yaml_value(torch.__version__)}",

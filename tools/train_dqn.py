@@ -37,6 +37,7 @@ sys.path.insert(0, os.path.join(_BUILD, "python"))
 import activeslam_py  # noqa: E402  (the binding lives in the build folder)
 
 TRAIN_SEED_STRIDE = 10**9  # world seeds of run `seed` are seed * stride + k
+VALIDATION_SEED_BASE = 2**61  # model selection; the test set (activeslam_policy_eval) is 2^62 +
 
 
 @dataclass
@@ -53,7 +54,7 @@ class Settings:
     clearance_safe_m: float = 0.3   # goal reward: penalise clearance below this (0: off)
     clearance_weight: float = 5.0   # goal reward: per metre inside clearance_safe_m
     people_min: int = 0             # walking people per training world, inclusive range
-    people_max: int = 1
+    people_max: int = 2
     init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
     sectors: int = 24               # lidar sectors (observation)
     stack: int = 3                  # stacked frames (observation)
@@ -64,7 +65,7 @@ class Settings:
     learning_rate: float = 5e-4
     gamma: float = 0.99
     n_step: int = 3                 # n-step returns (1: the papers' one-step target)
-    reward_scale: float = 1.0       # the learner sees reward * this (logs show the reward);
+    reward_scale: float = 0.1       # the learner sees reward * this (logs show the reward);
                                     # 0.1 keeps the -10 of a collision inside Huber's quadratic part
     learning_starts: int = 5_000    # env steps of random play before the first update
     updates_per_vector_step: int = 1
@@ -75,6 +76,9 @@ class Settings:
     max_grad_norm: float = 10.0
     log_every_updates: int = 100    # losses.csv and TensorBoard
     checkpoint_steps: int = 100_000
+    validate_steps: int = 100_000   # greedy validation on held-out worlds this often; the best
+    validation_episodes: int = 64   # network so far is kept as best.pt (0: no validation)
+    lr_final_fraction: float = 0.1  # the learning rate decays linearly to this share of it
     out: str = ""                   # run folder; default runs/<algo>_<reward>_s<seed>
     resume: bool = False
     torch_threads: int = 1
@@ -222,6 +226,28 @@ def random_world(s: Settings) -> dict:
     return dict(people_min=s.people_min, people_max=s.people_max)
 
 
+def validate(s: Settings, q: nn.Module) -> dict:
+    """The greedy policy on validation worlds (never trained on, never the test set): the
+    share of episodes that reach the goal (goal reward) or survive (paper reward)."""
+    n = s.validation_episodes
+    envs = activeslam_py.VecEnv(n, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
+                                with_goal=s.reward == "goal", seed=VALIDATION_SEED_BASE,
+                                reward_params=reward_params(s), random_world=random_world(s))
+    obs = envs.reset()
+    done = np.zeros(n, bool)
+    outcomes = [""] * n
+    while not done.all():
+        with torch.no_grad():
+            a = q(torch.from_numpy(obs)).argmax(dim=1).numpy()
+        obs, _, term, trunc, out = envs.step(a.tolist())
+        for i in np.flatnonzero((term | trunc) & ~done):
+            done[i], outcomes[i] = True, out[i]
+    goal = sum(o == "goal" for o in outcomes) / n
+    collision = sum(o == "collision" for o in outcomes) / n
+    return dict(goal=goal, collision=collision,
+                score=goal if s.reward == "goal" else 1.0 - collision)
+
+
 def make_network(s: Settings, n_obs: int) -> QNetwork:
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn")
 
@@ -244,12 +270,14 @@ def train(s: Settings) -> str:
     buf = ReplayBuffer(s.buffer_size, n_obs)
     nstep = NStep(s.num_envs, s.n_step, s.gamma)
     step, updates, episodes, last_target = 0, 0, 0, 0
+    best = dict(score=-1.0, step=0)
     ckpt_path = os.path.join(s.out, "checkpoint.pt")
     if s.resume and os.path.exists(ckpt_path):
         ck = torch.load(ckpt_path, weights_only=False)
         q.load_state_dict(ck["q"]); q_target.load_state_dict(ck["q_target"])
         opt.load_state_dict(ck["opt"]); buf.load(ck["buffer"])
         step, updates, episodes, last_target = ck["step"], ck["updates"], ck["episodes"], ck["last_target"]
+        best = ck.get("best", best)
         rng.bit_generator.state = ck["rng"]
         torch.set_rng_state(ck["torch_rng"])
         # Episodes in flight at the checkpoint are not saved: the vector restarts on fresh
@@ -306,6 +334,9 @@ def train(s: Settings) -> str:
         bar.update(s.num_envs)
 
         if step >= s.learning_starts:
+            frac = min(1.0, step / s.total_steps)
+            for g in opt.param_groups:
+                g["lr"] = s.learning_rate * (1.0 - (1.0 - s.lr_final_fraction) * frac)
             for _ in range(s.updates_per_vector_step):
                 b_obs, b_next, b_act, b_rew, b_done = buf.sample(rng, s.batch_size)
                 target = td_target(s, q, q_target, b_next, b_rew, b_done)
@@ -331,12 +362,24 @@ def train(s: Settings) -> str:
             hits = sum(o == "collision" for _, o in recent)
             bar.set_postfix(R=f"{np.mean([r for r, _ in recent]):.2f}", goal=goals,
                             coll=hits, eps=f"{eps:.2f}", refresh=False)
+        if s.validation_episodes > 0 and (step % s.validate_steps < s.num_envs or step >= s.total_steps):
+            v = validate(s, q)
+            tb.add_scalar("validation/score", v["score"], step)
+            tb.add_scalar("validation/collision", v["collision"], step)
+            with open(os.path.join(s.out, "validation.csv"), "a") as f:
+                f.write(f"{step},{v['goal']:.4f},{v['collision']:.4f},{v['score']:.4f}\n")
+            if v["score"] > best["score"]:
+                best = dict(score=v["score"], step=step, goal=v["goal"], collision=v["collision"])
+                torch.save(dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs,
+                                step=step, episodes=episodes, wall_s=time.time() - t0,
+                                validation=best), os.path.join(s.out, "best.pt"))
         if step % s.checkpoint_steps < s.num_envs or step >= s.total_steps:
             loss_f.flush(); ep_f.flush()
             torch.save(dict(q=q.state_dict(), q_target=q_target.state_dict(), opt=opt.state_dict(),
                             buffer=buf.state(), step=step, updates=updates, episodes=episodes,
                             last_target=last_target, rng=rng.bit_generator.state,
-                            torch_rng=torch.get_rng_state(), settings=dataclasses.asdict(s)),
+                            torch_rng=torch.get_rng_state(), settings=dataclasses.asdict(s),
+                            best=best),
                        ckpt_path + ".tmp")
             os.replace(ckpt_path + ".tmp", ckpt_path)  # a kill mid-write keeps the last one
     bar.close()
@@ -345,7 +388,8 @@ def train(s: Settings) -> str:
     torch.save(dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs, step=step,
                     episodes=episodes, wall_s=time.time() - t0), final_path)
     print(f"{s.algo} {s.reward} seed {s.seed}: {step} steps, {episodes} episodes, "
-          f"{time.time() - t0:.0f} s -> {final_path}")
+          f"{time.time() - t0:.0f} s -> {final_path}; best validation score "
+          f"{best['score']:.3f} at step {best['step']} -> best.pt")
     return final_path
 
 

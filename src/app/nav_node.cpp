@@ -104,6 +104,16 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
     scan_ = m;
     maybe_tick();
   });
+  bus_.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [this](const activeslam::occupancy_grid_t& m) {
+    slam::OccupancyGrid g;
+    g.width = m.width;
+    g.height = m.height;
+    g.resolution_m = m.resolution_m;
+    g.origin_x_m = m.origin_x_m;
+    g.origin_y_m = m.origin_y_m;
+    g.cells = m.cells;
+    map_ = std::move(g);
+  });
   // Odometry only for the watchdog: the planner steers on POSE.
   bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {
     inputs_.seen(ch::kOdom, clock_ ? clock_() : m.utime);
@@ -130,7 +140,7 @@ void PlannerNode::maybe_tick() {
   ++ticks_;
   const sensors::LaserScan scan = bus::from_lcm(*scan_);
   const nav::Decision d = planner_->decide(
-      {scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m}});
+      {scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m}, map_ ? &*map_ : nullptr});
   const nav::Twist& t = d.twist;
   activeslam::policy_decision_t p;
   p.utime = utime;

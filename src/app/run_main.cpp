@@ -136,7 +136,9 @@ int main(int argc, char** argv) {
         {"world_file", world.source},
         {"seed", seed},
         {"mode", nav.planner.mode},
-        {"model", nav.planner.mode == "d3qn" ? (nav.planner.model.empty() ? "d3qn_goal" : nav.planner.model) : ""},
+        {"model", !nav.planner.model.empty() ? nav.planner.model
+                  : nav.planner.mode == "d3qn" ? "d3qn_goal"
+                  : nav.planner.mode == "hybrid" ? "d3qn_paper" : ""},
         {"outcome", sim::to_string(rec.outcome)},
         {"collided_with", rec.collided_with},
         {"steps", rec.steps},

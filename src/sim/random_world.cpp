@@ -157,4 +157,31 @@ WorldSpec generate_random_world(const RandomWorldParams& P, std::uint64_t seed) 
                            std::to_string(seed) + " with these parameters");
 }
 
+WorldSpec jitter_world(const WorldSpec& base, const JitterParams& J, std::uint64_t seed) {
+  Rng rng(seed, RngStream::kWorldGenerator);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    WorldSpec w = base;
+    auto shift = [&](double m) { return Vec2{rng.uniform(-m, m), rng.uniform(-m, m)}; };
+    const Vec2 ds = shift(J.start_goal_m), dg = shift(J.start_goal_m);
+    w.robot.start = {w.robot.start.x + ds.x, w.robot.start.y + ds.y,
+                     wrap_angle(w.robot.start.yaw + rng.uniform(-J.start_yaw_rad, J.start_yaw_rad))};
+    w.goal.position = {w.goal.position.x + dg.x, w.goal.position.y + dg.y};
+    for (auto& o : w.obstacles) {
+      const Vec2 d = shift(J.obstacle_m);
+      o.center = {o.center.x + d.x, o.center.y + d.y};
+      for (auto& p : o.points) p = {p.x + d.x, p.y + d.y};
+      for (auto& p : o.path) p = {p.x + d.x, p.y + d.y};
+    }
+    w.name = base.name;
+    w.source = base.source + " (jittered, seed " + std::to_string(seed) + ")";
+    try {
+      validate_world(w);
+      return w;
+    } catch (const WorldError&) {
+    }
+  }
+  throw std::runtime_error("jitter_world: no valid jittered " + base.name + " for seed " +
+                           std::to_string(seed));
+}
+
 }  // namespace activeslam::sim

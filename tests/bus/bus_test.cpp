@@ -212,6 +212,30 @@ TEST(Bus, DeliversInPublishOrderInProcess) {
   EXPECT_EQ(got, (std::vector<double>{0, 1, 2, 3, 4}));
 }
 
+TEST(Bus, AnEmptyArrayAfterAFullOneArrivesEmpty) {
+  // The hybrid planner sends Q-values only while its network drives; the next message's
+  // empty array must not inherit them (lcm-gen's decode skips a zero-length array).
+  Bus bus(kInProcessUrl);
+  std::vector<size_t> sizes;
+  bus.subscribe<activeslam::policy_decision_t>(
+      channel::kPolicy, [&](const activeslam::policy_decision_t& p) { sizes.push_back(p.q_values.size()); });
+  activeslam::policy_decision_t p;
+  p.utime = 1;
+  p.num_q = 10;
+  p.q_values.assign(10, 0.5f);
+  p.action = 3;
+  p.mode = "hybrid/avoid";
+  bus.publish(channel::kPolicy, p);
+  p.utime = 2;
+  p.num_q = 0;
+  p.q_values.clear();
+  p.mode = "hybrid/path";
+  bus.publish(channel::kPolicy, p);
+  bus.handle_pending();
+  EXPECT_EQ(sizes, (std::vector<size_t>{10, 0}));
+  EXPECT_EQ(bus.total_dropped(), 0u);
+}
+
 TEST(Bus, RefusesToPublishABadMessage) {
   Bus bus(kInProcessUrl);
   auto scan = sample_scan();

@@ -54,11 +54,13 @@ struct NavOptions {
     cli.add_option("--slam-config", slam_config,
                    "particle filter settings (YAML; docs/slam.yaml lists every key)");
     cli.add_option("--mode", params.planner.mode,
-                   "planner: d3qn (the goal-directed D3QN) or goal_seeker (reactive)")
-        ->check(CLI::IsMember({"d3qn", "goal_seeker"}))
+                   "planner: d3qn (the goal-directed D3QN), hybrid (A* path + the paper-reward "
+                   "D3QN near obstacles), classical (A* + DWA) or goal_seeker (reactive)")
+        ->check(CLI::IsMember({"d3qn", "hybrid", "classical", "goal_seeker"}))
         ->capture_default_str();
     cli.add_option("--model", params.planner.model,
-                   "network for --mode d3qn: models/NAME.onnx, its card, or NAME (default d3qn_goal)");
+                   "network: models/NAME.onnx, its card, or NAME (default d3qn_goal for d3qn, "
+                   "d3qn_paper for hybrid)");
   }
   /// Layers the --slam-config file over params.slam. Prints "<tool>: invalid SLAM settings:
   /// ..." and returns false when it cannot be used.

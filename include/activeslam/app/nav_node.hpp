@@ -79,6 +79,7 @@ class PlannerNode {
   bus::Bus& bus_;
   NavParams params_;
   std::unique_ptr<nav::Planner> planner_;
+  std::optional<slam::OccupancyGrid> map_;  // the latest MAP
   bus::StalenessMonitor inputs_;
   std::function<std::int64_t()> clock_;
   std::optional<activeslam::laser_scan_t> scan_;

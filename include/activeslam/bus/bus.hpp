@@ -113,6 +113,9 @@ class Bus {
       ++st.received;
       std::string why = check_wire<T>(rb->data, rb->data_size);
       if (why.empty()) {
+        // A fresh message every time: lcm-gen's decode leaves a variable-length array alone
+        // when its count is 0, so a reused message would keep the previous one's elements.
+        msg = T{};
         try {
           if (msg.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0)
             why = "cannot decode as " + std::string(T::getTypeName()) +

@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "activeslam/common/pose2.hpp"
+#include "activeslam/nav/dwa.hpp"
 #include "activeslam/nav/goal_seeker.hpp"
+#include "activeslam/nav/grid_path.hpp"
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/policy/q_policy.hpp"
 #include "activeslam/sensors/lidar.hpp"
@@ -20,6 +22,7 @@ struct PlanInput {
   Pose2 X_RL;                      ///< the lidar's mount in base_link
   Pose2 X_MR;                      ///< the robot's pose estimate in the map frame
   Vec2 goal_M;                     ///< the goal in the map frame
+  const slam::OccupancyGrid* map = nullptr;  ///< the latest SLAM map, if any
 };
 
 struct Decision {
@@ -68,10 +71,58 @@ class D3qnPlanner : public Planner {
   policy::ObservationBuilder builder_;
 };
 
+/// Nav2's default stack in spirit: A* on the SLAM map (unknown = free, inflated), re-planned
+/// every second and when the current scan blocks the path, followed by DWA on the scan.
+/// Until the first map it heads straight for the goal.
+class ClassicalPlanner : public Planner {
+ public:
+  ClassicalPlanner(const GridPathParams& grid = {}, const DwaParams& dwa = {}) : grid_(grid), dwa_(dwa) {}
+  Decision decide(const PlanInput& in) override;
+  void reset() override { path_.clear(); since_plan_ = 1 << 20; }
+  const std::vector<Vec2>& path() const { return path_; }
+
+ private:
+  GridPathParams grid_;
+  DwaParams dwa_;
+  std::vector<Vec2> path_;
+  int since_plan_ = 1 << 20;
+};
+
+struct HybridParams {
+  double avoid_distance_m = 0.6;   ///< an obstacle this close ahead hands over to the D3QN
+  double avoid_half_angle_rad = 1.2;  ///< "ahead": within this of the heading
+  double clear_distance_m = 0.9;   ///< the D3QN hands back once nothing is this close ahead
+  double lookahead_m = 0.8;        ///< pure pursuit along the path
+  int replan_steps = 5;            ///< re-plan at least this often (1 s at 0.2 s)
+};
+
+/// The paper's flow (its Fig. 5): toward the goal along an A* path on the SLAM map while
+/// nothing is near, using the paper's discrete actions; when an obstacle comes within
+/// avoid_distance_m ahead, the paper-reward D3QN avoids it; when clear, back to the path.
+/// Re-plans when the current scan blocks the path (a moving obstacle).
+class HybridPlanner : public Planner {
+ public:
+  HybridPlanner(const std::string& avoid_model, const HybridParams& p = {},
+                const GridPathParams& grid = {});
+  Decision decide(const PlanInput& in) override;
+  void reset() override;
+
+ private:
+  HybridParams p_;
+  GridPathParams grid_;
+  policy::QPolicy avoid_;
+  policy::ObservationBuilder builder_;
+  std::vector<Vec2> path_;
+  int since_plan_ = 1 << 20;
+  bool avoiding_ = false;
+};
+
 struct PlannerParams {
-  std::string mode = "goal_seeker";  ///< d3qn | goal_seeker
-  std::string model;          ///< for d3qn; empty: models/d3qn_goal
+  std::string mode = "goal_seeker";  ///< d3qn | hybrid | classical | goal_seeker
+  std::string model;          ///< d3qn: the goal network (default d3qn_goal); hybrid: the
+                              ///< avoidance network (default d3qn_paper)
   GoalSeekerParams seeker;
+  HybridParams hybrid;
 };
 
 /// Throws std::invalid_argument for an unknown mode, ConfigError for a bad model.

@@ -30,4 +30,15 @@ struct RandomWorldParams {
 /// (only with params that leave no room).
 WorldSpec generate_random_world(const RandomWorldParams& params, std::uint64_t seed);
 
+/// Seeded jitter of a given world, for evaluation over many episodes of one scenario: start
+/// and goal positions, the start heading, static obstacles and people's routes each moved by
+/// a uniform offset. Every result passes validate_world (draws that do not are redrawn).
+struct JitterParams {
+  double start_goal_m = 0.2;   ///< start and goal: uniform in [-this, this] per axis
+  double start_yaw_rad = 0.3;
+  double obstacle_m = 0.2;     ///< static obstacles and people's routes, per axis
+};
+/// Throws std::runtime_error if no valid jittered world is found in a bounded number of draws.
+WorldSpec jitter_world(const WorldSpec& base, const JitterParams& params, std::uint64_t seed);
+
 }  // namespace activeslam::sim

@@ -1,0 +1,31 @@
+#pragma once
+// The dynamic window approach (Fox, Burgard and Thrun 1997) as a local planner: sample
+// (v, omega) pairs, roll each arc forward, drop those that bring the robot's disc within a
+// safety margin of a scan point, and score the rest by heading toward a target, clearance and
+// speed. Continuous commands; turning in place when nothing else is safe.
+
+#include <vector>
+
+#include "activeslam/common/pose2.hpp"
+#include "activeslam/nav/goal_seeker.hpp"
+
+namespace activeslam::nav {
+
+struct DwaParams {
+  double robot_radius_m = 0.177;
+  double safety_m = 0.06;          ///< an arc closer than radius + this to a point is refused
+  double max_speed_mps = 0.4;      ///< the paper's fastest action, for a fair comparison
+  double max_yaw_rate_radps = 1.0;
+  int speed_samples = 5;
+  int yaw_rate_samples = 15;
+  double horizon_s = 1.5;
+  double sim_dt_s = 0.1;
+  double heading_weight = 1.0;
+  double clearance_weight = 0.5;   ///< per metre of clearance, counted up to 1 m
+  double speed_weight = 0.4;
+};
+
+/// obstacles_R: scan points in the robot frame; target_R: where to go, robot frame.
+Twist dwa_command(const std::vector<Vec2>& obstacles_R, const Vec2& target_R, const DwaParams& p = {});
+
+}  // namespace activeslam::nav

@@ -1,0 +1,33 @@
+#pragma once
+// A* on an occupancy grid, as a global planner: unknown cells count as free (the robot is
+// exploring), cells near occupied ones cost more (so that paths keep off walls), and cells
+// within the robot's radius of an obstacle are lethal but still passable at a high price,
+// so that a robot that starts close to an obstacle can always plan its way out.
+
+#include <optional>
+#include <vector>
+
+#include "activeslam/common/pose2.hpp"
+#include "activeslam/slam/occupancy_grid.hpp"
+
+namespace activeslam::nav {
+
+struct GridPathParams {
+  int occupied_threshold = 65;    ///< cells with p(occupied) >= this % are obstacles
+  double lethal_m = 0.22;         ///< robot radius plus a little: almost impassable
+  double inflation_m = 0.55;      ///< cost falls from lethal to 0 over this distance
+  double lethal_cost = 200.0;     ///< per metre, on top of the distance
+  double inflation_cost = 4.0;    ///< per metre at the lethal edge, falling linearly to 0
+};
+
+/// Extra points to treat as obstacles (e.g. the current scan, for people the map lacks).
+/// Returns waypoints from start to goal in the map frame (cell centres, then the goal), or
+/// nothing when start or goal lie outside the grid by more than the grid itself.
+std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& grid, const Vec2& start,
+                                                const Vec2& goal, const GridPathParams& params = {},
+                                                const std::vector<Vec2>& extra_obstacles = {});
+
+/// The point `lookahead_m` along `path` past its point closest to `p`.
+Vec2 lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookahead_m);
+
+}  // namespace activeslam::nav

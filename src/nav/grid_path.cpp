@@ -1,0 +1,133 @@
+#include "activeslam/nav/grid_path.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+namespace activeslam::nav {
+
+namespace {
+
+// Two-pass chamfer distance transform (3-4 weights): distance in cells to the nearest obstacle.
+std::vector<float> distance_cells(const std::vector<char>& occ, int w, int h) {
+  const float inf = 1e9f;
+  std::vector<float> d(occ.size(), inf);
+  for (size_t i = 0; i < occ.size(); ++i)
+    if (occ[i]) d[i] = 0;
+  auto at = [&](int x, int y) -> float& { return d[static_cast<size_t>(y) * w + x]; };
+  const float a = 1.0f, b = 1.41421356f;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float& v = at(x, y);
+      if (x > 0) v = std::min(v, at(x - 1, y) + a);
+      if (y > 0) v = std::min(v, at(x, y - 1) + a);
+      if (x > 0 && y > 0) v = std::min(v, at(x - 1, y - 1) + b);
+      if (x + 1 < w && y > 0) v = std::min(v, at(x + 1, y - 1) + b);
+    }
+  for (int y = h - 1; y >= 0; --y)
+    for (int x = w - 1; x >= 0; --x) {
+      float& v = at(x, y);
+      if (x + 1 < w) v = std::min(v, at(x + 1, y) + a);
+      if (y + 1 < h) v = std::min(v, at(x, y + 1) + a);
+      if (x + 1 < w && y + 1 < h) v = std::min(v, at(x + 1, y + 1) + b);
+      if (x > 0 && y + 1 < h) v = std::min(v, at(x - 1, y + 1) + b);
+    }
+  return d;
+}
+
+}  // namespace
+
+std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, const Vec2& start,
+                                                const Vec2& goal, const GridPathParams& P,
+                                                const std::vector<Vec2>& extra) {
+  const int w = g.width, h = g.height;
+  if (w <= 0 || h <= 0) return std::nullopt;
+  const double r = g.resolution_m;
+  auto cell = [&](const Vec2& p, int& cx, int& cy) {
+    cx = static_cast<int>(std::floor((p.x - g.origin_x_m) / r));
+    cy = static_cast<int>(std::floor((p.y - g.origin_y_m) / r));
+    const bool inside = cx >= -w && cy >= -h && cx < 2 * w && cy < 2 * h;
+    cx = std::clamp(cx, 0, w - 1);
+    cy = std::clamp(cy, 0, h - 1);
+    return inside;
+  };
+  std::vector<char> occ(static_cast<size_t>(w) * h, 0);
+  for (size_t i = 0; i < occ.size(); ++i) occ[i] = g.cells[i] >= P.occupied_threshold;
+  for (const auto& p : extra) {
+    int cx, cy;
+    if (cell(p, cx, cy)) occ[static_cast<size_t>(cy) * w + cx] = 1;
+  }
+  const std::vector<float> dist = distance_cells(occ, w, h);
+  auto step_cost = [&](size_t i) {
+    const double d = dist[i] * r;
+    if (d < P.lethal_m) return P.lethal_cost;
+    if (d < P.inflation_m) return P.inflation_cost * (P.inflation_m - d) / (P.inflation_m - P.lethal_m);
+    return 0.0;
+  };
+  int sx, sy, gx, gy;
+  if (!cell(start, sx, sy) || !cell(goal, gx, gy)) return std::nullopt;
+  const size_t s = static_cast<size_t>(sy) * w + sx, t = static_cast<size_t>(gy) * w + gx;
+  std::vector<double> cost(occ.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> parent(occ.size(), -1);
+  using Item = std::pair<double, size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  auto heuristic = [&](size_t i) {
+    const double dx = std::abs(static_cast<int>(i % w) - gx), dy = std::abs(static_cast<int>(i / w) - gy);
+    return r * (std::max(dx, dy) + 0.41421356 * std::min(dx, dy));  // octile
+  };
+  cost[s] = 0;
+  open.push({heuristic(s), s});
+  while (!open.empty()) {
+    const auto [f, i] = open.top();
+    open.pop();
+    if (i == t) break;
+    if (f > cost[i] + heuristic(i) + 1e-9) continue;  // a stale entry
+    const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (!dx && !dy) continue;
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const size_t j = static_cast<size_t>(ny) * w + nx;
+        const double len = (dx && dy ? 1.41421356 : 1.0) * r;
+        const double c = cost[i] + len * (1.0 + step_cost(j));
+        if (c < cost[j]) {
+          cost[j] = c;
+          parent[j] = static_cast<int>(i);
+          open.push({c + heuristic(j), j});
+        }
+      }
+  }
+  if (parent[t] < 0 && t != s) return std::nullopt;
+  std::vector<Vec2> path;
+  for (long i = static_cast<long>(t); i >= 0; i = parent[static_cast<size_t>(i)]) {
+    path.push_back({g.origin_x_m + (i % w + 0.5) * r, g.origin_y_m + (i / w + 0.5) * r});
+    if (static_cast<size_t>(i) == s) break;
+  }
+  std::reverse(path.begin(), path.end());
+  path.push_back(goal);
+  return path;
+}
+
+Vec2 lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookahead_m) {
+  if (path.empty()) return p;
+  size_t best = 0;
+  double bd = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < path.size(); ++i) {
+    const double d = distance(path[i], p);
+    if (d < bd) bd = d, best = i;
+  }
+  double left = lookahead_m;
+  for (size_t i = best; i + 1 < path.size(); ++i) {
+    const double seg = distance(path[i], path[i + 1]);
+    if (seg >= left) {
+      const double f = left / seg;
+      return {path[i].x + f * (path[i + 1].x - path[i].x), path[i].y + f * (path[i + 1].y - path[i].y)};
+    }
+    left -= seg;
+  }
+  return path.back();
+}
+
+}  // namespace activeslam::nav
