@@ -11,6 +11,7 @@ add_executable(activeslam_tests
   sim/world_io_test.cpp
   sim/random_world_test.cpp
   nav/goal_seeker_test.cpp
+  nav/grid_path_test.cpp
   policy/observation_test.cpp
   policy/actions_test.cpp
   policy/q_policy_test.cpp

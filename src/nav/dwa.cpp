@@ -9,9 +9,10 @@ namespace activeslam::nav {
 Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaParams& p) {
   Twist best{0.0, target.y >= 0 ? p.max_yaw_rate_radps : -p.max_yaw_rate_radps};
   double best_score = -std::numeric_limits<double>::infinity();
-  const int steps = std::max(1, static_cast<int>(std::lround(p.horizon_s / p.sim_dt_s)));
   for (int iv = 1; iv <= p.speed_samples; ++iv) {
     const double v = p.max_speed_mps * iv / p.speed_samples;
+    const double horizon = std::max(p.horizon_s, p.min_arc_m / v);
+    const int steps = std::max(1, static_cast<int>(std::lround(horizon / p.sim_dt_s)));
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double w = -p.max_yaw_rate_radps +
                        2 * p.max_yaw_rate_radps * iw / std::max(1, p.yaw_rate_samples - 1);

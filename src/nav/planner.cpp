@@ -92,7 +92,10 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
   }
   const Vec2 target_M = path_.empty() ? in.goal_M : lookahead_point(path_, here, 0.8);
   Decision d;
-  d.twist = dwa_command(pts_R, in.X_MR.inverse().transform(target_M), dwa_);
+  // Slow down on arrival: at full speed the arcs orbit a goal they cannot turn into.
+  DwaParams dwa = dwa_;
+  dwa.max_speed_mps = std::clamp(0.5 * distance(here, in.goal_M), 0.06, dwa_.max_speed_mps);
+  d.twist = dwa_command(pts_R, in.X_MR.inverse().transform(target_M), dwa);
   d.mode = "classical";
   return d;
 }

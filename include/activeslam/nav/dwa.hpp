@@ -19,6 +19,8 @@ struct DwaParams {
   int speed_samples = 5;
   int yaw_rate_samples = 15;
   double horizon_s = 1.5;
+  double min_arc_m = 0.5;          ///< slow arcs are rolled out this far at least, so that
+                                   ///< creeping at an obstacle does not count as safe
   double sim_dt_s = 0.1;
   double heading_weight = 1.0;
   double clearance_weight = 0.5;   ///< per metre of clearance, counted up to 1 m

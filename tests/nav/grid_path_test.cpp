@@ -1,0 +1,93 @@
+#include "activeslam/nav/grid_path.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "activeslam/nav/dwa.hpp"
+
+namespace activeslam::nav {
+namespace {
+
+// A 4 x 3 m grid at 5 cm, all free, with a wall across x = 2 m from y = 0 to y = 2.2 m.
+slam::OccupancyGrid walled_room() {
+  slam::OccupancyGrid g;
+  g.resolution_m = 0.05;
+  g.width = 80;
+  g.height = 60;
+  g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
+  for (int y = 0; y < 44; ++y)
+    for (int x = 39; x <= 40; ++x) g.cells[static_cast<size_t>(y * g.width + x)] = 100;
+  return g;
+}
+
+double clearance_to_wall(const Vec2& p) {
+  // The wall occupies x in [1.95, 2.05], y in [0, 2.2].
+  const double dx = std::max(0.0, std::abs(p.x - 2.0) - 0.05);
+  const double dy = std::max(0.0, p.y - 2.2);
+  return std::hypot(dx, dy);
+}
+
+TEST(GridPath, GoesAroundAWallAndKeepsOffIt) {
+  const auto g = walled_room();
+  const auto path = plan_grid_path(g, {1.0, 1.0}, {3.0, 1.0});
+  ASSERT_TRUE(path);
+  EXPECT_NEAR(path->back().x, 3.0, 1e-9);
+  double top = 0, closest = 1e9;
+  for (const auto& p : *path) {
+    top = std::max(top, p.y);
+    closest = std::min(closest, clearance_to_wall(p));
+  }
+  EXPECT_GT(top, 2.2);          // over the end of the wall
+  EXPECT_GT(closest, 0.22);     // never inside the lethal band
+}
+
+TEST(GridPath, UnknownIsFreeAndExtraObstaclesCount) {
+  auto g = walled_room();
+  for (auto& c : g.cells) if (c == 0) c = -1;  // nothing seen yet but the wall
+  ASSERT_TRUE(plan_grid_path(g, {1.0, 1.0}, {3.0, 1.0}));
+  // The gap over the wall closed by scan points (a person standing there): the only way
+  // left is through the lethal band, which the planner takes only because it must.
+  std::vector<Vec2> person;
+  for (double y = 2.2; y <= 3.0; y += 0.05) person.push_back({2.0, y});
+  const auto blocked = plan_grid_path(g, {1.0, 1.0}, {3.0, 1.0}, {}, person);
+  ASSERT_TRUE(blocked);
+  const auto open = plan_grid_path(g, {1.0, 1.0}, {3.0, 1.0});
+  double len_blocked = 0, len_open = 0;
+  for (size_t i = 1; i < blocked->size(); ++i) len_blocked += distance((*blocked)[i - 1], (*blocked)[i]);
+  for (size_t i = 1; i < open->size(); ++i) len_open += distance((*open)[i - 1], (*open)[i]);
+  EXPECT_NE(len_blocked, len_open);
+}
+
+TEST(GridPath, LookaheadWalksAlongThePath) {
+  const std::vector<Vec2> path{{0, 0}, {1, 0}, {1, 1}};
+  const Vec2 p = lookahead_point(path, {0.1, 0.05}, 1.5);
+  EXPECT_NEAR(p.x, 1.0, 1e-9);
+  EXPECT_NEAR(p.y, 0.5, 1e-9);
+  EXPECT_NEAR(lookahead_point(path, {0, 0}, 10).y, 1.0, 1e-9);
+}
+
+TEST(Dwa, HeadsForTheTargetAndRefusesArcsIntoObstacles) {
+  const Twist free = dwa_command({}, {2.0, 0.0});
+  EXPECT_NEAR(free.omega_radps, 0.0, 0.15);
+  EXPECT_GT(free.v_mps, 0.3);
+  // A wall of points 0.5 m ahead across the way: no straight arc is safe.
+  std::vector<Vec2> wall;
+  for (double y = -1.0; y <= 1.0; y += 0.05) wall.push_back({0.5, y});
+  const Twist t = dwa_command(wall, {2.0, 0.0});
+  EXPECT_GT(std::abs(t.omega_radps), 0.3);
+  // Whatever it picks keeps the disc clear of every point over at least 0.5 m of its arc.
+  DwaParams p;
+  double x = 0, y = 0, th = 0, clearance = 1e9;
+  const int steps = static_cast<int>(std::lround(std::max(1.5, 0.5 / std::max(t.v_mps, 1e-3)) / 0.1));
+  for (int k = 0; k < steps; ++k) {
+    x += t.v_mps * 0.1 * std::cos(th + 0.05 * t.omega_radps);
+    y += t.v_mps * 0.1 * std::sin(th + 0.05 * t.omega_radps);
+    th += t.omega_radps * 0.1;
+    for (const auto& o : wall) clearance = std::min(clearance, std::hypot(o.x - x, o.y - y));
+  }
+  EXPECT_GT(clearance, p.robot_radius_m + p.safety_m);
+}
+
+}  // namespace
+}  // namespace activeslam::nav
