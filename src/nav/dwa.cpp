@@ -11,7 +11,7 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
   double best_score = -std::numeric_limits<double>::infinity();
   for (int iv = 1; iv <= p.speed_samples; ++iv) {
     const double v = p.max_speed_mps * iv / p.speed_samples;
-    const double horizon = std::max(p.horizon_s, p.min_arc_m / v);
+    const double horizon = p.min_arc_m > 0 ? std::max(p.horizon_s, p.min_arc_m / v) : p.horizon_s;
     const int steps = std::max(1, static_cast<int>(std::lround(horizon / p.sim_dt_s)));
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double w = -p.max_yaw_rate_radps +

@@ -74,10 +74,13 @@ TEST(Dwa, HeadsForTheTargetAndRefusesArcsIntoObstacles) {
   // A wall of points 0.5 m ahead across the way: no straight arc is safe.
   std::vector<Vec2> wall;
   for (double y = -1.0; y <= 1.0; y += 0.05) wall.push_back({0.5, y});
-  const Twist t = dwa_command(wall, {2.0, 0.0});
+  // By default it may creep at the wall (safe over its 1.5 s horizon); rolling slow arcs out
+  // 0.5 m makes it turn away instead.
+  DwaParams p;
+  p.min_arc_m = 0.5;
+  const Twist t = dwa_command(wall, {2.0, 0.0}, p);
   EXPECT_GT(std::abs(t.omega_radps), 0.3);
   // Whatever it picks keeps the disc clear of every point over at least 0.5 m of its arc.
-  DwaParams p;
   double x = 0, y = 0, th = 0, clearance = 1e9;
   const int steps = static_cast<int>(std::lround(std::max(1.5, 0.5 / std::max(t.v_mps, 1e-3)) / 0.1));
   for (int k = 0; k < steps; ++k) {

@@ -19,8 +19,10 @@ struct DwaParams {
   int speed_samples = 5;
   int yaw_rate_samples = 15;
   double horizon_s = 1.5;
-  double min_arc_m = 0.5;          ///< slow arcs are rolled out this far at least, so that
-                                   ///< creeping at an obstacle does not count as safe
+  /// Slow arcs rolled out this far at least (0: off), so that creeping at an obstacle does not
+  /// count as safe. Off by default: long roll-outs of slow, sharp arcs loop round on
+  /// themselves, and near the goal that made the robot dither (SPL 0.87 -> 0.72, two_static).
+  double min_arc_m = 0.0;
   double sim_dt_s = 0.1;
   double heading_weight = 1.0;
   double clearance_weight = 0.5;   ///< per metre of clearance, counted up to 1 m
