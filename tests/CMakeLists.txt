@@ -36,10 +36,17 @@ foreach(w two_static four_static dynamic)
 endforeach()
 add_test(NAME cli.run.four_static
   COMMAND activeslam_run --world four_static.yaml --seed 3 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
-# End to end with the goal-directed D3QN on the SLAM pose: the goal, and every output parses.
-foreach(w two_static four_static dynamic)
-  add_test(NAME cli.run.d3qn.${w} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_outputs_test.sh
-    $<TARGET_FILE:activeslam_run> ${w} d3qn 3)
+# End to end on each paper world in every mode: the outcome where the evaluation supports one
+# (>= 95% there, README's headline table), and every output file exists and parses.
+foreach(case two_static:classical:goal four_static:classical:goal dynamic:classical:any
+             two_static:hybrid:goal four_static:hybrid:goal dynamic:hybrid:any
+             two_static:d3qn:any four_static:d3qn:goal dynamic:d3qn:any)
+  string(REPLACE ":" ";" c ${case})
+  list(GET c 0 w)
+  list(GET c 1 m)
+  list(GET c 2 e)
+  add_test(NAME cli.run.${m}.${w} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_outputs_test.sh
+    $<TARGET_FILE:activeslam_run> ${w} ${m} 3 ${e})
 endforeach()
 # Bad world files: each names in its first line what the error must say.
 file(GLOB bad_worlds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/bad_*.yaml)

@@ -68,7 +68,6 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   sim::JitterParams jitter;
   app::NavParams nav;
-  nav.planner.mode = "classical";  // as activeslam_run
   app::NavOptions nav_options;
   cli.add_option("--world", world_arg, "world file, or a name in worlds/")->required();
   cli.add_option("--episodes", episodes, "episodes")->capture_default_str()->check(CLI::Range(1, 100000));

@@ -40,9 +40,11 @@ int main(int argc, char** argv) {
   if (!world_arg.empty()) {
     const auto world = app::load_world_or_report(world_arg, "activeslam_replay");
     if (!world) return 2;
-    const std::string estimator = params.estimator;
+    const app::NavParams from_cli = params;
     params = app::nav_params_for(*world);
-    params.estimator = estimator;
+    params.estimator = from_cli.estimator;
+    params.planner.mode = from_cli.planner.mode;
+    params.planner.model = from_cli.planner.model;
   }
   bus::LogContents log;
   try {

@@ -56,8 +56,6 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
   cli.add_flag("--quiet", quiet, "no progress line or summary");
   app::NavParams nav;  // the world's settings are filled in once it is read
-  // The best mode on the evaluation (README, the headline table).
-  nav.planner.mode = "classical";
   app::NavOptions nav_options;
   nav_options.add_to(cli, nav, /*with_seed=*/false);  // --seed seeds the whole run
   cli.add_flag("--no-log", no_log, "do not record run.lcmlog (recorded by default)");
