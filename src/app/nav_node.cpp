@@ -9,23 +9,6 @@ namespace activeslam::app {
 
 namespace ch = bus::channel;
 
-namespace {
-activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t utime) {
-  activeslam::occupancy_grid_t m;
-  m.utime = utime;
-  m.width = g.width;
-  m.height = g.height;
-  m.num_cells = static_cast<std::int32_t>(g.cells.size());
-  m.resolution_m = g.resolution_m;
-  m.origin_x_m = g.origin_x_m;
-  m.origin_y_m = g.origin_y_m;
-  m.origin_yaw_rad = 0.0;
-  m.cells = g.cells;
-  m.frame_id = "map";
-  return m;
-}
-}  // namespace
-
 std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
   if (p.estimator == "rbpf") {
     slam::RbpfParams sp = p.slam;
@@ -77,7 +60,7 @@ void SlamNode::maybe_tick() {
   if (params_.map_rate_hz > 0 &&
       (last_map_utime_ < 0 || utime - last_map_utime_ >= 1e6 / params_.map_rate_hz)) {
     if (auto grid = estimator_->map()) {
-      bus_.publish(ch::kMap, to_lcm(*grid, utime));
+      bus_.publish(ch::kMap, bus::to_lcm(*grid, utime));
       last_map_utime_ = utime;
     }
   }
@@ -105,14 +88,7 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
     maybe_tick();
   });
   bus_.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [this](const activeslam::occupancy_grid_t& m) {
-    slam::OccupancyGrid g;
-    g.width = m.width;
-    g.height = m.height;
-    g.resolution_m = m.resolution_m;
-    g.origin_x_m = m.origin_x_m;
-    g.origin_y_m = m.origin_y_m;
-    g.cells = m.cells;
-    map_ = std::move(g);
+    map_ = bus::from_lcm(m);
   });
   // Odometry only for the watchdog: the planner steers on POSE.
   bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {

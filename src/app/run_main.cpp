@@ -17,19 +17,13 @@
 #include "activeslam/app/episode.hpp"
 #include "activeslam/app/map_quality.hpp"
 #include "activeslam/app/outputs.hpp"
+#include "activeslam/common/hash.hpp"
 #include "activeslam/sim/world_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace activeslam;
 
 namespace {
-
-// As a string: JSON readers that hold numbers as doubles would round a 64-bit hash.
-std::string hex(std::uint64_t v) {
-  char buf[19];
-  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
 
 std::string default_out_dir(const std::string& world, std::uint64_t seed) {
   const std::time_t now = std::time(nullptr);
@@ -149,7 +143,7 @@ int main(int argc, char** argv) {
         {"min_clearance_m", rec.min_clearance_m},
         {"final_goal_distance_m", rec.final_goal_distance_m},
         {"odom_final_error_m", rec.odom_final_error_m},
-        {"trajectory_hash", hex(rec.trajectory_hash)},
+        {"trajectory_hash", hex64(rec.trajectory_hash)},
         {"estimator", rec.estimator},
         {"ate_rmse_m", rec.ate_rmse_m},
         {"ate_online_rmse_m", rec.ate_online_rmse_m},

@@ -268,6 +268,32 @@ activeslam::laser_scan_t to_lcm(const sensors::LaserScan& s, double scan_time_s,
   return m;
 }
 
+activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t utime) {
+  activeslam::occupancy_grid_t m;
+  m.utime = utime;
+  m.width = g.width;
+  m.height = g.height;
+  m.num_cells = static_cast<std::int32_t>(g.cells.size());
+  m.resolution_m = g.resolution_m;
+  m.origin_x_m = g.origin_x_m;
+  m.origin_y_m = g.origin_y_m;
+  m.origin_yaw_rad = 0.0;
+  m.cells = g.cells;
+  m.frame_id = "map";
+  return m;
+}
+
+slam::OccupancyGrid from_lcm(const activeslam::occupancy_grid_t& m) {
+  slam::OccupancyGrid g;
+  g.width = m.width;
+  g.height = m.height;
+  g.resolution_m = m.resolution_m;
+  g.origin_x_m = m.origin_x_m;
+  g.origin_y_m = m.origin_y_m;
+  g.cells = m.cells;
+  return g;
+}
+
 sensors::LaserScan from_lcm(const activeslam::laser_scan_t& m) {
   sensors::LaserScan s;
   s.utime = m.utime;

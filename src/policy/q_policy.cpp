@@ -20,15 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string hex64(std::uint64_t v) {
-  std::ostringstream s;
-  s << "0x" << std::hex;
-  s.width(16);
-  s.fill('0');
-  s << v;
-  return s.str();
-}
-
 std::string read_bytes(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "cannot open the " + what);

@@ -22,15 +22,6 @@ std::string slurp(const fs::path& p) {
 }
 void spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
-std::string hex(std::uint64_t v) {
-  std::ostringstream s;
-  s << "0x" << std::hex;
-  s.width(16);
-  s.fill('0');
-  s << v;
-  return s.str();
-}
-
 // Every shipped model against PyTorch's Q-values for the same inputs (written at export).
 TEST(QPolicy, OpenCvReproducesPyTorchsQValuesForEveryShippedModel) {
   int models = 0;
@@ -152,7 +143,7 @@ TEST_F(BadModel, ANetworkFromAnotherExportIsRefusedByItsHash) {
 TEST_F(BadModel, ACorruptNetworkIsAClearError) {
   const std::string garbage = "this is not an ONNX protobuf \x01\x02\x03 at all";
   spit(dir_ / "m.onnx", garbage);
-  const std::string h = hex(fnv1a(garbage.data(), garbage.size()));
+  const std::string h = hex64(fnv1a(garbage.data(), garbage.size()));
   const auto at = card_.find("onnx_fnv1a64: \"");
   const std::string card = card_.substr(0, at) + "onnx_fnv1a64: \"" + h + "\"" +
                            card_.substr(card_.find('\n', at));

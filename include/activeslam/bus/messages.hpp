@@ -13,6 +13,7 @@
 #include <activeslam/ground_truth_t.hpp>
 #include <activeslam/laser_scan_t.hpp>
 #include <activeslam/occupancy_grid_t.hpp>
+#include "activeslam/slam/occupancy_grid.hpp"
 #include <activeslam/odometry_t.hpp>
 #include <activeslam/policy_decision_t.hpp>
 #include <activeslam/pose_estimate_t.hpp>
@@ -72,6 +73,9 @@ activeslam::odometry_t to_lcm(const sensors::OdometryReading& o);
 sensors::OdometryReading from_lcm(const activeslam::odometry_t& m);
 
 activeslam::ground_truth_t to_lcm(const sim::GroundTruth& gt);
+
+activeslam::occupancy_grid_t to_lcm(const slam::OccupancyGrid& g, std::int64_t utime);
+slam::OccupancyGrid from_lcm(const activeslam::occupancy_grid_t& m);
 
 activeslam::pose_estimate_t make_pose(std::int64_t utime, const Pose2& X_MR,
                                       const std::array<double, 9>& covariance,

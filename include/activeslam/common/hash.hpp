@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 namespace activeslam {
 
@@ -14,6 +16,14 @@ inline std::uint64_t fnv1a(const void* data, std::size_t n,
     h *= 1099511628211ULL;
   }
   return h;
+}
+
+/// "0x" and 16 hex digits: hashes as strings (JSON readers holding numbers as doubles would
+/// round them; model cards quote them).
+inline std::string hex64(std::uint64_t v) {
+  char buf[19];
+  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
+  return buf;
 }
 
 }  // namespace activeslam
