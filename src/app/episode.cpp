@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "activeslam/app/metrics.hpp"
 #include "activeslam/app/sim_node.hpp"
@@ -185,7 +186,11 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   bus.subscribe<activeslam::policy_decision_t>(
       bus::channel::kPolicy,
       [&rec](const activeslam::policy_decision_t& p) { rec.decided(p.action, p.mode); });
+  const auto wall0 = std::chrono::steady_clock::now();
   while (!sim.last_result().done()) {
+    if (options.realtime)
+      std::this_thread::sleep_until(
+          wall0 + std::chrono::duration<double>(sim.last_result().step * world.dt_s));
     sim_node.publish_observation();
     bus.handle_pending();
     if (!sim_node.has_answer())

@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
   cli.add_flag("--quiet", quiet, "no progress line or summary");
+  bool realtime = false;
+  cli.add_flag("--realtime", realtime, "pace the run at wall-clock speed (default: as fast as possible)");
   app::NavParams nav;  // the world's settings are filled in once it is read
   app::NavOptions nav_options;
   nav_options.add_to(cli, nav, /*with_seed=*/false);  // --seed seeds the whole run
@@ -98,6 +100,7 @@ int main(int argc, char** argv) {
   }
   app::LockstepOptions options;
   options.observer = progress;
+  options.realtime = realtime;
   options.mirror_url = mirror_url;
   options.nav = nav;
   if (!no_log) options.log_path = (fs::path(out_dir) / "run.lcmlog").string();

@@ -64,6 +64,7 @@ struct LockstepOptions {
   std::string log_path;   ///< record all traffic to this LCM log ("" = none)
   std::string mirror_url; ///< also publish all traffic here, e.g. for lcm-spy ("" = none)
   StepObserver observer;
+  bool realtime = false;  ///< pace the steps at wall-clock speed (dt_s each) instead of flat out
 };
 
 /// SimNode and NavNode on one in-process (memq://) bus, stepped in lock-step.
