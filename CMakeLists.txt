@@ -21,7 +21,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mrpt-slam REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn highgui)
 
 add_compile_options(-Wall -Wextra)
 
@@ -86,7 +86,7 @@ add_library(activeslam_core
   src/app/nav_node.cpp
 )
 target_include_directories(activeslam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn)
+target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn opencv_highgui)
 target_compile_definitions(activeslam_core PRIVATE
   ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
     ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

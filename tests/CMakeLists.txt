@@ -48,6 +48,7 @@ foreach(case two_static:classical:goal four_static:classical:goal dynamic:classi
   add_test(NAME cli.run.${m}.${w} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_outputs_test.sh
     $<TARGET_FILE:activeslam_run> ${w} ${m} 3 ${e})
 endforeach()
+add_test(NAME cli.run.view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/view_test.sh $<TARGET_FILE:activeslam_run>)
 add_test(NAME cli.run.realtime COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/realtime_run_test.sh $<TARGET_FILE:activeslam_run>)
 set_tests_properties(cli.run.realtime PROPERTIES RUN_SERIAL TRUE)
 # Bad world files: each names in its first line what the error must say.

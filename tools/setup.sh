@@ -9,7 +9,7 @@ PKGS=(
   liblcm-dev liblcm-bin
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev nlohmann-json3-dev
-  iproute2 util-linux
+  iproute2 util-linux xvfb xauth
   pybind11-dev python3-dev python3-venv
 )
 

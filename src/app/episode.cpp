@@ -182,6 +182,7 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   if (!options.nav) nav.seed = seed;
   NavNode nav_node(bus, nav);
   const sim::Simulator& sim = sim_node.simulator();
+  if (options.on_bus) options.on_bus(bus);
   Recorder rec(sim, seed);
   bus.subscribe<activeslam::policy_decision_t>(
       bus::channel::kPolicy,

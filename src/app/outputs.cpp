@@ -1,9 +1,14 @@
 #include "activeslam/app/outputs.hpp"
 
+#include "activeslam/app/live_view.hpp"
+#include "activeslam/bus/channels.hpp"
+
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <map>
+#include <optional>
 
 #include <cmath>
 #include <fstream>
@@ -95,12 +100,10 @@ void polyline(cv::Mat& img, const Canvas& cv_, const std::vector<Pose2>& poses,
 
 }  // namespace
 
-void write_trajectory_png(const std::string& path, const sim::WorldSpec& w,
-                          const slam::OccupancyGrid* map, const std::vector<Pose2>& truth,
-                          const std::vector<Pose2>& est) {
+cv::Mat render_world(const sim::WorldSpec& w, const slam::OccupancyGrid* map, Canvas& c) {
   const double margin = 0.4, scale = 100.0;  // px per metre
-  const Canvas c{scale, -margin, -margin,
-                 static_cast<int>(std::lround((w.room.height_m + 2 * margin) * scale))};
+  c = Canvas{scale, -margin, -margin,
+             static_cast<int>(std::lround((w.room.height_m + 2 * margin) * scale))};
   cv::Mat img(c.height, static_cast<int>(std::lround((w.room.width_m + 2 * margin) * scale)),
               CV_8UC3, cv::Scalar(255, 255, 255));
   if (map) {
@@ -114,8 +117,7 @@ void write_trajectory_png(const std::string& path, const sim::WorldSpec& w,
         cv::rectangle(img, c.px({lo.x, hi.y}), c.px({hi.x, lo.y}), cv::Scalar(v, v, v), cv::FILLED);
       }
   }
-  const cv::Scalar obstacle(200, 120, 0), person(180, 0, 180), red(0, 0, 220), blue(220, 90, 0),
-      green(0, 160, 0);
+  const cv::Scalar obstacle(200, 120, 0), person(180, 0, 180);
   cv::rectangle(img, c.px({0, w.room.height_m}), c.px({w.room.width_m, 0}), obstacle, 2);
   for (const auto& wall : w.walls) cv::line(img, c.px(wall.from), c.px(wall.to), obstacle, 2);
   for (const auto& o : w.obstacles) {
@@ -148,11 +150,21 @@ void write_trajectory_png(const std::string& path, const sim::WorldSpec& w,
         break;
     }
   }
+  return img;
+}
+
+void write_trajectory_png(const std::string& path, const sim::WorldSpec& w,
+                          const slam::OccupancyGrid* map, const std::vector<Pose2>& truth,
+                          const std::vector<Pose2>& est) {
+  Canvas c{};
+  cv::Mat img = render_world(w, map, c);
+  const cv::Scalar red(0, 0, 220), blue(220, 90, 0), green(0, 160, 0), obstacle(200, 120, 0),
+      person(180, 0, 180);
   polyline(img, c, est, blue, 2);
   polyline(img, c, truth, red, 2);
-  cv::circle(img, c.px({w.robot.start.x, w.robot.start.y}), static_cast<int>(w.robot.radius_m * scale),
+  cv::circle(img, c.px({w.robot.start.x, w.robot.start.y}), static_cast<int>(w.robot.radius_m * c.scale),
              green, cv::FILLED, cv::LINE_AA);
-  cv::circle(img, c.px(w.goal.position), static_cast<int>(w.goal.tolerance_m * scale), green, 2, cv::LINE_AA);
+  cv::circle(img, c.px(w.goal.position), static_cast<int>(w.goal.tolerance_m * c.scale), green, 2, cv::LINE_AA);
   cv::drawMarker(img, c.px(w.goal.position), green, cv::MARKER_CROSS, 16, 2);
   cv::rectangle(img, {2, 2}, {150, 98}, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(img, {2, 2}, {150, 98}, cv::Scalar(120, 120, 120), 1);
@@ -221,6 +233,92 @@ void write_actions_png(const std::string& path, const std::vector<int>& actions,
     lx += 20 + 9 * static_cast<int>(m.size());
   }
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+}
+
+// --- the live view ------------------------------------------------------------------------
+
+bool can_open_window() {
+  try {
+    cv::namedWindow("activeslam-probe", cv::WINDOW_AUTOSIZE);
+    cv::destroyWindow("activeslam-probe");
+    return true;
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+struct LiveView::Impl {
+  sim::WorldSpec world;
+  std::string snapshot;
+  std::optional<slam::OccupancyGrid> map;
+  std::optional<activeslam::laser_scan_t> scan;
+  std::vector<Pose2> path;
+  std::string mode = "-";
+  cv::Mat frame;
+};
+
+LiveView::LiveView(bus::Bus& b, const sim::WorldSpec& world, const std::string& snapshot)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.world = world;
+  m.snapshot = snapshot;
+  namespace ch = bus::channel;
+  b.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [this](const activeslam::occupancy_grid_t& g) {
+    impl_->map = bus::from_lcm(g);
+  });
+  b.subscribe<activeslam::laser_scan_t>(ch::kScan, [this](const activeslam::laser_scan_t& s) { impl_->scan = s; });
+  b.subscribe<activeslam::pose_estimate_t>(ch::kPose, [this](const activeslam::pose_estimate_t& p) {
+    impl_->path.push_back(bus::pose_of(p));
+  });
+  b.subscribe<activeslam::policy_decision_t>(ch::kPolicy, [this](const activeslam::policy_decision_t& p) {
+    impl_->mode = p.mode;
+  });
+  cv::namedWindow("activeslam", cv::WINDOW_AUTOSIZE);
+}
+
+LiveView::~LiveView() {
+  try {
+    cv::destroyAllWindows();
+  } catch (...) {
+  }
+}
+
+void LiveView::draw(int step, double t_s) {
+  Impl& m = *impl_;
+  Canvas c{};
+  cv::Mat img = render_world(m.world, m.map ? &*m.map : nullptr, c);
+  const cv::Scalar blue(220, 90, 0), green(0, 160, 0), scan_col(0, 140, 255);
+  polyline(img, c, m.path, blue, 2);
+  if (!m.path.empty()) {
+    const Pose2& X = m.path.back();
+    if (m.scan) {
+      const sensors::LaserScan s = bus::from_lcm(*m.scan);
+      const Pose2 X_WL = X * m.world.lidar.X_RL;
+      for (size_t i = 0; i < s.ranges_m.size(); ++i) {
+        const double r = s.ranges_m[i];
+        if (!std::isfinite(r)) continue;
+        const double a = s.angle_min_rad + i * s.angle_increment_rad;
+        cv::circle(img, c.px(X_WL.transform({r * std::cos(a), r * std::sin(a)})), 2, scan_col, cv::FILLED);
+      }
+    }
+    cv::circle(img, c.px({X.x, X.y}), static_cast<int>(m.world.robot.radius_m * c.scale), blue, 2, cv::LINE_AA);
+    cv::line(img, c.px({X.x, X.y}),
+             c.px({X.x + 0.3 * std::cos(X.yaw), X.y + 0.3 * std::sin(X.yaw)}), blue, 2, cv::LINE_AA);
+  }
+  cv::circle(img, c.px(m.world.goal.position), static_cast<int>(m.world.goal.tolerance_m * c.scale), green,
+             2, cv::LINE_AA);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "step %d  t %.1f s  mode %s", step, t_s, m.mode.c_str());
+  cv::rectangle(img, {2, 2}, {360, 24}, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::putText(img, buf, {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  m.frame = img;
+  cv::imshow("activeslam", img);
+  cv::waitKey(1);
+}
+
+void LiveView::save_snapshot() const {
+  if (!impl_->snapshot.empty() && !impl_->frame.empty() && !cv::imwrite(impl_->snapshot, impl_->frame))
+    throw std::runtime_error("cannot write " + impl_->snapshot);
 }
 
 }  // namespace activeslam::app

@@ -5,16 +5,20 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "activeslam/app/cli.hpp"
 #include "activeslam/app/episode.hpp"
+#include "activeslam/app/live_view.hpp"
 #include "activeslam/app/map_quality.hpp"
 #include "activeslam/app/outputs.hpp"
 #include "activeslam/common/hash.hpp"
@@ -49,8 +53,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--out", out_dir, "output folder (default runs/<world>-seed<N>-<time>)");
   cli.add_flag("--quiet", quiet, "no progress line or summary");
-  bool realtime = false;
+  bool realtime = false, view = false;
+  std::string view_snapshot;
   cli.add_flag("--realtime", realtime, "pace the run at wall-clock speed (default: as fast as possible)");
+  cli.add_flag("--view", view, "a live window: the map as it grows, the scan, the robot, its path, "
+                               "the goal and the mode (needs a display; xvfb-run works)");
+  cli.add_option("--view-snapshot", view_snapshot, "with --view: save the last frame to this PNG");
   app::NavParams nav;  // the world's settings are filled in once it is read
   app::NavOptions nav_options;
   nav_options.add_to(cli, nav, /*with_seed=*/false);  // --seed seeds the whole run
@@ -79,6 +87,27 @@ int main(int argc, char** argv) {
     nav.planner.model = from_cli.planner.model;
   }
   if (!nav_options.apply(nav, "activeslam_run")) return 2;
+  if (view) {
+    const char* display = std::getenv("DISPLAY");
+    if (!display || !*display) {
+      std::cerr << "activeslam_run: --view needs a display and DISPLAY is not set (run under "
+                   "xvfb-run for a virtual one)\n";
+      return 2;
+    }
+    // Qt aborts the process when it cannot reach the display: try in a child first.
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int devnull = open("/dev/null", O_WRONLY);
+      if (devnull >= 0) dup2(devnull, STDERR_FILENO);
+      std::_Exit(app::can_open_window() ? 0 : 1);
+    }
+    int status = 0;
+    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::cerr << "activeslam_run: --view cannot open a window on DISPLAY=" << display
+                << " (is an X server running there? xvfb-run gives a virtual one)\n";
+      return 2;
+    }
+  }
 
   const bool tty = isatty(STDERR_FILENO);
   auto progress = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {
@@ -99,7 +128,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   app::LockstepOptions options;
-  options.observer = progress;
+  std::unique_ptr<app::LiveView> live;
+  if (view) {
+    options.on_bus = [&](bus::Bus& b) { live = std::make_unique<app::LiveView>(b, world, view_snapshot); };
+  }
+  options.observer = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {
+    progress(s, r);
+    if (live) live->draw(r.steps, s.last_result().t_s);
+  };
   options.realtime = realtime;
   options.mirror_url = mirror_url;
   options.nav = nav;
@@ -113,6 +149,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!quiet && tty) std::fprintf(stderr, "\n");
+  if (live) live->save_snapshot();
 
   try {
     app::write_tum((fs::path(out_dir) / "trajectory_gt.tum").string(), rec.utime, rec.X_WR_true);

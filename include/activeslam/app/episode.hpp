@@ -65,6 +65,8 @@ struct LockstepOptions {
   std::string mirror_url; ///< also publish all traffic here, e.g. for lcm-spy ("" = none)
   StepObserver observer;
   bool realtime = false;  ///< pace the steps at wall-clock speed (dt_s each) instead of flat out
+  /// Called once with the run's bus after the components are on it (e.g. a live view).
+  std::function<void(bus::Bus&)> on_bus;
 };
 
 /// SimNode and NavNode on one in-process (memq://) bus, stepped in lock-step.
