@@ -152,18 +152,24 @@ TEST_F(BadModel, ACorruptNetworkIsAClearError) {
 }
 
 TEST_F(BadModel, ACardWhoseInputSizeTheNetworkRejects) {
-  // 12 sectors: the card is self-consistent (12 * 3 + 2 = 38) but the network wants 74.
-  std::string card = replace(card_, "  sectors: 24", "  sectors: 12");
-  card = replace(card, "  size: 74", "  size: 38");
+  // Half the sectors: the card is self-consistent (sectors * stack + 2) but the network wants
+  // the shipped size.
+  const ModelCard shipped = load_model_card((kModels / "d3qn_goal.yaml").string());
+  const int sectors = shipped.observation.sectors / 2;
+  const int size = sectors * shipped.observation.stack + 2;
+  std::string card = replace(card_, "  sectors: " + std::to_string(shipped.observation.sectors),
+                             "  sectors: " + std::to_string(sectors));
+  card = replace(card, "  size: " + std::to_string(shipped.observation_size), "  size: " + std::to_string(size));
   const std::string m = load(card);
   EXPECT_NE(m.find("observation.size"), std::string::npos) << m;
-  EXPECT_NE(m.find("rejects an input of the card's size 38"), std::string::npos) << m;
+  EXPECT_NE(m.find("rejects an input of the card's size " + std::to_string(size)), std::string::npos) << m;
 }
 
 TEST_F(BadModel, ACardThatContradictsItself) {
-  const std::string m = load(replace(card_, "  size: 74", "  size: 75"));
+  const int n = load_model_card((kModels / "d3qn_goal.yaml").string()).observation_size;
+  const std::string m = load(replace(card_, "  size: " + std::to_string(n), "  size: " + std::to_string(n + 1)));
   EXPECT_NE(m.find("observation.size"), std::string::npos) << m;
-  EXPECT_NE(m.find("74"), std::string::npos) << m;
+  EXPECT_NE(m.find(std::to_string(n)), std::string::npos) << m;
 }
 
 TEST_F(BadModel, AnotherActionTable) {
