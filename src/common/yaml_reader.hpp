@@ -24,6 +24,15 @@ inline std::string show(const YAML::Node& n) {
   return "'" + s + "'";
 }
 
+// Parses YAML text; a syntax error is a ConfigError naming the source and its line.
+inline YAML::Node parse_yaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1), "", "malformed YAML: " + e.msg);
+  }
+}
+
 // A YAML map read strictly: expect_keys() rejects keys the block does not know.
 class MapReader {
  public:

@@ -43,13 +43,7 @@ std::string card_path_for(const std::string& model_path) {
 
 ModelCard load_model_card(const std::string& card_path) {
   const std::string text = read_bytes(card_path, "model card (a YAML file beside the .onnx)");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(card_path + ":" + std::to_string(e.mark.line + 1), "",
-                      "malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = common::parse_yaml(text, card_path);
   if (!root || !root.IsMap()) throw ConfigError(card_path, "", "a model card must be a YAML map");
   common::MapReader r(root, "", card_path);
   r.expect_keys({"format", "name", "onnx", "onnx_fnv1a64", "algo", "reward", "reward_params",

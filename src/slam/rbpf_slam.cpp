@@ -90,13 +90,7 @@ Pose2 to_pose2(const mrpt::math::TPose3D& p) { return {p.x, p.y, wrap_angle(p.ya
 
 RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source,
                              const RbpfParams& base) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1), "",
-                      "malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = common::parse_yaml(yaml_text, source);
   RbpfParams p = base;
   if (!root || root.IsNull()) return p;  // an empty file: all defaults
   common::MapReader r(root, "", source);
