@@ -292,14 +292,8 @@ void LiveView::draw(int step, double t_s) {
   if (!m.path.empty()) {
     const Pose2& X = m.path.back();
     if (m.scan) {
-      const sensors::LaserScan s = bus::from_lcm(*m.scan);
-      const Pose2 X_WL = X * m.world.lidar.X_RL;
-      for (size_t i = 0; i < s.ranges_m.size(); ++i) {
-        const double r = s.ranges_m[i];
-        if (!std::isfinite(r)) continue;
-        const double a = s.angle_min_rad + i * s.angle_increment_rad;
-        cv::circle(img, c.px(X_WL.transform({r * std::cos(a), r * std::sin(a)})), 2, scan_col, cv::FILLED);
-      }
+      for (const Vec2& p : sensors::scan_points(bus::from_lcm(*m.scan), m.world.lidar.X_RL))
+        cv::circle(img, c.px(X.transform(p)), 2, scan_col, cv::FILLED);
     }
     cv::circle(img, c.px({X.x, X.y}), static_cast<int>(m.world.robot.radius_m * c.scale), blue, 2, cv::LINE_AA);
     cv::line(img, c.px({X.x, X.y}),

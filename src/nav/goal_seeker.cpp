@@ -17,20 +17,6 @@ namespace {
 
 constexpr double kContactSlack_m = 0.02;
 
-// Scan endpoints in the robot frame; beams without a return are left out.
-std::vector<Vec2> scan_points(const sensors::LaserScan& scan, const Pose2& X_RL) {
-  std::vector<Vec2> pts;
-  pts.reserve(scan.ranges_m.size());
-  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    double r = scan.ranges_m[i];
-    if (std::isnan(r) || r == std::numeric_limits<float>::infinity()) continue;
-    if (r < scan.range_min_m) r = scan.range_min_m;  // -inf: something right at the sensor
-    const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
-    pts.push_back(X_RL.transform({r * std::cos(a), r * std::sin(a)}));
-  }
-  return pts;
-}
-
 }  // namespace
 
 double GoalSeeker::free_distance(const std::vector<Vec2>& pts, double heading) const {
@@ -57,7 +43,7 @@ double GoalSeeker::free_distance(const std::vector<Vec2>& pts, double heading) c
 
 double GoalSeeker::free_distance(const sensors::LaserScan& scan, const Pose2& X_RL,
                                  double heading) const {
-  return free_distance(scan_points(scan, X_RL), heading);
+  return free_distance(sensors::scan_points(scan, X_RL), heading);
 }
 
 Twist GoalSeeker::command(const Pose2& X_WR, const Vec2& goal, const sensors::LaserScan& scan,
@@ -68,7 +54,7 @@ Twist GoalSeeker::command(const Pose2& X_WR, const Vec2& goal, const sensors::La
   const double need = std::min(dist, p_.lookahead_m);
   // Believed to be there: stop rather than circle a point that odometry drift moved.
   if (dist <= p_.arrived_m) return {};
-  const std::vector<Vec2> pts = scan_points(scan, X_RL);
+  const std::vector<Vec2> pts = sensors::scan_points(scan, X_RL);
 
   // Headings whose corridor is blocked within the stop distance cannot be driven; choosing
   // one would leave the robot standing still in front of an obstacle.

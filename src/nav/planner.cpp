@@ -33,9 +33,7 @@ Decision D3qnPlanner::decide(const PlanInput& in) {
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   Decision d;
   d.q_values.assign(q.begin(), q.end());
-  d.action = 0;
-  for (int i = 1; i < policy::kNumActions; ++i)
-    if (q[static_cast<size_t>(i)] > q[static_cast<size_t>(d.action)]) d.action = i;
+  d.action = policy::greedy_action(q);
   const policy::Action& a = policy::action(d.action);
   d.twist = {a.v_mps, a.omega_radps};
   d.mode = "d3qn";
@@ -43,18 +41,6 @@ Decision D3qnPlanner::decide(const PlanInput& in) {
 }
 
 namespace {
-
-// Scan points in the robot frame.
-std::vector<Vec2> scan_points_R(const sensors::LaserScan& scan, const Pose2& X_RL, double max_m) {
-  std::vector<Vec2> pts;
-  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    const double r = scan.ranges_m[i];
-    if (!std::isfinite(r) || r > max_m) continue;
-    const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
-    pts.push_back(X_RL.transform({r * std::cos(a), r * std::sin(a)}));
-  }
-  return pts;
-}
 
 // Whether any point lies within `half_width_m` of the path's first `length_m`.
 bool path_blocked(const std::vector<Vec2>& path, const std::vector<Vec2>& pts_M, const Vec2& from,
@@ -82,7 +68,7 @@ std::vector<Vec2> to_map(const std::vector<Vec2>& pts_R, const Pose2& X_MR) {
 
 Decision ClassicalPlanner::decide(const PlanInput& in) {
   const Vec2 here{in.X_MR.x, in.X_MR.y};
-  const std::vector<Vec2> pts_R = scan_points_R(in.scan, in.X_RL, 3.0);
+  const std::vector<Vec2> pts_R = sensors::scan_points(in.scan, in.X_RL, 3.0);
   if (in.map) {
     const std::vector<Vec2> pts_M = to_map(pts_R, in.X_MR);
     if (path_.empty() || ++since_plan_ >= 5 || path_blocked(path_, pts_M, here, 1.5, 0.25)) {
@@ -117,7 +103,7 @@ void HybridPlanner::reset() {
 
 Decision HybridPlanner::decide(const PlanInput& in) {
   const Vec2 here{in.X_MR.x, in.X_MR.y};
-  const std::vector<Vec2> pts_R = scan_points_R(in.scan, in.X_RL, 3.0);
+  const std::vector<Vec2> pts_R = sensors::scan_points(in.scan, in.X_RL, 3.0);
   // The avoidance network's frames stay current whichever mode drives.
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M);
@@ -131,7 +117,7 @@ Decision HybridPlanner::decide(const PlanInput& in) {
     forward_us_.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     d.q_values.assign(q.begin(), q.end());
-    d.action = static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin());
+    d.action = policy::greedy_action(q);
     d.mode = "hybrid/avoid";
     since_plan_ = 1 << 20;  // back on the path, plan afresh from wherever avoiding led
   } else {

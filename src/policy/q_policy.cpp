@@ -192,13 +192,14 @@ std::array<float, kNumActions> QPolicy::q_values(const std::vector<float>& obs) 
   return q;
 }
 
-int QPolicy::act(const std::vector<float>& obs) {
-  const auto q = q_values(obs);
+int greedy_action(const std::array<float, kNumActions>& q) {
   int best = 0;
   for (int i = 1; i < kNumActions; ++i)
     if (q[static_cast<size_t>(i)] > q[static_cast<size_t>(best)]) best = i;
   return best;
 }
+
+int QPolicy::act(const std::vector<float>& obs) { return greedy_action(q_values(obs)); }
 
 std::string reference_path_for(const ModelCard& card) {
   fs::path p(card.card_path);

@@ -64,4 +64,17 @@ void Lidar::scan_into(const Pose2& X_WR, const RayCaster& caster, Rng& rng, std:
   }
 }
 
+std::vector<Vec2> scan_points(const LaserScan& scan, const Pose2& X_RL, double max_range_m) {
+  std::vector<Vec2> pts;
+  pts.reserve(scan.ranges_m.size());
+  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    double r = scan.ranges_m[i];
+    if (std::isnan(r) || r == std::numeric_limits<float>::infinity() || r > max_range_m) continue;
+    if (r < scan.range_min_m) r = scan.range_min_m;
+    const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
+    pts.push_back(X_RL.transform({r * std::cos(a), r * std::sin(a)}));
+  }
+  return pts;
+}
+
 }  // namespace activeslam::sensors

@@ -93,3 +93,26 @@ TEST(Lidar, RejectsSettingsThatMakeNoSensor) {
 
 }  // namespace
 }  // namespace activeslam::sensors
+
+namespace activeslam::sensors {
+namespace {
+
+TEST(ScanPoints, RobotFrameEndpointsWithTooCloseKeptAndNoReturnsDropped) {
+  LaserScan s;
+  s.angle_min_rad = 0.0;
+  s.angle_increment_rad = kPi / 2;
+  s.range_min_m = 0.15;
+  s.range_max_m = 12.0;
+  const float inf = std::numeric_limits<float>::infinity();
+  s.ranges_m = {1.0f, inf, -inf, std::nanf("")};  // ahead, left: none, behind: touching, right: NaN
+  const Pose2 X_RL{0.1, 0.0, 0.0};
+  const auto pts = scan_points(s, X_RL);
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_NEAR(pts[0].x, 1.1, 1e-9);
+  EXPECT_NEAR(pts[0].y, 0.0, 1e-9);
+  EXPECT_NEAR(pts[1].x, 0.1 - 0.15, 1e-9);  // -inf as an obstacle at range_min_m
+  EXPECT_EQ(scan_points(s, X_RL, 0.5).size(), 1u);  // the 1 m return is beyond 0.5 m
+}
+
+}  // namespace
+}  // namespace activeslam::sensors

@@ -36,6 +36,9 @@ ModelCard load_model_card(const std::string& card_path);
 /// "models/d3qn_goal.onnx", "models/d3qn_goal.yaml" or "models/d3qn_goal" -> the card's path.
 std::string card_path_for(const std::string& model_path);
 
+/// The index of the largest Q-value (the first of equal ones).
+int greedy_action(const std::array<float, kNumActions>& q);
+
 class QPolicy {
  public:
   /// Loads the card and its network. Throws ConfigError on a missing, corrupt or mismatched

@@ -68,4 +68,10 @@ class Lidar {
   std::vector<double> cos_, sin_;  // beam directions in the laser frame
 };
 
+/// Beam endpoints in the robot frame, the laser mounted at X_RL. No return (+inf) and NaN
+/// beams are left out, as are returns beyond max_range_m; too close (-inf) counts as an
+/// obstacle at range_min_m: something right at the sensor.
+std::vector<Vec2> scan_points(const LaserScan& scan, const Pose2& X_RL,
+                              double max_range_m = std::numeric_limits<double>::infinity());
+
 }  // namespace activeslam::sensors
