@@ -9,7 +9,9 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 export ACTIVESLAM_BUILD_DIR="$BUILD"
 for algo in dqn ddqn d3qn; do
-  "$PY" "$ROOT/tools/train_dqn.py" --algo $algo --total-steps 3000 --learning-starts 500 \
+  # ddqn with prioritised replay, so that both replay buffers run
+  extra=(); [ $algo = ddqn ] && extra=(--prioritized)
+  "$PY" "$ROOT/tools/train_dqn.py" --algo $algo "${extra[@]}" --total-steps 3000 --learning-starts 500 \
       --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --out "$T/$algo" --no-progress
 done
 # Resume: a longer budget continues from the checkpoint instead of starting over.

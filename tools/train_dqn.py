@@ -78,7 +78,12 @@ class Settings:
     checkpoint_steps: int = 100_000
     validate_steps: int = 100_000   # greedy validation on held-out worlds this often; the best
     validation_episodes: int = 64   # network so far is kept as best.pt (0: no validation)
+    validation_people_max: int = -1  # people per validation world, 0..this (-1: as training);
+                                     # 1 matches activeslam_policy_eval's test worlds
     lr_final_fraction: float = 0.1  # the learning rate decays linearly to this share of it
+    prioritized: bool = False       # proportional prioritised replay (Schaul 2016)
+    per_alpha: float = 0.6          # priority = |TD error|^alpha
+    per_beta_start: float = 0.4     # importance weights (N P)^-beta, beta rising linearly to 1
     out: str = ""                   # run folder; default runs/<algo>_<reward>_s<seed>
     resume: bool = False
     torch_threads: int = 1
@@ -175,6 +180,73 @@ class ReplayBuffer:
         self.pos, self.full = int(st["pos"]), bool(st["full"])
 
 
+class SumTree:
+    """Binary tree of priorities: O(log n) updates and prefix-sum sampling, numpy-vectorised
+    over a batch (one pass per tree level)."""
+
+    def __init__(self, size: int):
+        self.cap = 1 << max(1, (size - 1).bit_length())
+        self.tree = np.zeros(2 * self.cap, np.float64)
+
+    def total(self) -> float:
+        return float(self.tree[1])
+
+    def set(self, idx: np.ndarray, prio: np.ndarray):
+        i = np.asarray(idx, np.int64) + self.cap
+        self.tree[i] = prio
+        while i[0] > 1:
+            i = np.unique(i // 2)
+            self.tree[i] = self.tree[2 * i] + self.tree[2 * i + 1]
+
+    def find(self, u: np.ndarray) -> np.ndarray:
+        i = np.ones(len(u), np.int64)
+        u = u.copy()
+        while i[0] < self.cap:
+            left = self.tree[2 * i]
+            right = u >= left
+            u -= left * right
+            i = 2 * i + right
+        return i - self.cap
+
+
+class PrioritizedReplayBuffer(ReplayBuffer):
+    """Samples transition i with probability p_i / sum p, p_i = (|TD error| + 1e-3)^alpha;
+    new transitions get the largest priority so far, so each is replayed at least once soon."""
+
+    def __init__(self, size: int, n_obs: int, alpha: float):
+        super().__init__(size, n_obs)
+        self.alpha, self.tree, self.max_prio = alpha, SumTree(size), 1.0
+
+    def add(self, obs, next_obs, actions, rewards, dones):
+        first = self.pos
+        super().add(obs, next_obs, actions, rewards, dones)
+        idx = (first + np.arange(len(actions))) % self.size
+        self.tree.set(idx, np.full(len(idx), self.max_prio))
+
+    def sample_prioritized(self, rng: np.random.Generator, n: int, beta: float):
+        total = self.tree.total()
+        # stratified: one draw from each of n equal slices of the total
+        u = (np.arange(n) + rng.random(n)) * (total / n)
+        idx = np.minimum(self.tree.find(np.minimum(u, total * (1 - 1e-12))), len(self) - 1)
+        p = self.tree.tree[idx + self.tree.cap] / total
+        w = (len(self) * np.maximum(p, 1e-12)) ** (-beta)
+        w /= w.max()
+        return idx, torch.from_numpy(w.astype(np.float32)), (
+            torch.from_numpy(self.obs[idx]), torch.from_numpy(self.next_obs[idx]),
+            torch.from_numpy(self.actions[idx]), torch.from_numpy(self.rewards[idx]),
+            torch.from_numpy(self.dones[idx]))
+
+    def update(self, idx: np.ndarray, td_abs: np.ndarray):
+        prio = (td_abs + 1e-3) ** self.alpha
+        self.max_prio = max(self.max_prio, float(prio.max()))
+        self.tree.set(idx, prio)
+
+    def load(self, st):
+        super().load(st)
+        # priorities are not checkpointed: a resumed run starts them all at the maximum
+        self.tree.set(np.arange(len(self)), np.full(len(self), self.max_prio))
+
+
 class NStep:
     """Turns each environment's one-step transitions into n-step ones for the buffer."""
 
@@ -226,13 +298,19 @@ def random_world(s: Settings) -> dict:
     return dict(people_min=s.people_min, people_max=s.people_max)
 
 
+def validation_world(s: Settings) -> dict:
+    if s.validation_people_max < 0:
+        return random_world(s)
+    return dict(people_min=0, people_max=s.validation_people_max)
+
+
 def validate(s: Settings, q: nn.Module) -> dict:
     """The greedy policy on validation worlds (never trained on, never the test set): the
     share of episodes that reach the goal (goal reward) or survive (paper reward)."""
     n = s.validation_episodes
     envs = activeslam_py.VecEnv(n, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
                                 with_goal=s.reward == "goal", seed=VALIDATION_SEED_BASE,
-                                reward_params=reward_params(s), random_world=random_world(s))
+                                reward_params=reward_params(s), random_world=validation_world(s))
     obs = envs.reset()
     done = np.zeros(n, bool)
     outcomes = [""] * n
@@ -267,7 +345,8 @@ def train(s: Settings) -> str:
         q.load_state_dict(torch.load(s.init_from, weights_only=False)["q"])
     q_target.load_state_dict(q.state_dict())
     opt = torch.optim.Adam(q.parameters(), lr=s.learning_rate)
-    buf = ReplayBuffer(s.buffer_size, n_obs)
+    buf = (PrioritizedReplayBuffer(s.buffer_size, n_obs, s.per_alpha) if s.prioritized
+           else ReplayBuffer(s.buffer_size, n_obs))
     nstep = NStep(s.num_envs, s.n_step, s.gamma)
     step, updates, episodes, last_target = 0, 0, 0, 0
     best = dict(score=-1.0, step=0)
@@ -338,10 +417,19 @@ def train(s: Settings) -> str:
             for g in opt.param_groups:
                 g["lr"] = s.learning_rate * (1.0 - (1.0 - s.lr_final_fraction) * frac)
             for _ in range(s.updates_per_vector_step):
-                b_obs, b_next, b_act, b_rew, b_done = buf.sample(rng, s.batch_size)
+                if s.prioritized:
+                    beta = s.per_beta_start + frac * (1.0 - s.per_beta_start)
+                    idx, w, (b_obs, b_next, b_act, b_rew, b_done) = buf.sample_prioritized(
+                        rng, s.batch_size, beta)
+                else:
+                    b_obs, b_next, b_act, b_rew, b_done = buf.sample(rng, s.batch_size)
                 target = td_target(s, q, q_target, b_next, b_rew, b_done)
                 q_sa = q(b_obs).gather(1, b_act.unsqueeze(1)).squeeze(1)
-                loss = F.smooth_l1_loss(q_sa, target)
+                if s.prioritized:
+                    loss = (w * F.smooth_l1_loss(q_sa, target, reduction="none")).mean()
+                    buf.update(idx, (q_sa - target).detach().abs().numpy())
+                else:
+                    loss = F.smooth_l1_loss(q_sa, target)
                 opt.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(q.parameters(), s.max_grad_norm)

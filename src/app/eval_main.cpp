@@ -22,6 +22,7 @@
 #include "activeslam/app/episode.hpp"
 #include "activeslam/common/rng.hpp"
 #include "activeslam/sim/random_world.hpp"
+#include "activeslam/sim/world_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace activeslam;
@@ -29,7 +30,8 @@ using namespace activeslam;
 namespace {
 
 nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitter,
-                       const app::NavParams& nav_cli, std::uint64_t seed, int i) {
+                       const app::NavParams& nav_cli, std::uint64_t seed, int i,
+                       const std::string& failures_dir) {
   const std::uint64_t episode_seed = mix_seed(seed, 1000 + static_cast<std::uint64_t>(i));
   const sim::WorldSpec w = sim::jitter_world(base, jitter, episode_seed);
   app::NavParams nav = app::nav_params_for(w);
@@ -45,7 +47,19 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
   // free-space geodesic, so SPL here is an upper bound of SPL with the true geodesic).
   const double shortest = std::max(
       0.0, distance({w.robot.start.x, w.robot.start.y}, w.goal.position) - w.goal.tolerance_m);
+  std::string replay;
+  if (!failures_dir.empty() && r.outcome != sim::Outcome::kGoal) {
+    // The jittered world and the episode's seed replay the same run in activeslam_run.
+    const fs::path yaml = fs::path(failures_dir) / (base.name + "_episode" + std::to_string(i) + ".yaml");
+    std::ofstream f(yaml);
+    f << sim::world_to_yaml(w);
+    if (!f) throw std::runtime_error("cannot write " + yaml.string());
+    replay = "activeslam_run --world " + yaml.string() + " --seed " + std::to_string(episode_seed) +
+             " --mode " + nav.planner.mode + (nav.planner.model.empty() ? "" : " --model " + nav.planner.model) +
+             (nav.estimator == "rbpf" ? "" : " --estimator " + nav.estimator);
+  }
   return {{"episode", i},
+          {"replay", replay},
           {"seed", episode_seed},
           {"outcome", sim::to_string(r.outcome)},
           {"collided_with", r.collided_with},
@@ -63,7 +77,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_eval: many jittered episodes of one world, the full stack each"};
-  std::string world_arg, out_dir;
+  std::string world_arg, out_dir, failures_dir;
   int episodes = 100, workers = 2;
   std::uint64_t seed = 1;
   sim::JitterParams jitter;
@@ -77,6 +91,9 @@ int main(int argc, char** argv) {
   cli.add_option("--jitter-start-goal-m", jitter.start_goal_m, "start and goal jitter per axis, m")
       ->capture_default_str();
   cli.add_option("--out", out_dir, "write eval.json here (default: print only)");
+  cli.add_option("--save-failures", failures_dir,
+                 "write the world of every episode that missed the goal here, with the "
+                 "activeslam_run command that replays it (in eval.json's per_episode)");
   nav_options.add_to(cli, nav, /*with_seed=*/false);
   CLI11_PARSE(cli, argc, argv);
   const auto base = app::load_world_or_report(world_arg, "activeslam_eval");
@@ -89,6 +106,14 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (!failures_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(failures_dir, ec);
+    if (ec) {
+      std::cerr << "activeslam_eval: --save-failures " << failures_dir << ": " << ec.message() << '\n';
+      return 2;
+    }
+  }
   const fs::path tmp = fs::temp_directory_path() / ("activeslam_eval_" + std::to_string(getpid()));
   fs::create_directories(tmp);
   std::vector<pid_t> pids;
@@ -102,7 +127,7 @@ int main(int argc, char** argv) {
       std::ofstream f(tmp / (std::to_string(k) + ".jsonl"));
       try {
         for (int i = k; i < episodes; i += workers) {
-          f << run_one(*base, jitter, nav, seed, i).dump() << '\n' << std::flush;
+          f << run_one(*base, jitter, nav, seed, i, failures_dir).dump() << '\n' << std::flush;
           if (k == 0) std::cerr << "\r" << i + 1 << "/" << episodes << std::flush;
         }
       } catch (const std::exception& e) {

@@ -1,0 +1,91 @@
+"""How many of a policy's collisions could any driver with the same ten actions have avoided?
+
+For every held-out test world (seeds 2^62 + i, as activeslam_policy_eval) where the greedy
+policy collides, search with the simulator itself as an oracle: replay the policy's actions
+up to `back` steps before the collision, take `horizon` random actions, then hand back to
+the policy; the collision counts as avoidable when one such branch reaches the goal (goal
+reward) or survives (paper reward). A lower bound of what is avoidable (the search is
+random and short), and an upper bound of what a policy that sees only the lidar can do
+(the oracle knows the future).
+
+  python tools/avoidability.py runs/goal_long_s1/best.pt --episodes 200
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import train_dqn as T  # noqa: E402
+
+TEST_SEED_BASE = 2**62
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("checkpoint")
+    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--people-max", type=int, default=1)
+    p.add_argument("--branches", type=int, default=60)
+    p.add_argument("--seed", type=int, default=0)
+    a = p.parse_args()
+    ck = torch.load(a.checkpoint, weights_only=False)
+    s = T.Settings(**ck["settings"])
+    q = T.make_network(s, ck["n_obs"])
+    q.load_state_dict(ck["q"])
+    q.eval()
+    rng = np.random.default_rng(a.seed)
+    world = dict(people_min=0, people_max=a.people_max)
+
+    def make(seed):
+        return T.activeslam_py.VecEnv(1, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
+                                      with_goal=s.reward == "goal", seed=seed,
+                                      reward_params=T.reward_params(s), random_world=world)
+
+    def rollout(seed, prefix, random_steps):
+        """Replay `prefix`, take `random_steps` random actions, then the policy to the end."""
+        env = make(seed)
+        obs = env.reset()
+        acts = []
+        k = 0
+        while True:
+            if k < len(prefix):
+                act = prefix[k]
+            elif k < len(prefix) + random_steps:
+                act = int(rng.integers(0, T.activeslam_py.num_actions))
+            else:
+                with torch.no_grad():
+                    act = int(q(torch.from_numpy(obs)).argmax(dim=1)[0])
+            obs, _, term, trunc, out = env.step([act])
+            acts.append(act)
+            k += 1
+            if term[0] or trunc[0]:
+                return out[0], acts
+
+    ok = lambda o: o == "goal" if s.reward == "goal" else o != "collision"  # noqa: E731
+    fails, avoidable = 0, 0
+    for i in range(a.episodes):
+        seed = TEST_SEED_BASE + i
+        out, acts = rollout(seed, [], 0)
+        if ok(out):
+            continue
+        fails += 1
+        saved = False
+        for b in range(a.branches):
+            back = int(rng.integers(2, min(30, len(acts)) + 1))
+            horizon = int(rng.integers(1, back + 10))
+            o2, _ = rollout(seed, acts[:len(acts) - back], horizon)
+            if ok(o2):
+                saved = True
+                break
+        avoidable += saved
+        print(f"episode {i}: {out} at step {len(acts)}; {'avoidable' if saved else 'not found'}", flush=True)
+    print(f"{fails} failures in {a.episodes} episodes; an escape found for {avoidable}")
+
+
+if __name__ == "__main__":
+    main()

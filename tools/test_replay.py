@@ -1,0 +1,85 @@
+"""Tests of train_dqn.py's replay machinery: the sum tree, prioritised replay and n-step
+returns (run by ctest as python.replay)."""
+import sys
+
+import numpy as np
+
+sys.path.insert(0, __file__.rsplit("/", 1)[0])
+import train_dqn as t  # noqa: E402
+
+
+def test_sum_tree_samples_in_proportion_to_priority():
+    tree = t.SumTree(10)
+    prio = np.arange(10, dtype=float)
+    tree.set(np.arange(10), prio)
+    assert abs(tree.total() - prio.sum()) < 1e-9
+    u = np.random.default_rng(0).random(200_000) * tree.total()
+    freq = np.bincount(tree.find(u), minlength=10) / len(u)
+    assert freq[0] == 0.0, "a zero priority was sampled"
+    assert np.abs(freq - prio / prio.sum()).max() < 0.005, freq
+
+
+def test_sum_tree_update_with_repeated_indices_keeps_sums_consistent():
+    tree = t.SumTree(6)
+    tree.set(np.arange(6), np.ones(6))
+    tree.set(np.array([2, 2, 5]), np.array([4.0, 4.0, 0.5]))
+    assert abs(tree.total() - (4 * 1 + 4.0 + 0.5)) < 1e-9, tree.total()
+    leaves = tree.tree[tree.cap:tree.cap + 6]
+    assert np.allclose(leaves, [1, 1, 4, 1, 1, 0.5])
+
+
+def test_prioritized_buffer_new_transitions_get_the_largest_priority_and_wrap():
+    rng = np.random.default_rng(1)
+    b = t.PrioritizedReplayBuffer(4, 2, alpha=0.5)
+    z = np.zeros((3, 2), np.float32)
+    b.add(z, z, np.arange(3), np.zeros(3), np.zeros(3))
+    idx, w, _ = b.sample_prioritized(rng, 3, beta=0.4)
+    assert set(idx) <= {0, 1, 2}
+    b.update(np.array([0, 1, 2]), np.array([0.0, 8.0, 0.0]))  # priority (8 + 1e-3)^0.5
+    b.add(z, z, np.arange(3), np.zeros(3), np.zeros(3))  # wraps: slots 3, 0, 1
+    assert len(b) == 4
+    leaves = b.tree.tree[b.tree.cap:b.tree.cap + 4]
+    assert np.allclose(leaves[[3, 0, 1]], b.max_prio) and b.max_prio > 2.8
+    assert abs(leaves[2] - 1e-3 ** 0.5) < 1e-9  # slot 2 kept its updated priority
+    idx, w, batch = b.sample_prioritized(rng, 64, beta=1.0)
+    assert np.all(idx < 4) and float(w.max()) == 1.0
+    # the rarely drawn low-priority slot carries the largest importance weight
+    if 2 in idx:
+        assert float(w[idx == 2].min()) == 1.0
+
+
+def test_n_step_returns_stop_at_termination_and_bootstrap_after_truncation():
+    class Buf:
+        def add(self, *cols):
+            self.cols = cols
+    g = 0.5
+    ns = t.NStep(1, 3, g)
+    buf = Buf()
+    o = lambda v: np.array([[v]], np.float32)  # noqa: E731
+    ns.add(buf, o(0), o(1), [0], [1.0], [False], [False])
+    ns.add(buf, o(1), o(2), [0], [2.0], [False], [False])
+    ns.add(buf, o(2), o(3), [0], [4.0], [False], [False])
+    ret, disc = buf.cols[3], buf.cols[4]
+    assert abs(ret[0] - (1 + 0.5 * 2 + 0.25 * 4)) < 1e-6 and abs(disc[0] - g ** 3) < 1e-9
+    ns.add(buf, o(3), o(4), [0], [8.0], [True], [False])  # terminates: flush without bootstrap
+    ret, disc = buf.cols[3], buf.cols[4]
+    assert list(np.round(ret, 6)) == [2 + 0.5 * 4 + 0.25 * 8, 4 + 0.5 * 8, 8.0]
+    assert list(disc) == [0.0, 0.0, 0.0]
+    ns2 = t.NStep(1, 3, g)
+    ns2.add(buf, o(0), o(1), [0], [1.0], [False], [False])
+    ns2.add(buf, o(1), o(2), [0], [1.0], [False], [True])  # truncated: still bootstraps
+    assert list(buf.cols[4]) == [g ** 2, g]
+
+
+if __name__ == "__main__":
+    tests = [v for k, v in sorted(globals().items()) if k.startswith("test_")]
+    failed = 0
+    for fn in tests:
+        try:
+            fn()
+            print("PASS", fn.__name__)
+        except Exception as e:  # report every failure, then fail the run
+            failed += 1
+            print("FAIL", fn.__name__, type(e).__name__, e)
+    print("%d passed, %d failed" % (len(tests) - failed, failed))
+    sys.exit(1 if failed else 0)
