@@ -14,7 +14,8 @@ namespace {
 app::TrainingEnvParams make_params(const std::string& world, const std::string& reward,
                                    int sectors, int stack, bool with_goal,
                                    const py::dict& reward_params = {},
-                                   const py::dict& random_world = {}) {
+                                   const py::dict& random_world = {},
+                                   bool motion_compensated = false) {
   app::TrainingEnvParams p;
   for (const auto& kv : random_world) {
     const std::string k = py::str(kv.first);
@@ -46,6 +47,7 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
   p.observation.sectors = sectors;
   p.observation.stack = stack;
   p.observation.with_goal = with_goal;
+  p.observation.motion_compensated = motion_compensated;
   return p;
 }
 
@@ -136,11 +138,12 @@ PYBIND11_MODULE(activeslam_py, m) {
   m.def("action", [](int i) { const auto& a = policy::action(i); return py::make_tuple(a.v_mps, a.omega_radps); });
   py::class_<app::TrainingEnv>(m, "Env")
       .def(py::init([](const std::string& world, const std::string& reward, int sectors,
-                       int stack, bool with_goal) {
-             return std::make_unique<app::TrainingEnv>(make_params(world, reward, sectors, stack, with_goal));
+                       int stack, bool with_goal, bool motion_compensated) {
+             return std::make_unique<app::TrainingEnv>(
+                 make_params(world, reward, sectors, stack, with_goal, {}, {}, motion_compensated));
            }),
            py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
-           py::arg("stack") = 3, py::arg("with_goal") = true)
+           py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("motion_compensated") = false)
       .def_property_readonly("observation_size", &app::TrainingEnv::observation_size)
       .def("reset", [](app::TrainingEnv& e, std::uint64_t seed) { return to_array(e.reset(seed)); },
            py::arg("seed"))
@@ -151,14 +154,16 @@ PYBIND11_MODULE(activeslam_py, m) {
   py::class_<VecEnv>(m, "VecEnv")
       .def(py::init([](int n, const std::string& world, const std::string& reward, int sectors,
                        int stack, bool with_goal, std::uint64_t seed, const py::dict& reward_params,
-                       const py::dict& random_world) {
+                       const py::dict& random_world, bool motion_compensated) {
              return std::make_unique<VecEnv>(
-                 n, make_params(world, reward, sectors, stack, with_goal, reward_params, random_world),
+                 n, make_params(world, reward, sectors, stack, with_goal, reward_params, random_world,
+                                motion_compensated),
                  seed);
            }),
            py::arg("n"), py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0,
-           py::arg("reward_params") = py::dict(), py::arg("random_world") = py::dict())
+           py::arg("reward_params") = py::dict(), py::arg("random_world") = py::dict(),
+           py::arg("motion_compensated") = false)
       .def("reset", &VecEnv::reset)
       .def("step", &VecEnv::step, "-> (observations, rewards, terminated, truncated, outcomes)")
       .def("final_observation", &VecEnv::final_observation, py::arg("index"))

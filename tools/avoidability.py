@@ -42,9 +42,7 @@ def main():
     world = dict(people_min=0, people_max=a.people_max)
 
     def make(seed):
-        return T.activeslam_py.VecEnv(1, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
-                                      with_goal=s.reward == "goal", seed=seed,
-                                      reward_params=T.reward_params(s), random_world=world)
+        return T.make_envs(s, 1, seed, world)
 
     def rollout(seed, prefix, random_steps):
         """Replay `prefix`, take `random_steps` random actions, then the policy to the end."""

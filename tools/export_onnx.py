@@ -27,7 +27,7 @@ import torch
 import torch.nn as nn
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from train_dqn import Settings, activeslam_py, make_network  # noqa: E402
+from train_dqn import Settings, activeslam_py, make_envs, make_network  # noqa: E402
 
 OPSET = 17
 CARD_FORMAT = "activeslam-policy-1"
@@ -64,8 +64,7 @@ def fold(q: nn.Module) -> nn.Sequential:
 
 def reference_observations(s: Settings, n: int, seed: int) -> np.ndarray:
     """Real observations from random play in random worlds, plus the extremes."""
-    env = activeslam_py.VecEnv(4, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
-                               with_goal=s.reward == "goal", seed=seed)
+    env = make_envs(s, 4, seed, world={})
     rng = np.random.default_rng(seed)
     obs = [env.reset()]
     while sum(len(o) for o in obs) < n - 2:
@@ -115,6 +114,8 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         selected = [f"  selected: {yaml_value(text)}"]
     layout = (f"[{s.stack} frames newest first] x [{s.sectors} lidar sectors, sector 0 from -pi "
               f"(behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]]")
+    if s.motion_compensated:
+        layout += ", older frames re-projected into the newest frame's robot pose"
     if s.reward == "goal":
         layout += " + [goal distance / goal_distance_max_m clipped to 1, goal bearing / pi]"
     lines += [
@@ -125,6 +126,7 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         f"  stack: {s.stack}",
         f"  with_goal: {yaml_value(s.reward == 'goal')}",
         "  goal_distance_max_m: 8.0",
+        f"  motion_compensated: {yaml_value(s.motion_compensated)}",
         f"  layout: {yaml_value(layout)}",
         "actions:  # [v_mps, omega_radps], index = network output",
     ]

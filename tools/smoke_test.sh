@@ -12,11 +12,13 @@ for algo in dqn ddqn d3qn; do
   # ddqn with prioritised replay, so that both replay buffers run
   extra=(); [ $algo = ddqn ] && extra=(--prioritized)
   "$PY" "$ROOT/tools/train_dqn.py" --algo $algo "${extra[@]}" --total-steps 3000 --learning-starts 500 \
-      --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --out "$T/$algo" --no-progress
+      --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
+      --out "$T/$algo" --no-progress
 done
 # Resume: a longer budget continues from the checkpoint instead of starting over.
 "$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --total-steps 4000 --learning-starts 500 \
-    --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
+    --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
+    --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
 grep -q "resumed .* at step 3000" "$T/resume.log"
 test "$(tail -n +2 "$T/d3qn/losses.csv" | wc -l)" -gt 5
 test "$(tail -n +2 "$T/d3qn/episodes.csv" | wc -l)" -gt 5

@@ -45,7 +45,7 @@ class Settings:
     algo: str = "d3qn"              # dqn | ddqn | d3qn
     reward: str = "goal"            # paper | goal
     seed: int = 1
-    total_steps: int = 1_200_000     # environment steps, summed over the vector
+    total_steps: int = 2_400_000     # environment steps, summed over the vector
     num_envs: int = 16              # worlds stepped in one C++ call
     collision_penalty: float = -10.0  # reward on collision (both rewards; the paper's -10)
     progress_weight: float = 2.0    # goal reward: per metre closer to the goal
@@ -53,11 +53,12 @@ class Settings:
     step_cost: float = -0.01        # goal reward: per step
     clearance_safe_m: float = 0.3   # goal reward: penalise clearance below this (0: off)
     clearance_weight: float = 5.0   # goal reward: per metre inside clearance_safe_m
-    people_min: int = 0             # walking people per training world, inclusive range
+    people_min: int = 1             # walking people per training world, inclusive range
     people_max: int = 2
     init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
-    sectors: int = 24               # lidar sectors (observation)
+    sectors: int = 72               # lidar sectors of 5 deg (observation)
     stack: int = 3                  # stacked frames (observation)
+    motion_compensated: bool = True  # older frames re-projected into the current robot frame
     hidden: int = 256               # width of the two shared hidden layers
     stream_hidden: int = 128        # width of each dueling stream's hidden layer
     buffer_size: int = 300_000
@@ -72,13 +73,13 @@ class Settings:
     target_update_steps: int = 4_000  # env steps between hard target-network copies
     eps_start: float = 1.0
     eps_end: float = 0.02
-    eps_fraction: float = 0.3       # share of total_steps over which epsilon decays linearly
+    eps_fraction: float = 0.15      # share of total_steps over which epsilon decays linearly
     max_grad_norm: float = 10.0
     log_every_updates: int = 100    # losses.csv and TensorBoard
     checkpoint_steps: int = 100_000
     validate_steps: int = 100_000   # greedy validation on held-out worlds this often; the best
-    validation_episodes: int = 64   # network so far is kept as best.pt (0: no validation)
-    validation_people_max: int = -1  # people per validation world, 0..this (-1: as training);
+    validation_episodes: int = 200  # network so far is kept as best.pt (0: no validation)
+    validation_people_max: int = 1   # people per validation world, 0..this (-1: as training);
                                      # 1 matches activeslam_policy_eval's test worlds
     lr_final_fraction: float = 0.1  # the learning rate decays linearly to this share of it
     prioritized: bool = False       # proportional prioritised replay (Schaul 2016)
@@ -298,6 +299,16 @@ def random_world(s: Settings) -> dict:
     return dict(people_min=s.people_min, people_max=s.people_max)
 
 
+def make_envs(s: Settings, n: int, seed: int, world: dict | None = None):
+    """n environments of this run's reward and observation; episode k of the vector uses
+    world seed seed + k."""
+    return activeslam_py.VecEnv(n, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
+                                with_goal=s.reward == "goal", seed=seed,
+                                reward_params=reward_params(s),
+                                random_world=random_world(s) if world is None else world,
+                                motion_compensated=s.motion_compensated)
+
+
 def validation_world(s: Settings) -> dict:
     if s.validation_people_max < 0:
         return random_world(s)
@@ -308,9 +319,7 @@ def validate(s: Settings, q: nn.Module) -> dict:
     """The greedy policy on validation worlds (never trained on, never the test set): the
     share of episodes that reach the goal (goal reward) or survive (paper reward)."""
     n = s.validation_episodes
-    envs = activeslam_py.VecEnv(n, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
-                                with_goal=s.reward == "goal", seed=VALIDATION_SEED_BASE,
-                                reward_params=reward_params(s), random_world=validation_world(s))
+    envs = make_envs(s, n, VALIDATION_SEED_BASE, validation_world(s))
     obs = envs.reset()
     done = np.zeros(n, bool)
     outcomes = [""] * n
@@ -335,10 +344,7 @@ def train(s: Settings) -> str:
     rng = seed_all(s.seed)
     os.makedirs(s.out, exist_ok=True)
     with_goal = s.reward == "goal"
-    envs = activeslam_py.VecEnv(s.num_envs, world="", reward=s.reward, sectors=s.sectors,
-                                stack=s.stack, with_goal=with_goal,
-                                seed=s.seed * TRAIN_SEED_STRIDE, reward_params=reward_params(s),
-                                random_world=random_world(s))
+    envs = make_envs(s, s.num_envs, s.seed * TRAIN_SEED_STRIDE)
     n_obs = s.sectors * s.stack + (2 if with_goal else 0)
     q, q_target = make_network(s, n_obs), make_network(s, n_obs)
     if s.init_from:
@@ -361,10 +367,7 @@ def train(s: Settings) -> str:
         torch.set_rng_state(ck["torch_rng"])
         # Episodes in flight at the checkpoint are not saved: the vector restarts on fresh
         # world seeds past every seed used so far.
-        envs = activeslam_py.VecEnv(s.num_envs, world="", reward=s.reward, sectors=s.sectors,
-                                    stack=s.stack, with_goal=with_goal,
-                                    seed=s.seed * TRAIN_SEED_STRIDE + step + s.num_envs,
-                                    reward_params=reward_params(s), random_world=random_world(s))
+        envs = make_envs(s, s.num_envs, s.seed * TRAIN_SEED_STRIDE + step + s.num_envs)
         print(f"resumed {ckpt_path} at step {step}")
     with open(os.path.join(s.out, "settings.json"), "w") as f:
         json.dump(dataclasses.asdict(s), f, indent=2)

@@ -40,6 +40,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
   nav.slam = nav_cli.slam;
   nav.planner.mode = nav_cli.planner.mode;
   nav.planner.model = nav_cli.planner.model;
+  nav.planner.hybrid = nav_cli.planner.hybrid;
   app::LockstepOptions o;
   o.nav = nav;
   const app::EpisodeRecord r = app::run_lockstep_episode(w, episode_seed, o);

@@ -90,9 +90,11 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
   bus_.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [this](const activeslam::occupancy_grid_t& m) {
     map_ = bus::from_lcm(m);
   });
-  // Odometry only for the watchdog: the planner steers on POSE.
+  // The planner steers on POSE; odometry feeds the watchdog and the learned policies'
+  // motion-compensated frame stack (smooth where the SLAM estimate may jump).
   bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {
     inputs_.seen(ch::kOdom, clock_ ? clock_() : m.utime);
+    odom_ = bus::from_lcm(m);
   });
   bus_.subscribe<activeslam::pose_estimate_t>(ch::kPose, [this](const activeslam::pose_estimate_t& m) {
     pose_ = m;
@@ -115,8 +117,9 @@ void PlannerNode::maybe_tick() {
   last_tick_utime_ = utime;
   ++ticks_;
   const sensors::LaserScan scan = bus::from_lcm(*scan_);
-  const nav::Decision d = planner_->decide(
-      {scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m}, map_ ? &*map_ : nullptr});
+  const Pose2* X_OR = odom_ && odom_->utime == utime ? &odom_->X_OR : nullptr;
+  const nav::Decision d = planner_->decide({scan, params_.X_RL, bus::pose_of(*pose_),
+                                            {goal_->x_m, goal_->y_m}, map_ ? &*map_ : nullptr, X_OR});
   const nav::Twist& t = d.twist;
   activeslam::policy_decision_t p;
   p.utime = utime;

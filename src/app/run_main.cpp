@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
     nav.estimator = from_cli.estimator;
     nav.planner.mode = from_cli.planner.mode;
     nav.planner.model = from_cli.planner.model;
+    nav.planner.hybrid = from_cli.planner.hybrid;
   }
   if (!nav_options.apply(nav, "activeslam_run")) return 2;
   if (view) {

@@ -27,7 +27,7 @@ D3qnPlanner::D3qnPlanner(const std::string& model_path)
 
 Decision D3qnPlanner::decide(const PlanInput& in) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M);
+  const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M, in.X_OR);
   const auto q = policy_.q_values(obs);
   forward_us_.push_back(
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
@@ -88,6 +88,10 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
 
 HybridPlanner::HybridPlanner(const std::string& model, const HybridParams& p, const GridPathParams& grid)
     : p_(p), grid_(grid), avoid_(model), builder_(avoid_.card().observation) {
+  if (!(p.clear_distance_m >= p.avoid_distance_m))
+    throw std::invalid_argument("hybrid: the hand-back distance (" + std::to_string(p.clear_distance_m) +
+                                " m) must not be below the hand-over distance (" +
+                                std::to_string(p.avoid_distance_m) + " m)");
   if (avoid_.card().observation.with_goal)
     throw ConfigError(avoid_.card().card_path, "observation.with_goal",
                       "the hybrid mode's avoidance network sees no goal (the paper reward); " +
@@ -106,7 +110,7 @@ Decision HybridPlanner::decide(const PlanInput& in) {
   const std::vector<Vec2> pts_R = sensors::scan_points(in.scan, in.X_RL, 3.0);
   // The avoidance network's frames stay current whichever mode drives.
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M);
+  const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M, in.X_OR);
   double ahead = std::numeric_limits<double>::infinity();
   for (const auto& q : pts_R)
     if (std::abs(std::atan2(q.y, q.x)) < p_.avoid_half_angle_rad) ahead = std::min(ahead, std::hypot(q.x, q.y));

@@ -15,7 +15,25 @@ ObservationBuilder::ObservationBuilder(const ObservationParams& p) : p_(p) {
 
 int ObservationBuilder::size() const { return p_.sectors * p_.stack + (p_.with_goal ? 2 : 0); }
 
-void ObservationBuilder::reset() { frames_.clear(); }
+void ObservationBuilder::reset() {
+  frames_.clear();
+  points_W_.clear();
+}
+
+std::vector<float> ObservationBuilder::pool(const std::vector<Vec2>& points_W,
+                                            const Pose2& X_WR) const {
+  std::vector<float> out(static_cast<size_t>(p_.sectors), 1.0f);
+  const Pose2 X_RW = X_WR.inverse();
+  const double width = 2 * kPi / p_.sectors;
+  for (const Vec2& q_W : points_W) {
+    const Vec2 q = X_RW.transform(q_W);
+    const double r = std::hypot(q.x, q.y);
+    if (r >= p_.clip_range_m) continue;
+    const int k = std::clamp(static_cast<int>((std::atan2(q.y, q.x) + kPi) / width), 0, p_.sectors - 1);
+    out[static_cast<size_t>(k)] = std::min(out[static_cast<size_t>(k)], static_cast<float>(r / p_.clip_range_m));
+  }
+  return out;
+}
 
 std::vector<float> ObservationBuilder::sectors(const sensors::LaserScan& scan,
                                                const Pose2& X_RL) const {
@@ -37,13 +55,37 @@ std::vector<float> ObservationBuilder::sectors(const sensors::LaserScan& scan,
 
 const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& scan,
                                                    const Pose2& X_RL, const Pose2& X_WR,
-                                                   const Vec2& goal_W) {
-  std::vector<float> f = sectors(scan, X_RL);
-  if (frames_.empty())
-    frames_.assign(static_cast<size_t>(p_.stack), f);
-  else {
-    frames_.push_front(std::move(f));
-    frames_.pop_back();
+                                                   const Vec2& goal_W, const Pose2* X_FR) {
+  if (p_.motion_compensated) {
+    // The returns within clip range as points in W; a too-close beam (-inf) as a point 1 mm
+    // out along its beam, which reads ~0 m in its sector like the plain sectors' 0.
+    std::vector<Vec2> pts;
+    pts.reserve(scan.ranges_m.size());
+    const Pose2& X_F = X_FR ? *X_FR : X_WR;
+    const Pose2 X_WL = X_F * X_RL;
+    for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
+      double r = scan.ranges_m[i];
+      if (std::isnan(r) || r >= p_.clip_range_m) continue;  // +inf: nothing within range
+      if (r < 0) r = 1e-3;
+      const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
+      pts.push_back(X_WL.transform(Vec2{r * std::cos(a), r * std::sin(a)}));
+    }
+    if (points_W_.empty())
+      points_W_.assign(static_cast<size_t>(p_.stack), pts);
+    else {
+      points_W_.push_front(std::move(pts));
+      points_W_.pop_back();
+    }
+    frames_.clear();
+    for (const auto& fr : points_W_) frames_.push_back(pool(fr, X_F));
+  } else {
+    std::vector<float> f = sectors(scan, X_RL);
+    if (frames_.empty())
+      frames_.assign(static_cast<size_t>(p_.stack), f);
+    else {
+      frames_.push_front(std::move(f));
+      frames_.pop_back();
+    }
   }
   obs_.clear();
   for (const auto& fr : frames_) obs_.insert(obs_.end(), fr.begin(), fr.end());

@@ -71,5 +71,42 @@ TEST(Observation, FramesStackNewestFirstAndTheGoalIsInTheRobotFrame) {
   EXPECT_THROW(ObservationBuilder(ObservationParams{0}), std::invalid_argument);
 }
 
+TEST(Observation, MotionCompensationHoldsStaticObstaclesStillAcrossFrames) {
+  ObservationParams p;
+  p.sectors = 8;
+  p.stack = 2;
+  p.clip_range_m = 3.0;
+  p.with_goal = false;
+  p.motion_compensated = true;
+  ObservationBuilder comp(p);
+  p.motion_compensated = false;
+  ObservationBuilder plain(p);
+  // A wall 2 m ahead (+x), seen by the beam at 0 deg; the robot then drives 0.5 m toward it.
+  std::vector<float> r(8, kInf);
+  r[4] = 2.0f;
+  comp.push(scan_of(r), {}, {0, 0, 0}, {});
+  plain.push(scan_of(r), {}, {0, 0, 0}, {});
+  r[4] = 1.5f;
+  const auto oc = comp.push(scan_of(r), {}, {0.5, 0, 0}, {});
+  const auto op = plain.push(scan_of(r), {}, {0.5, 0, 0}, {});
+  // Sector 4 is [0, 45) deg. Plain: the old frame still reads 2 m; compensated: the old
+  // frame's wall point re-projected from the new pose reads 1.5 m, the same as the new one.
+  EXPECT_NEAR(op[8 + 4], 2.0f / 3.0f, 1e-6);
+  EXPECT_NEAR(oc[4], 1.5f / 3.0f, 1e-5);
+  EXPECT_NEAR(oc[8 + 4], 1.5f / 3.0f, 1e-5);
+  // A turn: the old point moves into the sector it now lies in, in the robot frame.
+  const auto ot = comp.push(scan_of(std::vector<float>(8, kInf)), {}, {0.5, 0, 2.0}, {});
+  EXPECT_FLOAT_EQ(ot[4], 1.0f);               // the newest frame sees nothing
+  EXPECT_NEAR(ot[8 + 1], 1.5f / 3.0f, 1e-5);  // 1.5 m at -2 rad: sector [-135, -90) deg
+  EXPECT_FLOAT_EQ(ot[8 + 4], 1.0f);
+  // Too-close beams still read 0; NaN beams are skipped.
+  std::vector<float> c(8, std::nanf(""));
+  c[0] = -kInf;
+  comp.reset();
+  const auto oz = comp.push(scan_of(c), {}, {0, 0, 0}, {});
+  EXPECT_NEAR(oz[0], 0.0f, 1e-3);
+  EXPECT_FLOAT_EQ(oz[3], 1.0f);
+}
+
 }  // namespace
 }  // namespace activeslam::policy

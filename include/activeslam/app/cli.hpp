@@ -63,6 +63,9 @@ struct NavOptions {
     cli.add_option("--model", params.planner.model,
                    "network: models/NAME.onnx, its card, or NAME (default d3qn_goal for d3qn, "
                    "d3qn_paper for hybrid)");
+    cli.add_option("--hybrid-avoid-m", params.planner.hybrid.avoid_distance_m,
+                   "hybrid: an obstacle this close ahead hands over to the D3QN, m")
+        ->capture_default_str()->check(CLI::PositiveNumber);
   }
   /// Layers the --slam-config file over params.slam. Prints "<tool>: invalid SLAM settings:
   /// ..." and returns false when it cannot be used.

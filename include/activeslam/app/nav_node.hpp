@@ -84,6 +84,7 @@ class PlannerNode {
   std::function<std::int64_t()> clock_;
   std::optional<activeslam::laser_scan_t> scan_;
   std::optional<activeslam::pose_estimate_t> pose_;
+  std::optional<sensors::OdometryReading> odom_;  // the latest ODOM
   std::optional<activeslam::goal_t> goal_;
   std::int64_t last_tick_utime_ = -1;
   std::optional<activeslam::velocity_command_t> last_cmd_;

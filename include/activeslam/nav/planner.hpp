@@ -23,6 +23,7 @@ struct PlanInput {
   Pose2 X_MR;                      ///< the robot's pose estimate in the map frame
   Vec2 goal_M;                     ///< the goal in the map frame
   const slam::OccupancyGrid* map = nullptr;  ///< the latest SLAM map, if any
+  const Pose2* X_OR = nullptr;     ///< odometry at the scan's time, if any (smooth, drifts)
 };
 
 struct Decision {

@@ -18,6 +18,10 @@ struct ObservationParams {
   int stack = 3;                  ///< frames, newest first
   bool with_goal = true;          ///< append goal distance and bearing
   double goal_distance_max_m = 8.0;  ///< distance / this, clipped to 1
+  /// Older frames re-projected into the current robot frame with the pose given to push():
+  /// static obstacles then read the same in every frame and only what moves changes, so
+  /// that a walking person's motion is not hidden by the robot's own.
+  bool motion_compensated = false;
 };
 
 class ObservationBuilder {
@@ -38,13 +42,19 @@ class ObservationBuilder {
   std::vector<float> sectors(const sensors::LaserScan& scan, const Pose2& X_RL = {}) const;
 
   /// Adds a frame and returns the observation: [newest sectors, ..., oldest sectors,
-  /// goal distance (0..1), goal bearing (-1..1, bearing / pi)].
+  /// goal distance (0..1), goal bearing (-1..1, bearing / pi)]. X_WR and goal_W may be in
+  /// any fixed frame (world, SLAM map). Motion compensation moves the older frames with
+  /// X_FR, the robot in a frame that moves smoothly (odometry) where one is given (a SLAM
+  /// estimate may jump between particles), and with X_WR otherwise.
   const std::vector<float>& push(const sensors::LaserScan& scan, const Pose2& X_RL,
-                                 const Pose2& X_WR, const Vec2& goal_W);
+                                 const Pose2& X_WR, const Vec2& goal_W,
+                                 const Pose2* X_FR = nullptr);
 
  private:
   ObservationParams p_;
   std::deque<std::vector<float>> frames_;
+  std::deque<std::vector<Vec2>> points_W_;  ///< motion_compensated: each frame's returns in W
+  std::vector<float> pool(const std::vector<Vec2>& points_W, const Pose2& X_WR) const;
   std::vector<float> obs_;
 };
 
