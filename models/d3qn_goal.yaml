@@ -3,7 +3,7 @@
 format: activeslam-policy-1
 name: d3qn_goal
 onnx: d3qn_goal.onnx
-onnx_fnv1a64: "0xaa1cf9c986426451"
+onnx_fnv1a64: "0x95ac061b6f401a8f"
 algo: d3qn
 reward: goal
 reward_params:  # see README, Rewards
@@ -12,13 +12,14 @@ reward_params:  # see README, Rewards
   arrival_bonus: 10.0
   step_cost: -0.01
 observation:
-  size: 74
-  sectors: 24
+  size: 218
+  sectors: 72
   clip_range_m: 3.5
   stack: 3
   with_goal: true
   goal_distance_max_m: 8.0
-  layout: "[3 frames newest first] x [24 lidar sectors, sector 0 from -pi (behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]] + [goal distance / goal_distance_max_m clipped to 1, goal bearing / pi]"
+  motion_compensated: true
+  layout: "[3 frames newest first] x [72 lidar sectors, sector 0 from -pi (behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]], older frames re-projected into the newest frame's robot pose + [goal distance / goal_distance_max_m clipped to 1, goal bearing / pi]"
 actions:  # [v_mps, omega_radps], index = network output
   - [0.4, 0.5235987755982988]
   - [0.4, 0.2617993877991494]
@@ -32,27 +33,27 @@ actions:  # [v_mps, omega_radps], index = network output
   - [0.2, -0.5235987755982988]
 outputs: 10
 training:
-  steps: 800000
-  episodes: 10349
+  steps: 1800000
+  episodes: 22326
   seed: 1
-  wall_time_s: 449  # training time up to this network
-  selected: "the best of the validation runs every 100000 steps: step 800000, score 0.906 on 64 worlds from seed 2^61"
+  wall_time_s: 1496  # training time up to this network
+  selected: "the best of the validation runs every 100000 steps: step 1800000, score 0.950 on 200 worlds from seed 2^61"
   world_seeds: "1 * 10^9 + k, k = 0, 1, ..."
-  settings: "{\"algo\": \"d3qn\", \"reward\": \"goal\", \"seed\": 1, \"total_steps\": 1200000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"people_min\": 0, \"people_max\": 2, \"init_from\": \"\", \"sectors\": 24, \"stack\": 3, \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.99, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.3, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 64, \"lr_final_fraction\": 0.1, \"torch_threads\": 1}"
+  settings: "{\"algo\": \"d3qn\", \"reward\": \"goal\", \"seed\": 1, \"total_steps\": 2400000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"people_min\": 1, \"people_max\": 2, \"init_from\": \"\", \"sectors\": 72, \"stack\": 3, \"motion_compensated\": true, \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.99, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.15, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 200, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"torch_threads\": 1}"
   torch: "2.15.0+cu132"
 export:
   opset: 17
   exporter: "torch.onnx.export, dynamo=False"
   graph: "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer"
-  max_abs_diff_folded_vs_trained: 3.58e-07
+  max_abs_diff_folded_vs_trained: 4.77e-07
 evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   episodes: 200
   seed_base: 4611686018427387904
-  success_rate: 0.895
-  collision_rate: 0.105
+  success_rate: 0.92
+  collision_rate: 0.08
   timeout_rate: 0.0
-  survival_rate: 0.895
-  mean_steps: 82.74
-  mean_min_clearance_m: 0.370109127163887
+  survival_rate: 0.92
+  mean_steps: 76.505
+  mean_min_clearance_m: 0.3602773121744394
   worlds: "{\"people_max\": 1, \"people_min\": 0, \"static_max\": 7, \"static_min\": 2}"
   command: "build/activeslam_policy_eval --model models/d3qn_goal.onnx --episodes 200"

@@ -3,7 +3,7 @@
 format: activeslam-policy-1
 name: d3qn_paper
 onnx: d3qn_paper.onnx
-onnx_fnv1a64: "0xfaf1120750cb178b"
+onnx_fnv1a64: "0x31a4d2f1d528731d"
 algo: d3qn
 reward: paper
 reward_params:  # see README, Rewards
@@ -11,13 +11,14 @@ reward_params:  # see README, Rewards
   per_step: "v cos(omega) dt"
   max_steps: 500
 observation:
-  size: 72
-  sectors: 24
+  size: 216
+  sectors: 72
   clip_range_m: 3.5
   stack: 3
   with_goal: false
   goal_distance_max_m: 8.0
-  layout: "[3 frames newest first] x [24 lidar sectors, sector 0 from -pi (behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]]"
+  motion_compensated: true
+  layout: "[3 frames newest first] x [72 lidar sectors, sector 0 from -pi (behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]], older frames re-projected into the newest frame's robot pose"
 actions:  # [v_mps, omega_radps], index = network output
   - [0.4, 0.5235987755982988]
   - [0.4, 0.2617993877991494]
@@ -31,27 +32,27 @@ actions:  # [v_mps, omega_radps], index = network output
   - [0.2, -0.5235987755982988]
 outputs: 10
 training:
-  steps: 800000
-  episodes: 3640
+  steps: 1350000
+  episodes: 5367
   seed: 1
-  wall_time_s: 424  # training time up to this network
-  selected: "the best of the validation runs every 100000 steps: step 800000, score 0.875 on 64 worlds from seed 2^61"
+  wall_time_s: 1017  # training time up to this network
+  selected: "the best of the validation runs every 150000 steps: step 1350000, score 0.852 on 128 worlds from seed 2^61"
   world_seeds: "1 * 10^9 + k, k = 0, 1, ..."
-  settings: "{\"algo\": \"d3qn\", \"reward\": \"paper\", \"seed\": 1, \"total_steps\": 1000000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"people_min\": 0, \"people_max\": 2, \"init_from\": \"\", \"sectors\": 24, \"stack\": 3, \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.995, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.3, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 64, \"lr_final_fraction\": 0.1, \"torch_threads\": 1}"
+  settings: "{\"algo\": \"d3qn\", \"reward\": \"paper\", \"seed\": 1, \"total_steps\": 1500000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"people_min\": 0, \"people_max\": 2, \"init_from\": \"\", \"sectors\": 72, \"stack\": 3, \"motion_compensated\": true, \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.995, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.24, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 150000, \"validation_episodes\": 128, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"torch_threads\": 1}"
   torch: "2.15.0+cu132"
 export:
   opset: 17
   exporter: "torch.onnx.export, dynamo=False"
   graph: "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer"
-  max_abs_diff_folded_vs_trained: 1.19e-06
+  max_abs_diff_folded_vs_trained: 4.77e-07
 evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   episodes: 200
   seed_base: 4611686018427387904
   success_rate: 0.0
-  collision_rate: 0.16
-  timeout_rate: 0.84
-  survival_rate: 0.84
-  mean_steps: 437.105
-  mean_min_clearance_m: 0.03929715424776077
+  collision_rate: 0.155
+  timeout_rate: 0.845
+  survival_rate: 0.845
+  mean_steps: 443.915
+  mean_min_clearance_m: 0.044900579825043675
   worlds: "{\"people_max\": 1, \"people_min\": 0, \"static_max\": 7, \"static_min\": 2}"
   command: "build/activeslam_policy_eval --model models/d3qn_paper.onnx --episodes 200"

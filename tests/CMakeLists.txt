@@ -39,8 +39,8 @@ add_test(NAME cli.run.four_static
 # End to end on each paper world in every mode: the outcome where the evaluation supports one
 # (>= 95% there, README's headline table), and every output file exists and parses.
 foreach(case two_static:classical:goal four_static:classical:goal dynamic:classical:any
-             two_static:hybrid:goal four_static:hybrid:goal dynamic:hybrid:any
-             two_static:d3qn:any four_static:d3qn:goal dynamic:d3qn:any)
+             two_static:hybrid:goal four_static:hybrid:goal dynamic:hybrid:goal
+             two_static:d3qn:goal four_static:d3qn:goal dynamic:d3qn:goal)
   string(REPLACE ":" ";" c ${case})
   list(GET c 0 w)
   list(GET c 1 m)

@@ -54,7 +54,7 @@ struct NavOptions {
     cli.add_option("--slam-config", slam_config,
                    "particle filter settings (YAML; docs/slam.yaml lists every key)");
     // The command-line default: the best mode on the evaluation (README, the headline table).
-    params.planner.mode = "classical";
+    params.planner.mode = "d3qn";
     cli.add_option("--mode", params.planner.mode,
                    "planner: d3qn (the goal-directed D3QN), hybrid (A* path + the paper-reward "
                    "D3QN near obstacles), classical (A* + DWA) or goal_seeker (reactive)")
