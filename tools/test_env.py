@@ -94,14 +94,5 @@ def test_bad_input_is_a_clear_error():
 
 
 if __name__ == "__main__":
-    tests = [v for k, v in sorted(globals().items()) if k.startswith("test_")]
-    failed = 0
-    for t in tests:
-        try:
-            t()
-            print("PASS", t.__name__)
-        except Exception as e:  # report every failure, then fail the run
-            failed += 1
-            print("FAIL", t.__name__, type(e).__name__, e)
-    print("%d passed, %d failed" % (len(tests) - failed, failed))
-    sys.exit(1 if failed else 0)
+    from testing import run_tests
+    run_tests(globals())

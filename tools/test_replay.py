@@ -72,14 +72,5 @@ def test_n_step_returns_stop_at_termination_and_bootstrap_after_truncation():
 
 
 if __name__ == "__main__":
-    tests = [v for k, v in sorted(globals().items()) if k.startswith("test_")]
-    failed = 0
-    for fn in tests:
-        try:
-            fn()
-            print("PASS", fn.__name__)
-        except Exception as e:  # report every failure, then fail the run
-            failed += 1
-            print("FAIL", fn.__name__, type(e).__name__, e)
-    print("%d passed, %d failed" % (len(tests) - failed, failed))
-    sys.exit(1 if failed else 0)
+    from testing import run_tests
+    run_tests(globals())

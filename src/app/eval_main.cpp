@@ -57,6 +57,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
     if (!f) throw std::runtime_error("cannot write " + yaml.string());
     replay = "activeslam_run --world " + yaml.string() + " --seed " + std::to_string(episode_seed) +
              " --mode " + nav.planner.mode + (nav.planner.model.empty() ? "" : " --model " + nav.planner.model) +
+             (nav.planner.mode == "hybrid" ? " --hybrid-avoid-m " + std::to_string(nav.planner.hybrid.avoid_distance_m) : "") +
              (nav.estimator == "rbpf" ? "" : " --estimator " + nav.estimator);
   }
   return {{"episode", i},

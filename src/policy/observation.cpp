@@ -7,6 +7,21 @@
 
 namespace activeslam::policy {
 
+namespace {
+
+// The newest frame in front; the first frame fills the whole stack (no history yet).
+template <typename Frame>
+void push_frame(std::deque<Frame>& stack, Frame frame, int depth) {
+  if (stack.empty()) {
+    stack.assign(static_cast<size_t>(depth), std::move(frame));
+    return;
+  }
+  stack.push_front(std::move(frame));
+  stack.pop_back();
+}
+
+}  // namespace
+
 ObservationBuilder::ObservationBuilder(const ObservationParams& p) : p_(p) {
   if (p.sectors < 1 || p.stack < 1 || !(p.clip_range_m > 0) || !(p.goal_distance_max_m > 0))
     throw std::invalid_argument("ObservationParams: sectors and stack must be >= 1, "
@@ -17,16 +32,16 @@ int ObservationBuilder::size() const { return p_.sectors * p_.stack + (p_.with_g
 
 void ObservationBuilder::reset() {
   frames_.clear();
-  points_W_.clear();
+  points_F_.clear();
 }
 
-std::vector<float> ObservationBuilder::pool(const std::vector<Vec2>& points_W,
-                                            const Pose2& X_WR) const {
+std::vector<float> ObservationBuilder::pool(const std::vector<Vec2>& points_F,
+                                            const Pose2& X_FR) const {
   std::vector<float> out(static_cast<size_t>(p_.sectors), 1.0f);
-  const Pose2 X_RW = X_WR.inverse();
+  const Pose2 X_RF = X_FR.inverse();
   const double width = 2 * kPi / p_.sectors;
-  for (const Vec2& q_W : points_W) {
-    const Vec2 q = X_RW.transform(q_W);
+  for (const Vec2& q_F : points_F) {
+    const Vec2 q = X_RF.transform(q_F);
     const double r = std::hypot(q.x, q.y);
     if (r >= p_.clip_range_m) continue;
     const int k = std::clamp(static_cast<int>((std::atan2(q.y, q.x) + kPi) / width), 0, p_.sectors - 1);
@@ -57,35 +72,24 @@ const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& sca
                                                    const Pose2& X_RL, const Pose2& X_WR,
                                                    const Vec2& goal_W, const Pose2* X_FR) {
   if (p_.motion_compensated) {
-    // The returns within clip range as points in W; a too-close beam (-inf) as a point 1 mm
+    // The returns within clip range as points in the fixed frame F; a too-close beam (-inf) as a point 1 mm
     // out along its beam, which reads ~0 m in its sector like the plain sectors' 0.
     std::vector<Vec2> pts;
     pts.reserve(scan.ranges_m.size());
     const Pose2& X_F = X_FR ? *X_FR : X_WR;
-    const Pose2 X_WL = X_F * X_RL;
+    const Pose2 X_FL = X_F * X_RL;
     for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
       double r = scan.ranges_m[i];
       if (std::isnan(r) || r >= p_.clip_range_m) continue;  // +inf: nothing within range
       if (r < 0) r = 1e-3;
       const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
-      pts.push_back(X_WL.transform(Vec2{r * std::cos(a), r * std::sin(a)}));
+      pts.push_back(X_FL.transform(Vec2{r * std::cos(a), r * std::sin(a)}));
     }
-    if (points_W_.empty())
-      points_W_.assign(static_cast<size_t>(p_.stack), pts);
-    else {
-      points_W_.push_front(std::move(pts));
-      points_W_.pop_back();
-    }
+    push_frame(points_F_, std::move(pts), p_.stack);
     frames_.clear();
-    for (const auto& fr : points_W_) frames_.push_back(pool(fr, X_F));
+    for (const auto& fr : points_F_) frames_.push_back(pool(fr, X_F));
   } else {
-    std::vector<float> f = sectors(scan, X_RL);
-    if (frames_.empty())
-      frames_.assign(static_cast<size_t>(p_.stack), f);
-    else {
-      frames_.push_front(std::move(f));
-      frames_.pop_back();
-    }
+    push_frame(frames_, sectors(scan, X_RL), p_.stack);
   }
   obs_.clear();
   for (const auto& fr : frames_) obs_.insert(obs_.end(), fr.begin(), fr.end());

@@ -34,4 +34,12 @@ expect "cannot use the planner.*nonexistent/m.yaml.*cannot open the model card" 
 # The paper-reward network has no goal input: not for --mode d3qn.
 expect "d3qn_paper.yaml.*reward.*trained without the goal" "$models/d3qn_paper.onnx" \
     "$run_bin" --world four_static --mode d3qn --quiet --out "$T/run"
+# A card whose observation switch is not a boolean.
+cp "$models/d3qn_goal.onnx" "$T/d3qn_goal.onnx"
+sed 's/motion_compensated: true/motion_compensated: maybe/' "$models/d3qn_goal.yaml" > "$T/d3qn_goal.yaml"
+expect "d3qn_goal.yaml:[0-9]+: observation.motion_compensated: expected true or false, got 'maybe'" "$T/d3qn_goal.onnx"
+# Hybrid hand-over distances that contradict each other.
+expect "hand-back distance \(0.9[0-9]* m\) must not be below the hand-over distance \(2" "$models/d3qn_paper.onnx" \
+    "$run_bin" --world four_static --mode hybrid --hybrid-avoid-m 2 --quiet --out "$T/run"
+[ ! -e "$T/run" ] || { echo "FAIL: activeslam_run started a run with bad hybrid distances"; fail=1; }
 exit $fail

@@ -53,8 +53,8 @@ class ObservationBuilder {
  private:
   ObservationParams p_;
   std::deque<std::vector<float>> frames_;
-  std::deque<std::vector<Vec2>> points_W_;  ///< motion_compensated: each frame's returns in W
-  std::vector<float> pool(const std::vector<Vec2>& points_W, const Pose2& X_WR) const;
+  std::deque<std::vector<Vec2>> points_F_;  ///< motion_compensated: each frame's returns in the fixed frame
+  std::vector<float> pool(const std::vector<Vec2>& points_F, const Pose2& X_FR) const;
   std::vector<float> obs_;
 };
 
