@@ -34,7 +34,7 @@ def main():
     p.add_argument("--seed", type=int, default=0)
     a = p.parse_args()
     ck = torch.load(a.checkpoint, weights_only=False)
-    s = T.Settings(**ck["settings"])
+    s = T.settings_of(ck)
     q = T.make_network(s, ck["n_obs"])
     q.load_state_dict(ck["q"])
     q.eval()

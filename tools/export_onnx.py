@@ -27,7 +27,7 @@ import torch
 import torch.nn as nn
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from train_dqn import Settings, activeslam_py, make_envs, make_network  # noqa: E402
+from train_dqn import Settings, activeslam_py, make_envs, make_network, settings_of  # noqa: E402
 
 OPSET = 17
 CARD_FORMAT = "activeslam-policy-1"
@@ -174,7 +174,7 @@ def main() -> None:
     a = p.parse_args()
 
     ck = torch.load(a.checkpoint, weights_only=False)
-    s = Settings(**ck["settings"])
+    s = settings_of(ck)
     # q.pt or a checkpoint.pt (which has no n_obs or wall time)
     n_obs = ck.get("n_obs", s.sectors * s.stack + (2 if s.reward == "goal" else 0))
     q = make_network(s, n_obs)

@@ -71,6 +71,18 @@ def test_n_step_returns_stop_at_termination_and_bootstrap_after_truncation():
     assert list(buf.cols[4]) == [g ** 2, g]
 
 
+def test_checkpoints_from_before_a_setting_keep_the_value_they_were_trained_with():
+    import dataclasses
+    old = dataclasses.asdict(t.Settings(sectors=24))
+    for k in ("motion_compensated", "validation_people_max", "prioritized"):
+        del old[k]  # a run saved before these settings existed
+    s = t.settings_of({"settings": old})
+    assert s.sectors == 24 and s.motion_compensated is False and s.prioritized is False
+    assert s.validation_people_max == -1
+    new = dataclasses.asdict(t.Settings())
+    assert t.settings_of({"settings": new}).motion_compensated is True
+
+
 if __name__ == "__main__":
     from testing import run_tests
     run_tests(globals())

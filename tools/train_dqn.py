@@ -109,6 +109,17 @@ def parse_settings(argv=None) -> Settings:
     return s
 
 
+# Settings added after runs were saved, with the value those runs had (the default since
+# differs): a checkpoint without the key was made that way.
+_BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False)
+
+
+def settings_of(checkpoint: dict) -> Settings:
+    """The settings a checkpoint (q.pt, best.pt, checkpoint.pt) was trained with."""
+    saved = checkpoint["settings"]
+    return Settings(**{**{k: v for k, v in _BEFORE_THE_KEY.items() if k not in saved}, **saved})
+
+
 def seed_all(seed: int) -> np.random.Generator:
     """Every random source of the learner; the environment is seeded by its world seeds."""
     random.seed(seed)
