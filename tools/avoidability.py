@@ -8,7 +8,7 @@ reward) or survives (paper reward). A lower bound of what is avoidable (the sear
 random and short), and an upper bound of what a policy that sees only the lidar can do
 (the oracle knows the future).
 
-  python tools/avoidability.py runs/goal_long_s1/best.pt --episodes 200
+  python tools/avoidability.py runs/d3qn_goal_s1/best.pt --episodes 200 --branches 150
 """
 from __future__ import annotations
 
@@ -41,16 +41,13 @@ def main():
     rng = np.random.default_rng(a.seed)
     world = dict(people_min=0, people_max=a.people_max)
 
-    def make(seed):
-        return T.make_envs(s, 1, seed, world)
-
     def rollout(seed, prefix, random_steps):
         """Replay `prefix`, take `random_steps` random actions, then the policy to the end."""
-        env = make(seed)
+        env = T.make_envs(s, 1, seed, world)
         obs = env.reset()
         acts = []
-        k = 0
         while True:
+            k = len(acts)
             if k < len(prefix):
                 act = prefix[k]
             elif k < len(prefix) + random_steps:
@@ -60,7 +57,6 @@ def main():
                     act = int(q(torch.from_numpy(obs)).argmax(dim=1)[0])
             obs, _, term, trunc, out = env.step([act])
             acts.append(act)
-            k += 1
             if term[0] or trunc[0]:
                 return out[0], acts
 
@@ -73,11 +69,10 @@ def main():
             continue
         fails += 1
         saved = False
-        for b in range(a.branches):
+        for _ in range(a.branches):
             back = int(rng.integers(2, min(30, len(acts)) + 1))
             horizon = int(rng.integers(1, back + 10))
-            o2, _ = rollout(seed, acts[:len(acts) - back], horizon)
-            if ok(o2):
+            if ok(rollout(seed, acts[:len(acts) - back], horizon)[0]):
                 saved = True
                 break
         avoidable += saved

@@ -72,8 +72,9 @@ const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& sca
                                                    const Pose2& X_RL, const Pose2& X_WR,
                                                    const Vec2& goal_W, const Pose2* X_FR) {
   if (p_.motion_compensated) {
-    // The returns within clip range as points in the fixed frame F; a too-close beam (-inf) as a point 1 mm
-    // out along its beam, which reads ~0 m in its sector like the plain sectors' 0.
+    // The returns within clip range as points in the fixed frame F; a too-close beam (-inf)
+    // as a point 1 mm out along its beam, which reads ~0 m in its sector like the plain
+    // sectors' 0.
     std::vector<Vec2> pts;
     pts.reserve(scan.ranges_m.size());
     const Pose2& X_F = X_FR ? *X_FR : X_WR;
