@@ -12,6 +12,8 @@ add_executable(activeslam_tests
   sim/random_world_test.cpp
   nav/goal_seeker_test.cpp
   nav/grid_path_test.cpp
+  nav/obstacle_tracker_test.cpp
+  nav/planner_test.cpp
   policy/observation_test.cpp
   policy/actions_test.cpp
   policy/q_policy_test.cpp

@@ -57,6 +57,8 @@ bool path_blocked(const std::vector<Vec2>& path, const std::vector<Vec2>& pts_M,
   return false;
 }
 
+constexpr double kRolloutStep_s = 0.2;  // one control period
+
 std::vector<Vec2> to_map(const std::vector<Vec2>& pts_R, const Pose2& X_MR) {
   std::vector<Vec2> out;
   out.reserve(pts_R.size());
@@ -87,7 +89,10 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
 }
 
 HybridPlanner::HybridPlanner(const std::string& model, const HybridParams& p, const GridPathParams& grid)
-    : p_(p), grid_(grid), avoid_(model), builder_(avoid_.card().observation) {
+    : p_(p), grid_(grid), avoid_(model), builder_(avoid_.card().observation), tracker_(p.tracker) {
+  if (!(p.check_horizon_s >= 0 && p.robot_radius_m > 0 && p.safety_margin_m >= 0))
+    throw std::invalid_argument("hybrid: check_horizon_s and safety_margin_m must be >= 0 and "
+                                "robot_radius_m > 0");
   if (!(p.clear_distance_m >= p.avoid_distance_m))
     throw std::invalid_argument("hybrid: the hand-back distance (" + std::to_string(p.clear_distance_m) +
                                 " m) must not be below the hand-over distance (" +
@@ -103,6 +108,7 @@ void HybridPlanner::reset() {
   since_plan_ = 1 << 20;
   avoiding_ = false;
   builder_.reset();
+  tracker_.reset();
 }
 
 Decision HybridPlanner::decide(const PlanInput& in) {
@@ -111,6 +117,7 @@ Decision HybridPlanner::decide(const PlanInput& in) {
   // The avoidance network's frames stay current whichever mode drives.
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M, in.X_OR);
+  tracker_.update(in.scan, in.X_RL, in.X_MR);
   double ahead = std::numeric_limits<double>::infinity();
   for (const auto& q : pts_R)
     if (std::abs(std::atan2(q.y, q.x)) < p_.avoid_half_angle_rad) ahead = std::min(ahead, std::hypot(q.x, q.y));
@@ -138,21 +145,63 @@ Decision HybridPlanner::decide(const PlanInput& in) {
     // the paper's action nearest to it.
     const double alpha = std::atan2(t.y, t.x);
     const double v = std::abs(alpha) > 0.8 ? 0.2 : 0.4;
-    const double L = std::max(0.3, std::hypot(t.x, t.y));
+    // A far target (no map yet: the goal itself) is pursued as if at the lookahead, or the
+    // turn rate for a goal off to the side would round to going straight.
+    const double L = std::clamp(std::hypot(t.x, t.y), 0.3, p_.lookahead_m);
     const double w = 2.0 * v * std::sin(alpha) / L;
-    int best = 0;
-    for (int i = 0; i < policy::kNumActions; ++i) {
-      const auto& a = policy::kActions[static_cast<size_t>(i)];
-      const auto& b = policy::kActions[static_cast<size_t>(best)];
-      if (std::abs(a.v_mps - v) + std::abs(a.omega_radps - w) < std::abs(b.v_mps - v) + std::abs(b.omega_radps - w))
-        best = i;
-    }
-    d.action = best;
+    d.action = safe_action(in, v, w);
     d.mode = "hybrid/path";
   }
   const policy::Action& a = policy::action(d.action);
   d.twist = {a.v_mps, a.omega_radps};
   return d;
+}
+
+int HybridPlanner::safe_action(const PlanInput& in, double v, double w) const {
+  auto gap = [&](int i) {
+    const auto& a = policy::kActions[static_cast<size_t>(i)];
+    return std::abs(a.v_mps - v) + std::abs(a.omega_radps - w);
+  };
+  std::vector<int> order(policy::kNumActions);
+  for (int i = 0; i < policy::kNumActions; ++i) order[static_cast<size_t>(i)] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return gap(a) < gap(b); });
+  if (!(p_.check_horizon_s > 0)) return order.front();
+
+  // What stays put: the scan's returns but those of moving tracks, which are checked where
+  // they will be at each moment of the rollout instead.
+  const Pose2& X_MR = in.X_MR;
+  std::vector<Vec2> still_M;
+  for (const auto& q : sensors::scan_points(in.scan, in.X_RL, 3.0)) {
+    const Vec2 q_M = X_MR.transform(q);
+    bool on_mover = false;
+    for (const auto& t : tracker_.tracks())
+      if (t.moving)
+        for (const auto& m : t.points_M) on_mover = on_mover || distance(m, q_M) < 0.05;
+    if (!on_mover) still_M.push_back(q_M);
+  }
+  const double need = p_.robot_radius_m + p_.safety_margin_m;
+  int best = order.front();
+  double best_clear = -1;
+  for (int i : order) {
+    const auto& a = policy::kActions[static_cast<size_t>(i)];
+    double clear = std::numeric_limits<double>::infinity();
+    for (double t = kRolloutStep_s; t <= p_.check_horizon_s + 1e-9; t += kRolloutStep_s) {
+      // The unicycle's arc, exact for a held action.
+      const double th = X_MR.yaw + a.omega_radps * t;
+      const Vec2 c = std::abs(a.omega_radps) < 1e-9
+                         ? Vec2{X_MR.x + a.v_mps * t * std::cos(X_MR.yaw), X_MR.y + a.v_mps * t * std::sin(X_MR.yaw)}
+                         : Vec2{X_MR.x + a.v_mps / a.omega_radps * (std::sin(th) - std::sin(X_MR.yaw)),
+                                X_MR.y - a.v_mps / a.omega_radps * (std::cos(th) - std::cos(X_MR.yaw))};
+      for (const auto& q : still_M) clear = std::min(clear, distance(c, q));
+      for (const auto& q : tracker_.predicted_points({t})) clear = std::min(clear, distance(c, q));
+    }
+    if (clear >= need) return i;  // the nearest to pure pursuit that keeps clear
+    if (clear > best_clear + 1e-9) {
+      best_clear = clear;
+      best = i;
+    }
+  }
+  return best;  // nothing keeps clear for the whole horizon: the one that stays farthest
 }
 
 std::unique_ptr<Planner> make_planner(const PlannerParams& p) {

@@ -11,6 +11,7 @@
 #include "activeslam/nav/dwa.hpp"
 #include "activeslam/nav/goal_seeker.hpp"
 #include "activeslam/nav/grid_path.hpp"
+#include "activeslam/nav/obstacle_tracker.hpp"
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/policy/q_policy.hpp"
 #include "activeslam/sensors/lidar.hpp"
@@ -95,12 +96,22 @@ struct HybridParams {
   double clear_distance_m = 0.9;   ///< the D3QN hands back once nothing is this close ahead
   double lookahead_m = 0.8;        ///< pure pursuit along the path
   int replan_steps = 5;            ///< re-plan at least this often (1 s at 0.2 s)
+  /// On the path, each of the paper's actions is held this long in a rollout against the
+  /// scan's static returns and against where tracked moving obstacles will be at each
+  /// moment; the one nearest pure pursuit's command that keeps robot_radius_m +
+  /// safety_margin_m clear drives, or, if none does, the one that stays farthest (0: no
+  /// check). A person walking across the path is then passed behind, not met.
+  double check_horizon_s = 2.4;
+  double robot_radius_m = 0.177;
+  double safety_margin_m = 0.2;
+  ObstacleTrackerParams tracker;
 };
 
 /// The paper's flow (its Fig. 5): toward the goal along an A* path on the SLAM map while
 /// nothing is near, using the paper's discrete actions; when an obstacle comes within
 /// avoid_distance_m ahead, the paper-reward D3QN avoids it; when clear, back to the path.
-/// Re-plans when the current scan blocks the path (a moving obstacle).
+/// Re-plans when the current scan blocks the path (a moving obstacle); follows it with the
+/// action whose rollout keeps clear of the scan and of where tracked people will be.
 class HybridPlanner : public Planner {
  public:
   HybridPlanner(const std::string& avoid_model, const HybridParams& p = {},
@@ -112,7 +123,11 @@ class HybridPlanner : public Planner {
   HybridParams p_;
   GridPathParams grid_;
   policy::QPolicy avoid_;
+  /// The paper's action nearest pure pursuit's (v, w) that the rollout finds clear.
+  int safe_action(const PlanInput& in, double v, double w) const;
+
   policy::ObservationBuilder builder_;
+  ObstacleTracker tracker_;
   std::vector<Vec2> path_;
   int since_plan_ = 1 << 20;
   bool avoiding_ = false;

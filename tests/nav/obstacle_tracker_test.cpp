@@ -1,0 +1,132 @@
+// The tracker on the simulator's own scans: a walking person is found and its velocity
+// measured; static shapes and walls never read as moving.
+#include "activeslam/nav/obstacle_tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "activeslam/sim/simulator.hpp"
+#include "../sim/test_worlds.hpp"
+
+namespace activeslam::nav {
+namespace {
+
+// The person's centre and velocity from two ground-truth samples one step apart.
+struct Truth {
+  Vec2 centre;
+  Vec2 velocity;
+};
+
+TEST(ObstacleTracker, FindsAWalkerAndNothingElseMoves) {
+  // The paper's walker (0.6 m/s, back and forth) 2.5 m from the robot, a cylinder and a
+  // box nearer, the walls of a 20 m room beyond range.
+  sim::WorldSpec w = sim::testing::open_room();
+  w.lidar.noise_std_m = 0.01;
+  w.obstacles = {sim::testing::cylinder(10.0, 11.5, 0.3), sim::testing::box(8.5, 9.0, 0.6, 0.6, 0.3),
+                 sim::testing::person({{12.5, 8.0}, {12.5, 12.0}}, 0.6, sim::PathMode::kPingPong)};
+  const int person = 2;
+  sim::Simulator sim(w, 7);
+  ObstacleTracker tracker;
+  const Pose2 X_RL = w.lidar.X_RL;
+  const Pose2& X_WO0 = sim.ground_truth().obstacles[static_cast<size_t>(person)].X_WO;
+  Vec2 before{X_WO0.x, X_WO0.y};
+  int checked = 0, found = 0, false_moving = 0;
+  double worst_speed_error = 0;
+  for (int k = 0; k < 80; ++k) {
+    // Turning on the spot, so that the robot's own motion is in every scan.
+    sim.step({0.0, kPi / 12});
+    const auto& gt = sim.ground_truth();
+    const Pose2& X_WO = gt.obstacles[static_cast<size_t>(person)].X_WO;
+    const Truth truth{{X_WO.x, X_WO.y}, {(X_WO.x - before.x) / w.dt_s, (X_WO.y - before.y) / w.dt_s}};
+    before = truth.centre;
+    const auto& tracks = tracker.update(sim.scan(), X_RL, gt.X_WR);
+    if (k < 10) continue;  // a track needs min_span_s of history
+    // The person ping-pongs: skip the turns, where a one-second window averages two directions.
+    const Vec2 end_a = w.obstacles[static_cast<size_t>(person)].path.front();
+    const Vec2 end_b = w.obstacles[static_cast<size_t>(person)].path.back();
+    const bool near_turn = distance(truth.centre, end_a) < 0.7 || distance(truth.centre, end_b) < 0.7;
+    // Seen whole: the rays to its centre and past both its sides meet nothing nearer (a
+    // person half behind the cylinder is, rightly, no object of its own).
+    const Vec2 r{gt.X_WR.x, gt.X_WR.y};
+    const double d = distance(truth.centre, r);
+    const Vec2 side{-(truth.centre.y - r.y) / d, (truth.centre.x - r.x) / d};
+    bool visible = true;
+    for (double off : {-0.35, 0.0, 0.35}) {
+      const Vec2 q{truth.centre.x + off * side.x, truth.centre.y + off * side.y};
+      const double dq = distance(q, r);
+      visible = visible && sim.cast_ray(r, (q.x - r.x) / dq, (q.y - r.y) / dq, 10.0) > d - 0.35;
+    }
+    for (const auto& t : tracks) {
+      if (!t.moving) continue;
+      // Returns lie on the person's near side, within its radius of the centre.
+      if (distance(t.centre_M, truth.centre) > 0.35) ++false_moving;
+    }
+    if (near_turn || !visible) continue;
+    ++checked;
+    for (const auto& t : tracks) {
+      if (!t.moving || distance(t.centre_M, truth.centre) > 0.35) continue;
+      ++found;
+      worst_speed_error = std::max(worst_speed_error, std::hypot(t.velocity_M_mps.x - truth.velocity.x,
+                                                                 t.velocity_M_mps.y - truth.velocity.y));
+      break;
+    }
+  }
+  ASSERT_GT(checked, 40);
+  EXPECT_GE(found, checked * 9 / 10) << "found " << found << " of " << checked;
+  EXPECT_EQ(false_moving, 0);
+  EXPECT_LT(worst_speed_error, 0.15);  // walking at 0.6 m/s
+
+  // Where it will be: carried along the velocity.
+  const auto now = tracker.predicted_points({0.0});
+  const auto later = tracker.predicted_points({1.0});
+  ASSERT_EQ(now.size(), later.size());
+  ASSERT_FALSE(now.empty());
+  EXPECT_NEAR(distance(now.front(), later.front()), 0.6, 0.15);
+}
+
+sensors::LaserScan ring_scan(double range_m, std::int64_t utime) {
+  sensors::LaserScan s;
+  s.utime = utime;
+  s.angle_min_rad = -kPi;
+  s.angle_increment_rad = 2 * kPi / 360;
+  s.range_min_m = 0.15;
+  s.range_max_m = 12;
+  s.ranges_m.assign(360, static_cast<float>(range_m));
+  return s;
+}
+
+TEST(ObstacleTracker, WallSeenBetweenTwoObstaclesIsNotAnObject) {
+  // Round robot in a ring of wall 3 m away; two near posts at beams 100-109 and 120-129
+  // leave ten beams of wall between them: bounded by nearer returns, so not an object.
+  auto s = ring_scan(3.0, 0);
+  for (int i = 100; i < 110; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;
+  for (int i = 120; i < 130; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;
+  ObstacleTracker tracker;
+  const auto& tracks = tracker.update(s, {}, {});
+  ASSERT_EQ(tracks.size(), 2u);  // the two posts
+  for (const auto& t : tracks) EXPECT_NEAR(std::hypot(t.centre_M.x, t.centre_M.y), 1.0, 0.01);
+}
+
+TEST(ObstacleTracker, BadBeamsBreakClustersAndABackwardClockStartsOver) {
+  auto s = ring_scan(std::numeric_limits<double>::infinity(), 1'000'000);
+  for (int i = 100; i < 110; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;
+  s.ranges_m[104] = std::numeric_limits<float>::quiet_NaN();  // splits it: 4 + 5 returns
+  s.ranges_m[200] = -std::numeric_limits<float>::infinity();  // one too-close beam: noise
+  ObstacleTracker tracker;
+  // Beside a NaN nothing is known, so neither half counts as standing in front.
+  EXPECT_TRUE(tracker.update(s, {}, {}).empty());
+  s.ranges_m[104] = 1.0f;
+  EXPECT_EQ(tracker.update(s, {}, {}).size(), 1u);
+  const int id = tracker.tracks().front().id;
+  s.utime = 0;  // a new episode
+  ASSERT_EQ(tracker.update(s, {}, {}).size(), 1u);
+  EXPECT_NE(tracker.tracks().front().id, id);
+  ObstacleTrackerParams bad;
+  bad.min_span_s = 2 * bad.window_s;
+  EXPECT_THROW(ObstacleTracker{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace activeslam::nav

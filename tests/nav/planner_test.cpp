@@ -1,0 +1,57 @@
+// The hybrid planner against a person who walks across its way, in the simulator: without
+// the rollout check the path leads into the person; with it the robot lets the person pass.
+#include "activeslam/nav/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "../sim/test_worlds.hpp"
+#include "activeslam/sim/simulator.hpp"
+
+namespace activeslam::nav {
+namespace {
+
+// The robot heads for a goal 6 m ahead; a person walking at the paper's 0.6 m/s crosses
+// the straight line to it 2.5 m out, just when the robot would get there.
+sim::WorldSpec crossing() {
+  sim::WorldSpec w = sim::testing::open_room();
+  w.lidar.noise_std_m = 0.01;
+  w.goal.position = {16.0, 10.0};
+  w.obstacles = {sim::testing::person({{12.5, 6.2}, {12.5, 16.0}}, 0.6, sim::PathMode::kPingPong)};
+  return w;
+}
+
+sim::Outcome drive(const HybridParams& p, std::string* collided_with) {
+  const sim::WorldSpec w = crossing();
+  sim::Simulator sim(w, 3);
+  HybridPlanner planner("d3qn_paper", p);
+  while (!sim.last_result().done()) {
+    // Ground truth for the pose and no map: what is under test is following, not SLAM.
+    const Decision d = planner.decide({sim.scan(), w.lidar.X_RL, sim.ground_truth().X_WR, w.goal.position});
+    sim.step({d.twist.v_mps, d.twist.omega_radps});
+  }
+  *collided_with = sim.last_result().collided_with;
+  return sim.last_result().outcome;
+}
+
+TEST(HybridPlanner, RolloutCheckLetsACrossingPersonPass) {
+  HybridParams unchecked;
+  unchecked.check_horizon_s = 0;
+  std::string hit;
+  ASSERT_EQ(drive(unchecked, &hit), sim::Outcome::kCollision) << "the fixture is no conflict";
+  EXPECT_EQ(hit, "obstacles[0] (person)");
+  EXPECT_EQ(drive(HybridParams{}, &hit), sim::Outcome::kGoal) << hit;
+}
+
+TEST(HybridPlanner, RefusesBadParams) {
+  HybridParams p;
+  p.safety_margin_m = -0.1;
+  EXPECT_THROW(HybridPlanner("d3qn_paper", p), std::invalid_argument);
+  p = {};
+  p.clear_distance_m = p.avoid_distance_m / 2;
+  EXPECT_THROW(HybridPlanner("d3qn_paper", p), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace activeslam::nav
