@@ -69,6 +69,7 @@ add_library(activeslam_core
   src/nav/grid_path.cpp
   src/nav/dwa.cpp
   src/nav/obstacle_tracker.cpp
+  src/nav/safety.cpp
   src/policy/observation.cpp
   src/policy/actions.cpp
   src/policy/q_policy.cpp
