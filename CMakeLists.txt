@@ -86,6 +86,7 @@ add_library(activeslam_core
   src/app/training_env.cpp
   src/app/sim_node.cpp
   src/app/nav_node.cpp
+  src/app/robot_config.cpp
 )
 target_include_directories(activeslam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn opencv_highgui)
@@ -104,6 +105,8 @@ target_link_libraries(activeslam_sim PRIVATE activeslam_core CLI11::CLI11)
 
 add_executable(activeslam_nav src/app/nav_main.cpp)
 target_link_libraries(activeslam_nav PRIVATE activeslam_core CLI11::CLI11)
+add_executable(activeslam_robot src/app/robot_main.cpp)
+target_link_libraries(activeslam_robot PRIVATE activeslam_core CLI11::CLI11)
 
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
 target_link_libraries(activeslam_rawlog PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -74,8 +74,11 @@ endforeach()
 add_test(NAME bus.logplayer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/logplayer_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME bus.realtime COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/realtime_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME bus.replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/replay_test.sh ${CMAKE_BINARY_DIR})
+# activeslam_robot against the simulator as its drivers: to the goal, a killed and restarted
+# driver, SIGTERM (issue 7's three cases).
+add_test(NAME robot.udpm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.logplayer
-  bus.realtime PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  bus.realtime robot.udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 
 # FastSLAM on MRPT's real-robot dataset.
 add_test(NAME slam.rawlog.telecom COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/rawlog_cli_test.sh ${CMAKE_BINARY_DIR})

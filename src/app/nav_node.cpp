@@ -9,6 +9,11 @@ namespace activeslam::app {
 
 namespace ch = bus::channel;
 
+namespace {
+// Sensor time going back this far is a driver that started over, not a late message.
+constexpr std::int64_t kClockRestart_us = 1'000'000;
+}  // namespace
+
 std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
   if (p.estimator == "rbpf") {
     slam::RbpfParams sp = p.slam;
@@ -29,10 +34,18 @@ SlamNode::SlamNode(bus::Bus& bus, const NavParams& params)
       ch::kInitialPose, [this](const activeslam::pose_estimate_t& m) {
         // Latched: repeats carry the same utime and change nothing.
         if (initial_pose_utime_ == m.utime) return;
+        if (initial_pose_utime_ && params_.initial_pose_once) {
+          ++initial_poses_ignored_;
+          return;
+        }
         initial_pose_utime_ = m.utime;
         estimator_->initialize(bus::pose_of(m));
       });
   bus_.subscribe<activeslam::laser_scan_t>(ch::kScan, [this](const activeslam::laser_scan_t& m) {
+    if (!estimator_->initialized() && params_.default_start) {
+      estimator_->initialize(*params_.default_start);
+      initial_pose_utime_ = m.utime;  // a later INITIAL_POSE is a re-start, as any other
+    }
     scan_ = m;
     maybe_tick();
   });
@@ -51,7 +64,13 @@ void SlamNode::maybe_tick() {
     bus_.publish(ch::kPose, *last_pose_msg_);
     return;
   }
-  if (last_pose_msg_ && utime < last_pose_msg_->utime) return;  // old news
+  if (last_pose_msg_ && utime < last_pose_msg_->utime) {
+    // Old news, unless the drivers' clock started over (a restarted driver): then the
+    // map and the estimate carry on from where they were.
+    if (!params_.accept_clock_restart || last_pose_msg_->utime - utime < kClockRestart_us) return;
+    std::cerr << params_.log_prefix << ": SCAN/ODOM time went back "
+              << (last_pose_msg_->utime - utime) * 1e-6 << " s: a restarted driver; carrying on\n";
+  }
   const slam::PoseEstimate est = estimator_->update(bus::from_lcm(*scan_), *odom_);
   estimates_.push_back(est);
   last_pose_msg_ = bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
@@ -101,7 +120,8 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
     maybe_tick();
   });
   bus_.subscribe<activeslam::episode_event_t>(ch::kEvent, [this](const activeslam::episode_event_t& e) {
-    if (e.type != activeslam::episode_event_t::START) episode_over_ = true;
+    using E = activeslam::episode_event_t;
+    if (e.type == E::GOAL || e.type == E::COLLISION || e.type == E::TIMEOUT) episode_over_ = true;
   });
 }
 
@@ -110,10 +130,12 @@ void PlannerNode::maybe_tick() {
   const std::int64_t utime = scan_->utime;
   if (utime == last_tick_utime_) {
     // Asked again: the answer may have been lost on the way (UDP). Same answer.
-    if (last_cmd_) bus_.publish(ch::kCmdVel, *last_cmd_);
+    if (last_cmd_ && params_.publish_cmd_vel) bus_.publish(ch::kCmdVel, *last_cmd_);
     return;
   }
-  if (utime < last_tick_utime_) return;  // old news
+  if (utime < last_tick_utime_ &&
+      (!params_.accept_clock_restart || last_tick_utime_ - utime < kClockRestart_us))
+    return;  // old news
   last_tick_utime_ = utime;
   ++ticks_;
   const sensors::LaserScan scan = bus::from_lcm(*scan_);
@@ -134,7 +156,8 @@ void PlannerNode::maybe_tick() {
   cmd.utime = utime;
   cmd.v_mps = t.v_mps;
   cmd.omega_radps = t.omega_radps;
-  bus_.publish(ch::kCmdVel, cmd);
+  if (params_.publish_cmd_vel) bus_.publish(ch::kCmdVel, cmd);
+  if (on_command) on_command(cmd, d);
   last_cmd_ = cmd;
 }
 
@@ -142,10 +165,10 @@ bool PlannerNode::check_inputs() {
   if (!clock_) return false;
   const std::int64_t now = clock_();
   for (const auto& line : inputs_.transitions(now))
-    std::cerr << "activeslam_nav: " << line
+    std::cerr << params_.log_prefix << ": " << line
               << (inputs_.any_stale(now) ? "; commanding zero velocity" : "") << '\n';
   if (!inputs_.any_stale(now)) return false;
-  if (now - last_stop_utime_ >= 100000) {
+  if (params_.publish_cmd_vel && now - last_stop_utime_ >= 100000) {
     last_stop_utime_ = now;
     // Stamped with the last sensor time it had, like every command it sends.
     const std::int64_t stamp = std::max<std::int64_t>(0, last_tick_utime_);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -34,6 +35,9 @@ int main(int argc, char** argv) {
                  "the replay runs in-process (memq://); also publish its traffic on this URL, "
                  "e.g. to watch it with lcm-spy (default: none)");
   cli.add_option("--seed", seed, "seed of the particle filter (default: the run's, from EVENT)");
+  bool print_commands = false;
+  cli.add_flag("--print-commands", print_commands,
+               "only print every CMD_VEL in the log (log time s, utime, v m/s, omega rad/s) and exit");
   nav_options.add_to(cli, params, /*with_seed=*/false);
   CLI11_PARSE(cli, argc, argv);
 
@@ -55,6 +59,21 @@ int main(int argc, char** argv) {
   }
   if (!log.error.empty())
     std::cerr << "activeslam_replay: warning: " << log.error << "; replaying what came before\n";
+  if (print_commands) {
+    for (const auto& ev : log.events) {
+      if (ev.channel != ch::kCmdVel) continue;
+      activeslam::velocity_command_t c;
+      const std::string bad = bus::check_wire<activeslam::velocity_command_t>(ev.data.data(), ev.data.size());
+      if (!bad.empty() || c.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) < 0) {
+        std::cerr << "activeslam_replay: a corrupt CMD_VEL at log time " << ev.timestamp_utime << " skipped\n";
+        continue;
+      }
+      std::cout << "CMD_VEL " << ev.timestamp_utime / 1000000 << '.' << std::setw(6) << std::setfill('0')
+                << ev.timestamp_utime % 1000000 << std::setfill(' ') << ' ' << c.utime << ' ' << c.v_mps
+                << ' ' << c.omega_radps << '\n';
+    }
+    return 0;
+  }
   if (!nav_options.apply(params, "activeslam_replay")) return 2;
   if (!seed) {
     // The run's seed travels in its EVENT messages.

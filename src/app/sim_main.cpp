@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
 
   try {
     bus::Bus bus(url);
-    app::SimNode node(bus, world, seed);
+    app::SimNode node(bus, world, seed, realtime ? std::function<std::int64_t()>(wall_utime) : nullptr);
     std::unique_ptr<bus::LogWriter> log;
     if (!log_path.empty()) log = std::make_unique<bus::LogWriter>(bus, log_path, wall_utime);
     const auto dt = std::chrono::microseconds(static_cast<std::int64_t>(world.dt_s * 1e6));

@@ -6,12 +6,13 @@ namespace activeslam::app {
 
 namespace ch = bus::channel;
 
-SimNode::SimNode(bus::Bus& bus, const sim::WorldSpec& world, std::uint64_t seed)
-    : bus_(bus), sim_(world, seed), seed_(seed) {
+SimNode::SimNode(bus::Bus& bus, const sim::WorldSpec& world, std::uint64_t seed,
+                 std::function<std::int64_t()> receive_clock)
+    : bus_(bus), sim_(world, seed), seed_(seed), receive_clock_(std::move(receive_clock)) {
   bus_.subscribe<activeslam::velocity_command_t>(
       ch::kCmdVel, [this](const activeslam::velocity_command_t& m) {
         latest_ = {m.v_mps, m.omega_radps};
-        latest_utime_ = m.utime;
+        latest_utime_ = receive_clock_ ? receive_clock_() : m.utime;
         if (m.utime == utime()) answer_ = latest_;
       });
 }
@@ -42,7 +43,8 @@ const sim::StepResult& SimNode::step(std::optional<std::int64_t> latest_max_age_
     cmd = *answer_;
   } else {
     ++unanswered_;
-    if (latest_max_age_us && latest_utime_ && utime() - *latest_utime_ <= *latest_max_age_us)
+    const std::int64_t now = receive_clock_ ? receive_clock_() : utime();
+    if (latest_max_age_us && latest_utime_ && now - *latest_utime_ <= *latest_max_age_us)
       cmd = latest_;
   }
   answer_.reset();

@@ -1,5 +1,6 @@
 #include "activeslam/bus/bus.hpp"
 
+#include <cerrno>
 #include <cstdlib>
 #include <iostream>
 
@@ -44,7 +45,11 @@ int Bus::handle_pending() {
 }
 
 int Bus::handle(int timeout_ms) {
+  errno = 0;
   const int r = lcm_->handleTimeout(timeout_ms);
+  // A signal (SIGINT, SIGTERM: the caller's cue to shut down) interrupts the wait: nothing
+  // was handled, nothing failed.
+  if (r < 0 && errno == EINTR) return 0;
   if (r < 0) throw std::runtime_error("LCM failed while handling messages (" + url_ + ")");
   return r > 0 ? 1 : 0;
 }

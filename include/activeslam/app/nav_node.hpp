@@ -30,6 +30,18 @@ struct NavParams {
   sensors::OdometryParams odometry_noise;  ///< for dead reckoning's covariance
   Pose2 X_RL;                              ///< lidar mount in base_link
   double stale_timeout_s = 0.5;            ///< SCAN or ODOM older than this stops the robot
+  /// false (activeslam_robot): the planner's commands go to PlannerNode::on_command only,
+  /// for a safety filter to send at the control rate; CMD_VEL is not published here.
+  bool publish_cmd_vel = true;
+  /// true (activeslam_robot): only the first INITIAL_POSE initialises the filter; a later
+  /// one (a restarted driver) would throw the map away, so it is counted and ignored.
+  bool initial_pose_once = false;
+  /// When set: no INITIAL_POSE before the first SCAN starts the filter here (the map frame).
+  std::optional<Pose2> default_start;
+  std::string log_prefix = "activeslam_nav";  ///< names the program in what it prints
+  /// true (activeslam_robot): SCAN/ODOM time going back by more than a second is a driver
+  /// that restarted its clock; go on with the map instead of waiting for time to catch up.
+  bool accept_clock_restart = false;
 };
 
 /// The estimator NavParams asks for. Throws std::invalid_argument on an unknown name.
@@ -42,6 +54,7 @@ class SlamNode {
   /// Every estimate published, in order (for the run's trajectory files).
   const std::vector<slam::PoseEstimate>& estimates() const { return estimates_; }
   std::uint64_t ticks() const { return estimates_.size(); }
+  std::uint64_t initial_poses_ignored() const { return initial_poses_ignored_; }
 
  private:
   void maybe_tick();
@@ -54,6 +67,7 @@ class SlamNode {
   std::optional<std::int64_t> initial_pose_utime_;
   std::optional<activeslam::pose_estimate_t> last_pose_msg_;
   std::int64_t last_map_utime_ = -1;
+  std::uint64_t initial_poses_ignored_ = 0;
 };
 
 class PlannerNode {
@@ -73,6 +87,10 @@ class PlannerNode {
   const nav::Planner& planner() const { return *planner_; }
   /// The last POSE it steered on.
   const std::optional<activeslam::pose_estimate_t>& last_pose() const { return pose_; }
+  const std::optional<activeslam::laser_scan_t>& last_scan() const { return scan_; }
+  const std::optional<activeslam::goal_t>& goal() const { return goal_; }
+  /// Called with every command the planner decides (and the decision), published or not.
+  std::function<void(const activeslam::velocity_command_t&, const nav::Decision&)> on_command;
 
  private:
   void maybe_tick();
@@ -107,6 +125,7 @@ class NavNode {
   const std::vector<slam::PoseEstimate>& estimates() const { return slam_.estimates(); }
   const SlamNode& slam() const { return slam_; }
   const PlannerNode& planner() const { return planner_; }
+  PlannerNode& planner() { return planner_; }
 
  private:
   SlamNode slam_;

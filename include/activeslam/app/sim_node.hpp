@@ -4,6 +4,7 @@
 // 0 every time, so receivers can ignore repeats) and EVENT, and obeys CMD_VEL.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "activeslam/bus/bus.hpp"
@@ -13,7 +14,11 @@ namespace activeslam::app {
 
 class SimNode {
  public:
-  SimNode(bus::Bus& bus, const sim::WorldSpec& world, std::uint64_t seed);
+  /// `receive_clock` (real time, µs): when given, a command's age in step() is the time
+  /// since it arrived on this clock, as a robot's motor watchdog counts it, not its stamp
+  /// (activeslam_robot stamps commands with its own wall clock).
+  SimNode(bus::Bus& bus, const sim::WorldSpec& world, std::uint64_t seed,
+          std::function<std::int64_t()> receive_clock = {});
 
   /// Publishes the current step's observation (and the latched GOAL and INITIAL_POSE).
   /// Safe to call again while waiting for a command: receivers drop repeats by utime.
@@ -24,7 +29,8 @@ class SimNode {
 
   /// Steps with the answering command. When there is none: in real-time mode
   /// (`latest_max_age_us` given) with the latest command if it answers a scan at most that
-  /// old, else with zero velocity, as a robot's watchdog would. Publishes EVENT at the end.
+  /// old (or, with a receive clock, arrived at most that long ago), else with zero
+  /// velocity, as a robot's watchdog would. Publishes EVENT at the end.
   const sim::StepResult& step(std::optional<std::int64_t> latest_max_age_us = std::nullopt);
 
   sim::Simulator& simulator() { return sim_; }
@@ -40,7 +46,8 @@ class SimNode {
   std::uint64_t seed_;
   std::optional<sim::VelocityCommand> answer_;
   sim::VelocityCommand latest_{};
-  std::optional<std::int64_t> latest_utime_;
+  std::optional<std::int64_t> latest_utime_;  // its stamp, or its arrival on receive_clock_
+  std::function<std::int64_t()> receive_clock_;
   std::uint64_t unanswered_ = 0;
   bool started_ = false;
 };

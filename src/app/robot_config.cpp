@@ -1,0 +1,97 @@
+#include "activeslam/app/robot_config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "../common/yaml_reader.hpp"
+
+namespace activeslam::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+Pose2 pose(common::MapReader& r, const std::string& key, const Pose2& dflt) {
+  if (!r.has(key)) return dflt;
+  const auto v = r.numbers(r.get(key), r.field(key), 3);
+  return {v[0], v[1], v[2]};
+}
+
+std::string relative_to(const std::string& p, const std::string& base_dir) {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+}  // namespace
+
+RobotConfig parse_robot_config(const std::string& text, const std::string& source,
+                               const std::string& base_dir) {
+  const YAML::Node root = common::parse_yaml(text, source);
+  RobotConfig c;
+  c.source = source;
+  if (!root || root.IsNull()) throw ConfigError(source, "", "empty robot configuration");
+  common::MapReader r(root, "", source);
+  r.expect_keys({"lcm_url", "control_rate_hz", "stale_timeout_s", "lidar_mount", "start_pose",
+                 "limits", "safety", "planner", "slam", "map"});
+  c.lcm_url = r.string("lcm_url", c.lcm_url);
+  if (c.lcm_url.rfind("udpm://", 0) != 0 && c.lcm_url.rfind("memq://", 0) != 0 &&
+      c.lcm_url.rfind("file://", 0) != 0)
+    r.fail("lcm_url", "expected an LCM URL (udpm://...)", r.get("lcm_url"));
+  c.control_rate_hz = r.positive("control_rate_hz", c.control_rate_hz);
+  if (c.control_rate_hz > 100) r.fail("control_rate_hz", "must be <= 100", r.get("control_rate_hz"));
+  c.stale_timeout_s = r.positive("stale_timeout_s", c.stale_timeout_s);
+  c.X_RL = pose(r, "lidar_mount", c.X_RL);
+  c.X_MR_start = pose(r, "start_pose", c.X_MR_start);
+  if (r.has("limits")) {
+    common::MapReader l = r.map("limits");
+    l.expect_keys({"max_v_mps", "max_omega_radps", "max_accel_mps2", "max_alpha_radps2"});
+    c.safety.max_v_mps = l.positive("max_v_mps", c.safety.max_v_mps);
+    c.safety.max_omega_radps = l.positive("max_omega_radps", c.safety.max_omega_radps);
+    c.safety.max_accel_mps2 = l.positive("max_accel_mps2", c.safety.max_accel_mps2);
+    c.safety.max_alpha_radps2 = l.positive("max_alpha_radps2", c.safety.max_alpha_radps2);
+  }
+  if (r.has("safety")) {
+    common::MapReader s = r.map("safety");
+    s.expect_keys({"robot_radius_m", "stop_distance_m", "goal_tolerance_m"});
+    c.safety.robot_radius_m = s.positive("robot_radius_m", c.safety.robot_radius_m);
+    c.safety.stop_distance_m = s.non_negative("stop_distance_m", c.safety.stop_distance_m);
+    c.goal_tolerance_m = s.positive("goal_tolerance_m", c.goal_tolerance_m);
+  }
+  if (r.has("planner")) {
+    common::MapReader p = r.map("planner");
+    p.expect_keys({"mode", "model"});
+    c.mode = p.string("mode", c.mode);
+    if (c.mode != "d3qn" && c.mode != "hybrid" && c.mode != "classical" && c.mode != "goal_seeker")
+      p.fail("planner.mode", "expected d3qn, hybrid, classical or goal_seeker", p.get("mode"));
+    // A path is taken from the file's folder; a bare name (d3qn_goal) the loader finds in models/.
+    c.model = p.string("model", c.model);
+    if (c.model.find('/') != std::string::npos) c.model = relative_to(c.model, base_dir);
+  }
+  if (r.has("slam")) {
+    common::MapReader s = r.map("slam");
+    s.expect_keys({"config", "seed", "map_rate_hz"});
+    c.slam_config = relative_to(s.string("config", c.slam_config), base_dir);
+    c.seed = static_cast<std::uint64_t>(s.integer("seed", static_cast<int>(c.seed), 0, 1 << 30));
+    c.map_rate_hz = s.non_negative("map_rate_hz", c.map_rate_hz);
+  }
+  if (r.has("map")) {
+    common::MapReader m = r.map("map");
+    m.expect_keys({"dir", "save_period_s"});
+    c.map_dir = relative_to(m.string("dir", c.map_dir), base_dir);
+    c.map_save_period_s = m.positive("save_period_s", c.map_save_period_s);
+  }
+  return c;
+}
+
+RobotConfig load_robot_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "", "cannot open the robot configuration");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_robot_config(ss.str(), path, fs::path(path).parent_path().string().empty()
+                                                ? "."
+                                                : fs::path(path).parent_path().string());
+}
+
+}  // namespace activeslam::app

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# activeslam_robot against activeslam_sim --realtime standing in for the robot's drivers, in
+# separate processes over udpm inside a private network namespace (no packet leaves it):
+#   1. it drives four_static to the goal;
+#   2. the simulator killed mid-run: only zero velocity once the stale timeout has passed,
+#      and the map saved so far stays on disk; the simulator restarted: it drives again;
+#   3. SIGTERM: a valid map on disk, a clean exit, and zero velocity as the last CMD_VEL.
+# Every CMD_VEL is recorded from outside by the standard lcm-logger.
+# usage: robot_test.sh BUILD_DIR
+set -euo pipefail
+source "$(dirname "$0")/../bus/netns.sh"
+B=$1
+tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; for f in "$tmp"/*.out; do echo "== $f"; tail -n 20 "$f"; done; exit 1; }
+now() { date +%s.%N; }
+cat > "$tmp/robot.yaml" <<EOF
+lcm_url: "$URL"
+stale_timeout_s: 0.5
+map: {dir: map, save_period_s: 1.0}
+EOF
+check_map() {  # map.yaml naming a binary PGM of the size its header gives, and a trajectory
+  local d=$1
+  [ -s "$d/map.yaml" ] && [ -s "$d/map.pgm" ] || fail "no map in $d"
+  grep -q "^image: map.pgm" "$d/map.yaml" || fail "$d/map.yaml does not name map.pgm"
+  local header; header=$(head -c 64 "$d/map.pgm" | tr '\n' ' ')
+  local w h; read -r w h <<<"$(echo "$header" | awk '{print $6, $7}')"
+  [ "$(head -c 2 "$d/map.pgm")" = P5 ] || fail "$d/map.pgm is not a binary PGM"
+  [ "$w" -gt 20 ] && [ "$h" -gt 20 ] || fail "$d/map.pgm is $w x $h"
+  [ "$(wc -l < "$d/trajectory.tum")" -gt 5 ] || fail "$d/trajectory.tum is short"
+  [ ! -e "$d/.saving/map.yaml" ] || fail "a half-saved map left in $d/.saving"
+}
+
+# 1. To the goal, the robot binary started first (it waits for its drivers).
+"$B/activeslam_robot" --config "$tmp/robot.yaml" --map-out "$tmp/map1" --quiet > "$tmp/robot1.out" 2>&1 &
+robot=$!
+sleep 0.5
+timeout 120 "$B/activeslam_sim" --world four_static --realtime --lcm-url "$URL" > "$tmp/sim1.out" 2>&1 \
+  || fail "the simulator failed"
+grep -q "four_static seed 1: goal after" "$tmp/sim1.out" || fail "no goal: $(cat "$tmp/sim1.out")"
+kill -TERM $robot
+wait $robot || fail "activeslam_robot exited with $? on SIGTERM"
+check_map "$tmp/map1"
+grep -q "latency median" "$tmp/robot1.out" || fail "no latency report"
+echo "1. to the goal over udpm: $(grep -o 'goal after [0-9]* steps' "$tmp/sim1.out")"
+
+# 2. and 3.
+lcm-logger --lcm-url="$URL&recv_buf_size=4194304" -c CMD_VEL -f -q "$tmp/cmd.lcmlog" &
+logger=$!
+"$B/activeslam_robot" --config "$tmp/robot.yaml" --map-out "$tmp/map2" > "$tmp/robot2.out" 2>&1 &
+robot=$!
+sleep 0.5
+"$B/activeslam_sim" --world four_static --realtime --lcm-url "$URL" > "$tmp/sim2.out" 2>&1 &
+sim=$!
+sleep 6
+kill -KILL $sim; wait $sim 2>/dev/null || true
+killed=$(now)
+sleep 2.5
+check_map "$tmp/map2"  # saved while it ran: the kill lost at most one save period
+restarted=$(now)
+"$B/activeslam_sim" --world four_static --realtime --lcm-url "$URL" --max-steps 40 > "$tmp/sim3.out" 2>&1 &
+sim=$!
+sleep 4
+kill -TERM $robot
+wait $robot || fail "activeslam_robot exited with $? on SIGTERM"
+wait $sim || true
+sleep 0.3
+kill -INT $logger; wait $logger || true
+check_map "$tmp/map2"
+grep -q "SCAN: no message" "$tmp/robot2.out" || fail "the stale input was not reported"
+
+"$B/activeslam_replay" --log "$tmp/cmd.lcmlog" --print-commands > "$tmp/cmd.txt"
+awk -v k="$killed" -v r="$restarted" '
+  { t = $2; moving = ($4 != 0 || $5 != 0) }
+  t < k && moving { before++ }
+  t > k + 0.5 + 0.3 && t < r { after++; if (moving) bad++ }
+  t > r && moving { again++ }
+  { last = moving }
+  END {
+    if (before < 5) { print "FAIL: only " before+0 " moving commands before the kill"; exit 1 }
+    if (after < 5 || bad > 0) { print "FAIL: " bad+0 " of " after+0 " commands after the timeout still move"; exit 1 }
+    if (again < 3) { print "FAIL: only " again+0 " moving commands after the restart"; exit 1 }
+    if (last) { print "FAIL: the last CMD_VEL is not zero"; exit 1 }
+    print "2. killed: " after " commands, all zero, once the timeout passed; restarted: " again " moving commands"
+    print "3. SIGTERM: the last CMD_VEL is zero"
+  }' "$tmp/cmd.txt"
+grep "latency median" "$tmp/robot2.out"
+echo "OK"
