@@ -21,6 +21,7 @@ add_executable(activeslam_tests
   app/episode_test.cpp
   app/training_env_test.cpp
   app/nav_node_test.cpp
+  app/robot_config_test.cpp
   bus/bus_test.cpp
   slam/dead_reckoning_test.cpp
   slam/rbpf_slam_test.cpp
@@ -29,6 +30,7 @@ target_link_libraries(activeslam_tests PRIVATE activeslam_core GTest::gtest_main
 target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   ACTIVESLAM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  ACTIVESLAM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs"
   ACTIVESLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(activeslam_tests DISCOVERY_TIMEOUT 60)
 
@@ -77,6 +79,8 @@ add_test(NAME bus.replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/replay_test.sh 
 # activeslam_robot against the simulator as its drivers: to the goal, a killed and restarted
 # driver, SIGTERM (issue 7's three cases).
 add_test(NAME robot.udpm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME robot.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_cli_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(robot.bad_input PROPERTIES PASS_REGULAR_EXPRESSION "OK")
 set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.logplayer
   bus.realtime robot.udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 
