@@ -28,3 +28,13 @@ slam:
 map:
   dir: robot_map           # map.pgm, map.yaml, map.png and trajectory.tum (--map-out overrides)
   save_period_s: 10.0      # saved this often while running, and on SIGINT/SIGTERM
+channels:                  # LCM channel names, if the drivers use others (all distinct)
+  scan: SCAN               # laser_scan_t, driver -> here
+  odom: ODOM               # odometry_t, driver -> here, same utime as its SCAN
+  cmd_vel: CMD_VEL         # velocity_command_t, here -> driver
+  initial_pose: INITIAL_POSE  # pose_estimate_t, driver -> here (optional, before the first SCAN)
+  goal: GOAL               # goal_t, user -> here
+  pose: POSE               # pose_estimate_t, here -> monitoring
+  map: MAP                 # occupancy_grid_t, here -> monitoring
+  policy: POLICY           # policy_decision_t, here -> monitoring
+  event: EVENT             # episode_event_t, here -> monitoring

@@ -31,7 +31,7 @@ std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
 SlamNode::SlamNode(bus::Bus& bus, const NavParams& params)
     : bus_(bus), params_(params), estimator_(make_estimator(params)) {
   bus_.subscribe<activeslam::pose_estimate_t>(
-      ch::kInitialPose, [this](const activeslam::pose_estimate_t& m) {
+      params_.channels.initial_pose, [this](const activeslam::pose_estimate_t& m) {
         // Latched: repeats carry the same utime and change nothing.
         if (initial_pose_utime_ == m.utime) return;
         if (initial_pose_utime_ && params_.initial_pose_once) {
@@ -41,7 +41,7 @@ SlamNode::SlamNode(bus::Bus& bus, const NavParams& params)
         initial_pose_utime_ = m.utime;
         estimator_->initialize(bus::pose_of(m));
       });
-  bus_.subscribe<activeslam::laser_scan_t>(ch::kScan, [this](const activeslam::laser_scan_t& m) {
+  bus_.subscribe<activeslam::laser_scan_t>(params_.channels.scan, [this](const activeslam::laser_scan_t& m) {
     if (!estimator_->initialized() && params_.default_start) {
       estimator_->initialize(*params_.default_start);
       initial_pose_utime_ = m.utime;  // a later INITIAL_POSE is a re-start, as any other
@@ -49,7 +49,7 @@ SlamNode::SlamNode(bus::Bus& bus, const NavParams& params)
     scan_ = m;
     maybe_tick();
   });
-  bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {
+  bus_.subscribe<activeslam::odometry_t>(params_.channels.odom, [this](const activeslam::odometry_t& m) {
     odom_ = bus::from_lcm(m);
     maybe_tick();
   });
@@ -61,7 +61,7 @@ void SlamNode::maybe_tick() {
   if (last_pose_msg_ && utime == last_pose_msg_->utime) {
     // The robot repeats a step (its answer may have been lost): the same estimate again,
     // without running the filter twice on one scan.
-    bus_.publish(ch::kPose, *last_pose_msg_);
+    bus_.publish(params_.channels.pose, *last_pose_msg_);
     return;
   }
   if (last_pose_msg_ && utime < last_pose_msg_->utime) {
@@ -75,11 +75,11 @@ void SlamNode::maybe_tick() {
   estimates_.push_back(est);
   last_pose_msg_ = bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
                                   est.effective_sample_size);
-  bus_.publish(ch::kPose, *last_pose_msg_);
+  bus_.publish(params_.channels.pose, *last_pose_msg_);
   if (params_.map_rate_hz > 0 &&
       (last_map_utime_ < 0 || utime - last_map_utime_ >= 1e6 / params_.map_rate_hz)) {
     if (auto grid = estimator_->map()) {
-      bus_.publish(ch::kMap, bus::to_lcm(*grid, utime));
+      bus_.publish(params_.channels.map, bus::to_lcm(*grid, utime));
       last_map_utime_ = utime;
     }
   }
@@ -92,34 +92,34 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
     : bus_(bus),
       params_(params),
       planner_(nav::make_planner(params.planner)),
-      inputs_({ch::kScan, ch::kOdom}, params.stale_timeout_s,
+      inputs_({params.channels.scan, params.channels.odom}, params.stale_timeout_s,
               wall_clock_utime ? wall_clock_utime() : 0),
       clock_(std::move(wall_clock_utime)) {
-  bus_.subscribe<activeslam::goal_t>(ch::kGoal, [this](const activeslam::goal_t& m) {
+  bus_.subscribe<activeslam::goal_t>(params_.channels.goal, [this](const activeslam::goal_t& m) {
     if (!goal_ || goal_->utime != m.utime || goal_->x_m != m.x_m || goal_->y_m != m.y_m) {
       goal_ = m;
       planner_->reset();
     }
   });
-  bus_.subscribe<activeslam::laser_scan_t>(ch::kScan, [this](const activeslam::laser_scan_t& m) {
-    inputs_.seen(ch::kScan, clock_ ? clock_() : m.utime);
+  bus_.subscribe<activeslam::laser_scan_t>(params_.channels.scan, [this](const activeslam::laser_scan_t& m) {
+    inputs_.seen(params_.channels.scan, clock_ ? clock_() : m.utime);
     scan_ = m;
     maybe_tick();
   });
-  bus_.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [this](const activeslam::occupancy_grid_t& m) {
+  bus_.subscribe<activeslam::occupancy_grid_t>(params_.channels.map, [this](const activeslam::occupancy_grid_t& m) {
     map_ = bus::from_lcm(m);
   });
   // The planner steers on POSE; odometry feeds the watchdog and the learned policies'
   // motion-compensated frame stack (smooth where the SLAM estimate may jump).
-  bus_.subscribe<activeslam::odometry_t>(ch::kOdom, [this](const activeslam::odometry_t& m) {
-    inputs_.seen(ch::kOdom, clock_ ? clock_() : m.utime);
+  bus_.subscribe<activeslam::odometry_t>(params_.channels.odom, [this](const activeslam::odometry_t& m) {
+    inputs_.seen(params_.channels.odom, clock_ ? clock_() : m.utime);
     odom_ = bus::from_lcm(m);
   });
-  bus_.subscribe<activeslam::pose_estimate_t>(ch::kPose, [this](const activeslam::pose_estimate_t& m) {
+  bus_.subscribe<activeslam::pose_estimate_t>(params_.channels.pose, [this](const activeslam::pose_estimate_t& m) {
     pose_ = m;
     maybe_tick();
   });
-  bus_.subscribe<activeslam::episode_event_t>(ch::kEvent, [this](const activeslam::episode_event_t& e) {
+  bus_.subscribe<activeslam::episode_event_t>(params_.channels.event, [this](const activeslam::episode_event_t& e) {
     using E = activeslam::episode_event_t;
     if (e.type == E::GOAL || e.type == E::COLLISION || e.type == E::TIMEOUT) episode_over_ = true;
   });
@@ -130,7 +130,7 @@ void PlannerNode::maybe_tick() {
   const std::int64_t utime = scan_->utime;
   if (utime == last_tick_utime_) {
     // Asked again: the answer may have been lost on the way (UDP). Same answer.
-    if (last_cmd_ && params_.publish_cmd_vel) bus_.publish(ch::kCmdVel, *last_cmd_);
+    if (last_cmd_ && params_.publish_cmd_vel) bus_.publish(params_.channels.cmd_vel, *last_cmd_);
     return;
   }
   if (utime < last_tick_utime_ &&
@@ -151,12 +151,12 @@ void PlannerNode::maybe_tick() {
   p.v_mps = t.v_mps;
   p.omega_radps = t.omega_radps;
   p.mode = d.mode;
-  bus_.publish(ch::kPolicy, p);
+  bus_.publish(params_.channels.policy, p);
   activeslam::velocity_command_t cmd;
   cmd.utime = utime;
   cmd.v_mps = t.v_mps;
   cmd.omega_radps = t.omega_radps;
-  if (params_.publish_cmd_vel) bus_.publish(ch::kCmdVel, cmd);
+  if (params_.publish_cmd_vel) bus_.publish(params_.channels.cmd_vel, cmd);
   if (on_command) on_command(cmd, d);
   last_cmd_ = cmd;
 }
@@ -176,14 +176,14 @@ bool PlannerNode::check_inputs() {
     cmd.utime = stamp;
     cmd.v_mps = 0.0;
     cmd.omega_radps = 0.0;
-    bus_.publish(ch::kCmdVel, cmd);
+    bus_.publish(params_.channels.cmd_vel, cmd);
     activeslam::policy_decision_t p;
     p.utime = stamp;
     p.num_q = 0;
     p.action = -1;
     p.v_mps = p.omega_radps = 0.0;
     p.mode = "stale_input";
-    bus_.publish(ch::kPolicy, p);
+    bus_.publish(params_.channels.policy, p);
   }
   return true;
 }

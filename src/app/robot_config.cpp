@@ -33,7 +33,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
   if (!root || root.IsNull()) throw ConfigError(source, "", "empty robot configuration");
   common::MapReader r(root, "", source);
   r.expect_keys({"lcm_url", "control_rate_hz", "stale_timeout_s", "lidar_mount", "start_pose",
-                 "limits", "safety", "planner", "slam", "map"});
+                 "limits", "safety", "planner", "slam", "map", "channels"});
   c.lcm_url = r.string("lcm_url", c.lcm_url);
   if (c.lcm_url.rfind("udpm://", 0) != 0 && c.lcm_url.rfind("memq://", 0) != 0 &&
       c.lcm_url.rfind("file://", 0) != 0)
@@ -80,6 +80,26 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
     m.expect_keys({"dir", "save_period_s"});
     c.map_dir = relative_to(m.string("dir", c.map_dir), base_dir);
     c.map_save_period_s = m.positive("save_period_s", c.map_save_period_s);
+  }
+  if (r.has("channels")) {
+    common::MapReader ch = r.map("channels");
+    auto& n = c.channels;
+    const std::vector<std::pair<std::string, std::string*>> names = {
+        {"scan", &n.scan},   {"odom", &n.odom}, {"cmd_vel", &n.cmd_vel},
+        {"pose", &n.pose},   {"initial_pose", &n.initial_pose}, {"map", &n.map},
+        {"goal", &n.goal},   {"policy", &n.policy}, {"event", &n.event}};
+    std::vector<std::string> keys;
+    for (const auto& [k, _] : names) keys.push_back(k);
+    ch.expect_keys(keys);
+    for (const auto& [k, dst] : names) {
+      *dst = ch.string(k, *dst);
+      if (dst->empty()) ch.fail(ch.field(k), "must not be empty", ch.get(k));
+    }
+    // Two streams on one channel would feed one type's bytes to another's decoder.
+    for (const auto& [k, dst] : names)
+      for (const auto& [k2, other] : names)
+        if (other != dst && *other == *dst && ch.has(k))
+          ch.fail(ch.field(k), "is also the " + k2 + " channel", ch.get(k));
   }
   return c;
 }

@@ -63,7 +63,7 @@ void save_map(const app::NavNode& node, const std::string& dir) {
   for (const auto& n : names) fs::rename(tmp / n, fs::path(dir) / n);
 }
 
-void publish_event(bus::Bus& bus, std::int8_t type, const std::string& detail, std::int32_t step) {
+void publish_event(bus::Bus& bus, const std::string& channel, std::int8_t type, const std::string& detail, std::int32_t step) {
   activeslam::episode_event_t e;
   e.utime = wall_utime();
   e.step = step;
@@ -71,7 +71,7 @@ void publish_event(bus::Bus& bus, std::int8_t type, const std::string& detail, s
   e.seed = 0;
   e.world = "robot";
   e.detail = detail;
-  bus.publish(ch::kEvent, e);
+  bus.publish(channel, e);
 }
 
 }  // namespace
@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
   params.initial_pose_once = true;
   params.default_start = cfg.X_MR_start;
   params.log_prefix = "activeslam_robot";
-  params.accept_clock_restart = true;  // unless a driver sends INITIAL_POSE first
+  params.accept_clock_restart = true;
+  params.channels = cfg.channels;  // unless a driver sends INITIAL_POSE first
   try {
     if (!cfg.slam_config.empty()) params.slam = slam::load_rbpf_params(cfg.slam_config, params.slam);
     nav::make_planner(params.planner);  // a missing or mismatched model fails here, not later
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
     // Scan arrival, seen before the SLAM and planner handlers run on it: the control
     // cycle's latency is from here to the planner's decision.
     std::optional<Clock::time_point> scan_arrived;
-    bus.subscribe<activeslam::laser_scan_t>(ch::kScan, [&](const activeslam::laser_scan_t&) {
+    bus.subscribe<activeslam::laser_scan_t>(cfg.channels.scan, [&](const activeslam::laser_scan_t&) {
       scan_arrived = Clock::now();
     });
     app::NavNode node(bus, params, wall_utime);
@@ -158,7 +159,7 @@ int main(int argc, char** argv) {
       g.x_m = goal_xy[0];
       g.y_m = goal_xy[1];
       g.tolerance_m = cfg.goal_tolerance_m;
-      bus.publish(ch::kGoal, g);
+      bus.publish(cfg.channels.goal, g);
     }
     const auto t0 = Clock::now();
     auto next = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
@@ -198,7 +199,7 @@ int main(int argc, char** argv) {
       if (pose && goal) {
         const bool at = std::hypot(pose->x_m - goal->x_m, pose->y_m - goal->y_m) <= cfg.goal_tolerance_m;
         if (at && !arrived) {
-          publish_event(bus, activeslam::episode_event_t::GOAL, "arrived at the goal", static_cast<std::int32_t>(cycles));
+          publish_event(bus, cfg.channels.event, activeslam::episode_event_t::GOAL, "arrived at the goal", static_cast<std::int32_t>(cycles));
           if (!quiet) std::cerr << "activeslam_robot: arrived at the goal\n";
         }
         arrived = at;
@@ -209,7 +210,7 @@ int main(int argc, char** argv) {
       nav::SafetyResult r = stale ? nav::SafetyResult{} : safety.filter(want, pts, last_dt_s);
       if (stale) safety.reset();
       if (stale != was_stale) {
-        publish_event(bus, stale ? activeslam::episode_event_t::STALE_INPUT : activeslam::episode_event_t::RESUMED,
+        publish_event(bus, cfg.channels.event, stale ? activeslam::episode_event_t::STALE_INPUT : activeslam::episode_event_t::RESUMED,
                       stale ? "SCAN or ODOM older than " + std::to_string(cfg.stale_timeout_s) + " s: zero velocity"
                             : "fresh SCAN and ODOM again",
                       static_cast<std::int32_t>(cycles));
@@ -217,7 +218,7 @@ int main(int argc, char** argv) {
       }
       if (r.stopped && !estopped) {
         ++stops;
-        publish_event(bus, activeslam::episode_event_t::EMERGENCY_STOP, r.reason, static_cast<std::int32_t>(cycles));
+        publish_event(bus, cfg.channels.event, activeslam::episode_event_t::EMERGENCY_STOP, r.reason, static_cast<std::int32_t>(cycles));
         if (!quiet) std::cerr << "activeslam_robot: stop: " << r.reason << '\n';
       }
       estopped = r.stopped;
@@ -226,7 +227,7 @@ int main(int argc, char** argv) {
       cmd.utime = wall_utime();
       cmd.v_mps = r.twist.v_mps;
       cmd.omega_radps = r.twist.omega_radps;
-      bus.publish(ch::kCmdVel, cmd);
+      bus.publish(cfg.channels.cmd_vel, cmd);
 
       if (seconds_since(last_save) >= cfg.map_save_period_s) {
         last_save = Clock::now();
@@ -243,11 +244,11 @@ int main(int argc, char** argv) {
     activeslam::velocity_command_t stop;
     stop.utime = wall_utime();
     stop.v_mps = stop.omega_radps = 0.0;
-    bus.publish(ch::kCmdVel, stop);
+    bus.publish(cfg.channels.cmd_vel, stop);
     save_map(node, cfg.map_dir);
-    publish_event(bus, activeslam::episode_event_t::SHUTDOWN, "map saved to " + cfg.map_dir,
+    publish_event(bus, cfg.channels.event, activeslam::episode_event_t::SHUTDOWN, "map saved to " + cfg.map_dir,
                   static_cast<std::int32_t>(cycles));
-    bus.publish(ch::kCmdVel, stop);  // the last word, after everything else
+    bus.publish(cfg.channels.cmd_vel, stop);  // the last word, after everything else
     std::cout << "activeslam_robot: " << cycles << " control cycles, " << latency_ms.size()
               << " decisions; latency median " << percentile(latency_ms, 0.5) << " ms, p99 "
               << percentile(latency_ms, 0.99) << " ms; " << overruns << " over the "

@@ -38,6 +38,15 @@ TEST(RobotConfig, TheDocumentedExampleHoldsTheDefaults) {
   EXPECT_EQ(c.seed, d.seed);
   EXPECT_EQ(c.map_rate_hz, d.map_rate_hz);
   EXPECT_EQ(c.map_save_period_s, d.map_save_period_s);
+  EXPECT_EQ(c.channels.scan, d.channels.scan);
+  EXPECT_EQ(c.channels.odom, d.channels.odom);
+  EXPECT_EQ(c.channels.cmd_vel, d.channels.cmd_vel);
+  EXPECT_EQ(c.channels.initial_pose, d.channels.initial_pose);
+  EXPECT_EQ(c.channels.goal, d.channels.goal);
+  EXPECT_EQ(c.channels.pose, d.channels.pose);
+  EXPECT_EQ(c.channels.map, d.channels.map);
+  EXPECT_EQ(c.channels.policy, d.channels.policy);
+  EXPECT_EQ(c.channels.event, d.channels.event);
   // A relative map folder is taken from the file's folder.
   EXPECT_EQ(c.map_dir, std::string(ACTIVESLAM_DOCS_DIR) + "/robot_map");
 }
@@ -54,6 +63,7 @@ safety: {robot_radius_m: 0.2, stop_distance_m: 0.1, goal_tolerance_m: 0.25}
 planner: {mode: hybrid, model: nets/mine.onnx}
 slam: {config: slam.yaml, seed: 4, map_rate_hz: 0.5}
 map: {dir: /data/maps, save_period_s: 5}
+channels: {scan: ODOM, odom: WHEEL_ODOM, cmd_vel: KOBUKI_CMD}
 )", "robot.yaml", "/cfg");
   EXPECT_EQ(c.control_rate_hz, 10);
   EXPECT_EQ(c.X_RL.x, 0.05);
@@ -66,6 +76,10 @@ map: {dir: /data/maps, save_period_s: 5}
   EXPECT_EQ(c.seed, 4u);
   EXPECT_EQ(c.map_dir, "/data/maps");
   EXPECT_EQ(c.map_save_period_s, 5);
+  EXPECT_EQ(c.channels.scan, "ODOM");  // a name another channel had by default, now free
+  EXPECT_EQ(c.channels.odom, "WHEEL_ODOM");
+  EXPECT_EQ(c.channels.cmd_vel, "KOBUKI_CMD");
+  EXPECT_EQ(c.channels.pose, "POSE");
 }
 
 TEST(RobotConfig, RefusesBadSettingsByName) {
@@ -84,6 +98,9 @@ TEST(RobotConfig, RefusesBadSettingsByName) {
   refused("planner: {mode: teleop}\n", "teleop");
   refused("safety: {stop_distance_m: .nan}\n", "safety.stop_distance_m");
   refused("map: {save_period_s: 0}\n", "map.save_period_s");
+  refused("channels: {scan: LIDAR, odom: LIDAR}\n", "is also the");
+  refused("channels: {scan: \"\"}\n", "channels.scan");
+  refused("channels: {laser: LIDAR}\n", "unknown key 'laser'");
   refused("", "empty");
   refused("limits: [1, 2\n", "malformed YAML");
   EXPECT_THROW(load_robot_config("/nonexistent/robot.yaml"), ConfigError);

@@ -17,6 +17,7 @@ cat > "$tmp/robot.yaml" <<EOF
 lcm_url: "$URL"
 stale_timeout_s: 0.5
 map: {dir: map, save_period_s: 1.0}
+channels: {pose: ROBOT_POSE}  # the planner steers on what SLAM publishes there
 EOF
 check_map() {  # map.yaml naming a binary PGM of the size its header gives, and a trajectory
   local d=$1

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "activeslam/bus/bus.hpp"
+#include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/staleness.hpp"
 #include "activeslam/nav/planner.hpp"
 #include "activeslam/slam/dead_reckoning.hpp"
@@ -42,6 +43,7 @@ struct NavParams {
   /// true (activeslam_robot): SCAN/ODOM time going back by more than a second is a driver
   /// that restarted its clock; go on with the map instead of waiting for time to catch up.
   bool accept_clock_restart = false;
+  bus::channel::Names channels;             ///< the channels it reads and writes
 };
 
 /// The estimator NavParams asks for. Throws std::invalid_argument on an unknown name.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "activeslam/bus/channels.hpp"
 #include "activeslam/common/pose2.hpp"
 #include "activeslam/nav/safety.hpp"
 
@@ -28,6 +29,7 @@ struct RobotConfig {
   std::string map_dir = "robot_map"; ///< map.pgm/.yaml/.png and trajectory.tum go here
   double map_save_period_s = 10.0;   ///< saved this often, and on exit
   double goal_tolerance_m = 0.3;     ///< within this of the goal: arrived, stop
+  bus::channel::Names channels;      ///< SCAN, ODOM, CMD_VEL, ... unless renamed
 };
 
 /// Reads robot.yaml; relative paths in it (slam_config, map_dir) are taken from its folder.
