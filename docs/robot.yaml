@@ -23,6 +23,7 @@ planner:
 slam:
   config: ""               # FastSLAM settings (docs/slam.yaml lists every key); empty: defaults
                            # (30 particles)
+  particles: 30            # over the file's; 1..1000 (the control cycle's p99 is ~20 ms at 30)
   seed: 1                  # the particle filter's
   map_rate_hz: 1.0         # MAP publishing rate, 0: never
 map:

@@ -70,7 +70,8 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
   }
   if (r.has("slam")) {
     common::MapReader s = r.map("slam");
-    s.expect_keys({"config", "seed", "map_rate_hz"});
+    s.expect_keys({"config", "particles", "seed", "map_rate_hz"});
+    c.particles = s.integer("particles", c.particles, 1, 1000);
     c.slam_config = relative_to(s.string("config", c.slam_config), base_dir);
     c.seed = static_cast<std::uint64_t>(s.integer("seed", static_cast<int>(c.seed), 0, 1 << 30));
     c.map_rate_hz = s.non_negative("map_rate_hz", c.map_rate_hz);

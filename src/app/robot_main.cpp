@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   params.channels = cfg.channels;  // unless a driver sends INITIAL_POSE first
   try {
     if (!cfg.slam_config.empty()) params.slam = slam::load_rbpf_params(cfg.slam_config, params.slam);
+    if (cfg.particles > 0) params.slam.particles = cfg.particles;
     nav::make_planner(params.planner);  // a missing or mismatched model fails here, not later
   } catch (const std::exception& e) {
     std::cerr << "activeslam_robot: " << cfg.source << ": " << e.what() << '\n';

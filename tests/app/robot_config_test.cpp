@@ -36,6 +36,7 @@ TEST(RobotConfig, TheDocumentedExampleHoldsTheDefaults) {
   EXPECT_EQ(c.mode, d.mode);
   EXPECT_EQ(c.model, "d3qn_goal");
   EXPECT_EQ(c.seed, d.seed);
+  EXPECT_EQ(c.particles, 30);
   EXPECT_EQ(c.map_rate_hz, d.map_rate_hz);
   EXPECT_EQ(c.map_save_period_s, d.map_save_period_s);
   EXPECT_EQ(c.channels.scan, d.channels.scan);
@@ -61,7 +62,7 @@ start_pose: [1.0, 2.0, 0.5]
 limits: {max_v_mps: 0.3, max_omega_radps: 0.8, max_accel_mps2: 0.5, max_alpha_radps2: 2.0}
 safety: {robot_radius_m: 0.2, stop_distance_m: 0.1, goal_tolerance_m: 0.25}
 planner: {mode: hybrid, model: nets/mine.onnx}
-slam: {config: slam.yaml, seed: 4, map_rate_hz: 0.5}
+slam: {config: slam.yaml, particles: 12, seed: 4, map_rate_hz: 0.5}
 map: {dir: /data/maps, save_period_s: 5}
 channels: {scan: ODOM, odom: WHEEL_ODOM, cmd_vel: KOBUKI_CMD}
 )", "robot.yaml", "/cfg");
@@ -74,6 +75,7 @@ channels: {scan: ODOM, odom: WHEEL_ODOM, cmd_vel: KOBUKI_CMD}
   EXPECT_EQ(c.model, "/cfg/nets/mine.onnx");
   EXPECT_EQ(c.slam_config, "/cfg/slam.yaml");
   EXPECT_EQ(c.seed, 4u);
+  EXPECT_EQ(c.particles, 12);
   EXPECT_EQ(c.map_dir, "/data/maps");
   EXPECT_EQ(c.map_save_period_s, 5);
   EXPECT_EQ(c.channels.scan, "ODOM");  // a name another channel had by default, now free
@@ -101,6 +103,7 @@ TEST(RobotConfig, RefusesBadSettingsByName) {
   refused("channels: {scan: LIDAR, odom: LIDAR}\n", "is also the");
   refused("channels: {scan: \"\"}\n", "channels.scan");
   refused("channels: {laser: LIDAR}\n", "unknown key 'laser'");
+  refused("slam: {particles: 0}\n", "slam.particles");
   refused("", "empty");
   refused("limits: [1, 2\n", "malformed YAML");
   EXPECT_THROW(load_robot_config("/nonexistent/robot.yaml"), ConfigError);

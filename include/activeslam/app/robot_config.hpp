@@ -25,6 +25,7 @@ struct RobotConfig {
   std::string model;                 ///< network (default d3qn_goal / d3qn_paper)
   std::string slam_config;           ///< FastSLAM settings file (docs/slam.yaml), or defaults
   std::uint64_t seed = 1;            ///< the particle filter's
+  int particles = 0;                 ///< over slam_config's (0: the file's, or 30)
   double map_rate_hz = 1.0;          ///< MAP publishing rate
   std::string map_dir = "robot_map"; ///< map.pgm/.yaml/.png and trajectory.tum go here
   double map_save_period_s = 10.0;   ///< saved this often, and on exit
