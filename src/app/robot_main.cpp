@@ -185,15 +185,10 @@ int main(int argc, char** argv) {
       if (next < now) next = now;
 
       const bool stale = node.check_inputs();
+      // Zero while the inputs are stale or the latest plan is (SLAM or the planner stuck).
       nav::Twist want;
-      std::string why;
-      if (stale) {
-        why = "stale input";
-      } else if (!wish || std::chrono::duration<double>(now - wish_time).count() > cfg.stale_timeout_s) {
-        why = "no fresh plan";
-      } else {
+      if (!stale && wish && std::chrono::duration<double>(now - wish_time).count() <= cfg.stale_timeout_s)
         want = {wish->v_mps, wish->omega_radps};
-      }
       // Arrived: stand still until a new goal comes.
       const auto& pose = node.planner().last_pose();
       const auto& goal = node.planner().goal();
@@ -223,7 +218,6 @@ int main(int argc, char** argv) {
         if (!quiet) std::cerr << "activeslam_robot: stop: " << r.reason << '\n';
       }
       estopped = r.stopped;
-      (void)why;
       activeslam::velocity_command_t cmd;
       cmd.utime = wall_utime();
       cmd.v_mps = r.twist.v_mps;

@@ -149,7 +149,7 @@ Decision HybridPlanner::decide(const PlanInput& in) {
     // turn rate for a goal off to the side would round to going straight.
     const double L = std::clamp(std::hypot(t.x, t.y), 0.3, p_.lookahead_m);
     const double w = 2.0 * v * std::sin(alpha) / L;
-    d.action = safe_action(in, v, w);
+    d.action = safe_action(in.X_MR, pts_R, v, w);
     d.mode = "hybrid/path";
   }
   const policy::Action& a = policy::action(d.action);
@@ -157,7 +157,8 @@ Decision HybridPlanner::decide(const PlanInput& in) {
   return d;
 }
 
-int HybridPlanner::safe_action(const PlanInput& in, double v, double w) const {
+int HybridPlanner::safe_action(const Pose2& X_MR, const std::vector<Vec2>& pts_R, double v,
+                               double w) const {
   auto gap = [&](int i) {
     const auto& a = policy::kActions[static_cast<size_t>(i)];
     return std::abs(a.v_mps - v) + std::abs(a.omega_radps - w);
@@ -169,9 +170,8 @@ int HybridPlanner::safe_action(const PlanInput& in, double v, double w) const {
 
   // What stays put: the scan's returns but those of moving tracks, which are checked where
   // they will be at each moment of the rollout instead.
-  const Pose2& X_MR = in.X_MR;
   std::vector<Vec2> still_M;
-  for (const auto& q : sensors::scan_points(in.scan, in.X_RL, 3.0)) {
+  for (const auto& q : pts_R) {
     const Vec2 q_M = X_MR.transform(q);
     bool on_mover = false;
     for (const auto& t : tracker_.tracks())
@@ -179,13 +179,20 @@ int HybridPlanner::safe_action(const PlanInput& in, double v, double w) const {
         for (const auto& m : t.points_M) on_mover = on_mover || distance(m, q_M) < 0.05;
     if (!on_mover) still_M.push_back(q_M);
   }
+  std::vector<double> times_s;
+  std::vector<std::vector<Vec2>> movers_M;  // at each moment of the rollout
+  for (double t = kRolloutStep_s; t <= p_.check_horizon_s + 1e-9; t += kRolloutStep_s) {
+    times_s.push_back(t);
+    movers_M.push_back(tracker_.predicted_points({t}));
+  }
   const double need = p_.robot_radius_m + p_.safety_margin_m;
   int best = order.front();
   double best_clear = -1;
   for (int i : order) {
     const auto& a = policy::kActions[static_cast<size_t>(i)];
     double clear = std::numeric_limits<double>::infinity();
-    for (double t = kRolloutStep_s; t <= p_.check_horizon_s + 1e-9; t += kRolloutStep_s) {
+    for (size_t k = 0; k < times_s.size(); ++k) {
+      const double t = times_s[k];
       // The unicycle's arc, exact for a held action.
       const double th = X_MR.yaw + a.omega_radps * t;
       const Vec2 c = std::abs(a.omega_radps) < 1e-9
@@ -193,7 +200,7 @@ int HybridPlanner::safe_action(const PlanInput& in, double v, double w) const {
                          : Vec2{X_MR.x + a.v_mps / a.omega_radps * (std::sin(th) - std::sin(X_MR.yaw)),
                                 X_MR.y - a.v_mps / a.omega_radps * (std::cos(th) - std::cos(X_MR.yaw))};
       for (const auto& q : still_M) clear = std::min(clear, distance(c, q));
-      for (const auto& q : tracker_.predicted_points({t})) clear = std::min(clear, distance(c, q));
+      for (const auto& q : movers_M[k]) clear = std::min(clear, distance(c, q));
     }
     if (clear >= need) return i;  // the nearest to pure pursuit that keeps clear
     if (clear > best_clear + 1e-9) {

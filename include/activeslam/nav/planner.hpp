@@ -124,7 +124,7 @@ class HybridPlanner : public Planner {
   GridPathParams grid_;
   policy::QPolicy avoid_;
   /// The paper's action nearest pure pursuit's (v, w) that the rollout finds clear.
-  int safe_action(const PlanInput& in, double v, double w) const;
+  int safe_action(const Pose2& X_MR, const std::vector<Vec2>& pts_R, double v, double w) const;
 
   policy::ObservationBuilder builder_;
   ObstacleTracker tracker_;
