@@ -91,6 +91,11 @@ int main(int argc, char** argv) {
   cli.add_flag("--quiet", quiet, "no progress lines");
   CLI11_PARSE(cli, argc, argv);
 
+  for (double g : goal_xy)
+    if (!std::isfinite(g)) {
+      std::cerr << "activeslam_robot: --goal: expected two finite numbers (X Y, m), got " << g << '\n';
+      return 2;
+    }
   app::RobotConfig cfg;
   try {
     cfg = app::load_robot_config(config_path);

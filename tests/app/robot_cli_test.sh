@@ -20,4 +20,5 @@ printf 'planner: {mode: d3qn, model: nets/missing.onnx}\n' > "$tmp/model.yaml"
 expect "nets/missing" --config "$tmp/model.yaml"
 printf 'planner: {mode: d3qn, model: d3qn_paper}\n' > "$tmp/wrong.yaml"
 expect "goal-directed" --config "$tmp/wrong.yaml"
+expect "two finite numbers" --config "$tmp/wrong.yaml" --goal nan 1
 echo OK
