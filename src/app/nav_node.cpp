@@ -12,6 +12,13 @@ namespace ch = bus::channel;
 namespace {
 // Sensor time going back this far is a driver that started over, not a late message.
 constexpr std::int64_t kClockRestart_us = 1'000'000;
+
+// A message older than the last one handled is old news, unless (with
+// accept_clock_restart) its time went back so far that the drivers started over.
+bool old_news(std::int64_t utime, std::int64_t last_utime, bool accept_clock_restart) {
+  if (utime >= last_utime) return false;
+  return !accept_clock_restart || last_utime - utime < kClockRestart_us;
+}
 }  // namespace
 
 std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
@@ -65,9 +72,8 @@ void SlamNode::maybe_tick() {
     return;
   }
   if (last_pose_msg_ && utime < last_pose_msg_->utime) {
-    // Old news, unless the drivers' clock started over (a restarted driver): then the
-    // map and the estimate carry on from where they were.
-    if (!params_.accept_clock_restart || last_pose_msg_->utime - utime < kClockRestart_us) return;
+    if (old_news(utime, last_pose_msg_->utime, params_.accept_clock_restart)) return;
+    // A restarted driver: the map and the estimate carry on from where they were.
     std::cerr << params_.log_prefix << ": SCAN/ODOM time went back "
               << (last_pose_msg_->utime - utime) * 1e-6 << " s: a restarted driver; carrying on\n";
   }
@@ -133,9 +139,7 @@ void PlannerNode::maybe_tick() {
     if (last_cmd_ && params_.publish_cmd_vel) bus_.publish(params_.channels.cmd_vel, *last_cmd_);
     return;
   }
-  if (utime < last_tick_utime_ &&
-      (!params_.accept_clock_restart || last_tick_utime_ - utime < kClockRestart_us))
-    return;  // old news
+  if (old_news(utime, last_tick_utime_, params_.accept_clock_restart)) return;
   last_tick_utime_ = utime;
   ++ticks_;
   const sensors::LaserScan scan = bus::from_lcm(*scan_);

@@ -63,9 +63,9 @@ int main(int argc, char** argv) {
     for (const auto& ev : log.events) {
       if (ev.channel != ch::kCmdVel) continue;
       activeslam::velocity_command_t c;
-      const std::string bad = bus::check_wire<activeslam::velocity_command_t>(ev.data.data(), ev.data.size());
-      if (!bad.empty() || c.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) < 0) {
-        std::cerr << "activeslam_replay: a corrupt CMD_VEL at log time " << ev.timestamp_utime << " skipped\n";
+      const std::string bad = bus::decode_checked(ev.data.data(), ev.data.size(), c);
+      if (!bad.empty()) {
+        std::cerr << "activeslam_replay: CMD_VEL at log time " << ev.timestamp_utime << " skipped: " << bad << '\n';
         continue;
       }
       std::cout << "CMD_VEL " << ev.timestamp_utime / 1000000 << '.' << std::setw(6) << std::setfill('0')
@@ -79,9 +79,7 @@ int main(int argc, char** argv) {
     // The run's seed travels in its EVENT messages.
     for (const auto& ev : log.events) {
       activeslam::episode_event_t e;
-      if (ev.channel == ch::kEvent &&
-          bus::check_wire<activeslam::episode_event_t>(ev.data.data(), ev.data.size()).empty() &&
-          e.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) > 0) {
+      if (ev.channel == ch::kEvent && bus::decode_checked(ev.data.data(), ev.data.size(), e).empty()) {
         seed = static_cast<std::uint64_t>(e.seed);
         break;
       }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "activeslam/app/cli.hpp"
+#include "activeslam/app/metrics.hpp"
 #include "activeslam/app/nav_node.hpp"
 #include "activeslam/app/outputs.hpp"
 #include "activeslam/app/robot_config.hpp"
@@ -33,12 +34,6 @@ namespace {
 
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
 }
 
 // The map and the SLAM trajectory, each file written beside and renamed into place, so that
@@ -113,10 +108,10 @@ int main(int argc, char** argv) {
   params.map_rate_hz = cfg.map_rate_hz;
   params.publish_cmd_vel = false;
   params.initial_pose_once = true;
-  params.default_start = cfg.X_MR_start;
+  params.default_start = cfg.X_MR_start;  // unless a driver sends INITIAL_POSE first
   params.log_prefix = "activeslam_robot";
   params.accept_clock_restart = true;
-  params.channels = cfg.channels;  // unless a driver sends INITIAL_POSE first
+  params.channels = cfg.channels;
   try {
     if (!cfg.slam_config.empty()) params.slam = slam::load_rbpf_params(cfg.slam_config, params.slam);
     if (cfg.particles > 0) params.slam.particles = cfg.particles;
@@ -172,7 +167,6 @@ int main(int argc, char** argv) {
     auto last_save = t0;
     double last_dt_s = period_s;
     auto last_cycle = t0;
-    std::string last_reason;
     bool was_stale = false, arrived = false, estopped = false;
     while (!app::g_stop_requested) {
       const auto now = Clock::now();
@@ -250,8 +244,8 @@ int main(int argc, char** argv) {
                   static_cast<std::int32_t>(cycles));
     bus.publish(cfg.channels.cmd_vel, stop);  // the last word, after everything else
     std::cout << "activeslam_robot: " << cycles << " control cycles, " << latency_ms.size()
-              << " decisions; latency median " << percentile(latency_ms, 0.5) << " ms, p99 "
-              << percentile(latency_ms, 0.99) << " ms; " << overruns << " over the "
+              << " decisions; latency median " << app::median(latency_ms) << " ms, p99 "
+              << app::percentile(latency_ms, 0.99) << " ms; " << overruns << " over the "
               << period_s * 1e3 << " ms period, " << late_wakeups << " late wake-ups; " << stops
               << " emergency stops; " << bus.total_dropped() << " bad messages dropped, "
               << node.slam().initial_poses_ignored() << " INITIAL_POSE ignored; map in "

@@ -25,4 +25,13 @@ inline double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+/// The element at rank round(q * (n - 1)) of the sorted values, q in [0, 1] (q = 0.5 is
+/// median()); 0 when empty.
+inline double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::clamp(q, 0.0, 1.0) * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
 }  // namespace activeslam::app

@@ -111,20 +111,7 @@ class Bus {
     void on_message(const lcm::ReceiveBuffer* rb, const std::string& channel) {
       ChannelStats& st = bus->stats_[channel];
       ++st.received;
-      std::string why = check_wire<T>(rb->data, rb->data_size);
-      if (why.empty()) {
-        // A fresh message every time: lcm-gen's decode leaves a variable-length array alone
-        // when its count is 0, so a reused message would keep the previous one's elements.
-        msg = T{};
-        try {
-          if (msg.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0)
-            why = "cannot decode as " + std::string(T::getTypeName()) +
-                  " (truncated, corrupt or another type)";
-        } catch (const std::exception& e) {  // e.g. a corrupt string length
-          why = "cannot decode as " + std::string(T::getTypeName()) + ": " + e.what();
-        }
-      }
-      if (why.empty()) why = check_message(msg);
+      const std::string why = decode_checked(rb->data, rb->data_size, msg);
       if (!why.empty()) {
         bus->drop(channel, st, why);
         return;

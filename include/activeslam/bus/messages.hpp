@@ -6,6 +6,7 @@
 #include <vector>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include <activeslam/episode_event_t.hpp>
@@ -63,6 +64,25 @@ std::string check_message(const activeslam::goal_t& m);
 std::string check_message(const activeslam::ground_truth_t& m);
 std::string check_message(const activeslam::policy_decision_t& m);
 std::string check_message(const activeslam::episode_event_t& m);
+
+/// Decodes `size` bytes into `msg` the way every receiver must: the wire layout walked
+/// first, a fresh message (lcm-gen's decode leaves a variable-length array alone when its
+/// count is 0, so a reused one would keep the previous elements), then check_message.
+/// Empty when `msg` is usable, else why not.
+template <class T>
+std::string decode_checked(const void* data, std::size_t size, T& msg) {
+  std::string why = check_wire<T>(data, size);
+  if (!why.empty()) return why;
+  msg = T{};
+  try {
+    if (msg.decode(data, 0, static_cast<int>(size)) < 0)
+      return "cannot decode as " + std::string(T::getTypeName()) +
+             " (truncated, corrupt or another type)";
+  } catch (const std::exception& e) {  // e.g. a corrupt string length
+    return "cannot decode as " + std::string(T::getTypeName()) + ": " + e.what();
+  }
+  return check_message(msg);
+}
 
 // Conversions. utime is in µs throughout.
 activeslam::laser_scan_t to_lcm(const sensors::LaserScan& s, double scan_time_s,
