@@ -12,12 +12,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Pose2 pose(common::MapReader& r, const std::string& key, const Pose2& dflt) {
-  if (!r.has(key)) return dflt;
-  const auto v = r.numbers(r.get(key), r.field(key), 3);
-  return {v[0], v[1], v[2]};
-}
-
 std::string relative_to(const std::string& p, const std::string& base_dir) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
   return (fs::path(base_dir) / p).lexically_normal().string();
@@ -41,8 +35,8 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
   c.control_rate_hz = r.positive("control_rate_hz", c.control_rate_hz);
   if (c.control_rate_hz > 100) r.fail("control_rate_hz", "must be <= 100", r.get("control_rate_hz"));
   c.stale_timeout_s = r.positive("stale_timeout_s", c.stale_timeout_s);
-  c.X_RL = pose(r, "lidar_mount", c.X_RL);
-  c.X_MR_start = pose(r, "start_pose", c.X_MR_start);
+  c.X_RL = r.pose("lidar_mount", c.X_RL);
+  c.X_MR_start = r.pose("start_pose", c.X_MR_start);
   if (r.has("limits")) {
     common::MapReader l = r.map("limits");
     l.expect_keys({"max_v_mps", "max_omega_radps", "max_accel_mps2", "max_alpha_radps2"});

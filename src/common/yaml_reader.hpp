@@ -143,6 +143,12 @@ class MapReader {
     return {v[0], v[1]};
   }
   Vec2 vec2(const std::string& key) { return vec2(get(key), field(key)); }
+  /// [x_m, y_m, yaw_rad], the yaw wrapped as Pose2 keeps it.
+  Pose2 pose(const std::string& key) {
+    const auto v = numbers(get(key), field(key), 3);
+    return {v[0], v[1], wrap_angle(v[2])};
+  }
+  Pose2 pose(const std::string& key, const Pose2& dflt) { return has(key) ? pose(key) : dflt; }
 
   std::vector<Vec2> points(const std::string& key, size_t min_count) {
     YAML::Node n = get(key);

@@ -57,8 +57,7 @@ void read_robot(MapReader r, RobotSpec& robot) {
   robot.model = r.string("model", robot.model);
   if (robot.model != "turtlebot2")
     r.fail(r.field("model"), "unknown robot model (known: turtlebot2)", r.get("model"));
-  const auto s = r.numbers(r.get("start"), r.field("start"), 3);
-  robot.start = {s[0], s[1], wrap_angle(s[2])};
+  robot.start = r.pose("start");
   robot.radius_m = r.positive("radius_m", robot.radius_m);
   robot.mass_kg = r.positive("mass_kg", robot.mass_kg);
   robot.max_speed_mps = r.positive("max_speed_mps", robot.max_speed_mps);
@@ -79,10 +78,7 @@ void read_lidar(MapReader r, sensors::LidarParams& l) {
   l.noise_std_m = r.non_negative("noise_std_m", l.noise_std_m);
   l.dropout_prob = r.non_negative("dropout_prob", l.dropout_prob);
   if (l.dropout_prob > 1.0) r.fail(r.field("dropout_prob"), "must be <= 1", r.get("dropout_prob"));
-  if (r.has("mount")) {
-    const auto m = r.numbers(r.get("mount"), r.field("mount"), 3);
-    l.X_RL = {m[0], m[1], wrap_angle(m[2])};
-  }
+  l.X_RL = r.pose("mount", l.X_RL);
 }
 
 void read_odometry(MapReader r, sensors::OdometryParams& o) {
