@@ -43,7 +43,7 @@ def main():
 
     def rollout(seed, prefix, random_steps):
         """Replay `prefix`, take `random_steps` random actions, then the policy to the end."""
-        env = T.make_envs(s, 1, seed, world)
+        env = T.make_envs(s, 1, seed, world, training=False)
         obs = env.reset()
         acts = []
         while True:

@@ -106,6 +106,9 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
                   f"  step_cost: {yaml_value(s.step_cost)}"]
     else:
         lines += ["  per_step: \"v cos(omega) dt\"", "  max_steps: 500"]
+    if s.collision_margin_m > 0:
+        lines += [f"  collision_margin_m: {yaml_value(s.collision_margin_m)}  # training's collision "
+                  "detector fired this close to contact; the evaluation counts contact"]
     selected = []
     if "validation" in ck:
         v = ck["validation"]

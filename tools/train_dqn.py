@@ -53,6 +53,8 @@ class Settings:
     step_cost: float = -0.01        # goal reward: per step
     clearance_safe_m: float = 0.3   # goal reward: penalise clearance below this (0: off)
     clearance_weight: float = 5.0   # goal reward: per metre inside clearance_safe_m
+    collision_margin_m: float = 0.0  # training's collision detector fires this far from contact
+                                     # (0: contact); validation and evaluation count contact
     people_min: int = 1             # walking people per training world, inclusive range
     people_max: int = 2
     init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
@@ -111,7 +113,8 @@ def parse_settings(argv=None) -> Settings:
 
 # Settings added after runs were saved, with the value those runs had (the default since
 # differs): a checkpoint without the key was made that way.
-_BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False)
+_BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
+                      collision_margin_m=0.0)
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -300,22 +303,23 @@ def td_target(s: Settings, q, q_target, next_obs, rewards, discounts):
         return rewards + discounts * best
 
 
-def reward_params(s: Settings) -> dict:
+def reward_params(s: Settings, training: bool = True) -> dict:
     return dict(collision_penalty=s.collision_penalty, progress_weight=s.progress_weight,
                 arrival_bonus=s.arrival_bonus, step_cost=s.step_cost,
-                clearance_safe_m=s.clearance_safe_m, clearance_weight=s.clearance_weight)
+                clearance_safe_m=s.clearance_safe_m, clearance_weight=s.clearance_weight,
+                collision_margin_m=s.collision_margin_m if training else 0.0)
 
 
 def random_world(s: Settings) -> dict:
     return dict(people_min=s.people_min, people_max=s.people_max)
 
 
-def make_envs(s: Settings, n: int, seed: int, world: dict | None = None):
+def make_envs(s: Settings, n: int, seed: int, world: dict | None = None, training: bool = True):
     """n environments of this run's reward and observation; episode k of the vector uses
-    world seed seed + k."""
+    world seed seed + k. Validation (training=False) counts contact only as a collision."""
     return activeslam_py.VecEnv(n, world="", reward=s.reward, sectors=s.sectors, stack=s.stack,
                                 with_goal=s.reward == "goal", seed=seed,
-                                reward_params=reward_params(s),
+                                reward_params=reward_params(s, training),
                                 random_world=random_world(s) if world is None else world,
                                 motion_compensated=s.motion_compensated)
 
@@ -330,7 +334,7 @@ def validate(s: Settings, q: nn.Module) -> dict:
     """The greedy policy on validation worlds (never trained on, never the test set): the
     share of episodes that reach the goal (goal reward) or survive (paper reward)."""
     n = s.validation_episodes
-    envs = make_envs(s, n, VALIDATION_SEED_BASE, validation_world(s))
+    envs = make_envs(s, n, VALIDATION_SEED_BASE, validation_world(s), training=False)
     obs = envs.reset()
     done = np.zeros(n, bool)
     outcomes = [""] * n

@@ -55,14 +55,19 @@ EnvStep TrainingEnv::step(int index) {
   o.goal_distance_before_m = distance({before.x, before.y}, w.goal.position);
   o.goal_distance_after_m = distance({after.x, after.y}, w.goal.position);
   // The true clearance: the reward is for training only, the policy never sees it.
-  if (p_.reward == policy::RewardKind::kGoal && p_.reward_params.clearance_weight != 0.0)
+  const bool margin = p_.reward_params.collision_margin_m > 0.0;
+  if ((p_.reward == policy::RewardKind::kGoal && p_.reward_params.clearance_weight != 0.0) || margin)
     o.clearance_m = sim_->clearance_m();
   EnvStep s;
-  s.reward = policy::reward(p_.reward, o, p_.reward_params);
   s.outcome = sim::to_string(r.outcome);
+  if (margin && !o.collided && !o.reached_goal && o.clearance_m < p_.reward_params.collision_margin_m) {
+    o.collided = true;
+    s.outcome = "margin";  // a collision to the learner; logs keep it apart from contact
+  }
+  s.reward = policy::reward(p_.reward, o, p_.reward_params);
   s.terminated = o.collided || o.reached_goal;  // goals end only goal-reward episodes
   s.truncated = !s.terminated && r.done();
-  over_ = r.done();
+  over_ = r.done() || o.collided;
   s.observation = observe();
   return s;
 }

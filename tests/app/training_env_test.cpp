@@ -59,5 +59,41 @@ TEST(TrainingEnv, ClearancePenaltyNearAWall) {
   EXPECT_LT(near, off - 0.5);
 }
 
+// The training-time collision detector: with a margin the episode ends with the penalty
+// before contact, and the step it fires on is one where contact alone would have run on.
+TEST(TrainingEnv, CollisionMarginEndsTheEpisodeBeforeContact) {
+  sim::WorldSpec w = empty_room();
+  w.robot.start = {4.5, 1.5, 0.0};  // 1.5 m from the far wall, driving at it
+  w.goal.position = {1.0, 1.5};
+  w.max_steps = 200;
+  auto run = [&](double margin_m, double* clearance_at_end) {
+    TrainingEnvParams p;
+    p.reward = policy::RewardKind::kPaper;
+    p.observation.with_goal = false;
+    p.reward_params.collision_margin_m = margin_m;
+    TrainingEnv env(p, w);
+    env.reset(1);
+    EnvStep s;
+    int steps = 0;
+    do {
+      s = env.step(2);  // 0.4 m/s straight ahead
+      ++steps;
+    } while (!s.terminated && !s.truncated);
+    EXPECT_TRUE(s.terminated);
+    EXPECT_DOUBLE_EQ(s.reward, p.reward_params.collision_penalty);
+    EXPECT_THROW(env.step(2), std::logic_error);
+    *clearance_at_end = env.simulator().clearance_m();
+    return std::make_pair(steps, s.outcome);
+  };
+  double contact_clearance = 0, margin_clearance = 0;
+  const auto [contact_steps, contact_outcome] = run(0.0, &contact_clearance);
+  const auto [margin_steps, margin_outcome] = run(0.2, &margin_clearance);
+  EXPECT_EQ(contact_outcome, "collision");
+  EXPECT_EQ(margin_outcome, "margin");
+  EXPECT_LT(margin_steps, contact_steps);
+  EXPECT_LT(margin_clearance, 0.2);
+  EXPECT_GT(margin_clearance, 0.2 - 0.4 * 0.2 - 1e-9);  // fired on the first step inside
+}
+
 }  // namespace
 }  // namespace activeslam::app

@@ -39,6 +39,11 @@ struct RewardParams {
   /// collision penalty alone arrives too late to teach keeping a margin.
   double clearance_safe_m = 0.3;
   double clearance_weight = 5.0;      ///< per metre inside clearance_safe_m
+  /// Both rewards, training only: the collision detector fires (the penalty, the end of the
+  /// episode) when the robot's surface comes closer than this to an obstacle; 0 is contact.
+  /// Like the lidar thresholds of turtlebot3_machine_learning and DRL-robot-navigation, a
+  /// margin teaches the policy to leave room for its own errors; evaluation counts contact.
+  double collision_margin_m = 0.0;
 };
 
 struct StepOutcome {
