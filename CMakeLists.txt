@@ -56,6 +56,7 @@ target_link_libraries(activeslam_lcmtypes INTERFACE lcm::lcm)
 # --- core library: one folder per module, dependencies pointing toward app/ -------------
 add_library(activeslam_core
   src/common/config_error.cpp
+  src/sensors/camera.cpp
   src/sensors/lidar.cpp
   src/sensors/odometry.cpp
   src/sim/shapes.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(activeslam_tests
   common/pose2_test.cpp
   common/rng_test.cpp
+  sensors/camera_test.cpp
   sensors/lidar_test.cpp
   sensors/odometry_test.cpp
   sim/raycast_test.cpp

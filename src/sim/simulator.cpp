@@ -42,6 +42,43 @@ class ClosestHit : public b2RayCastCallback {
   }
 };
 
+// Every hit, for the camera; a wall clips the ray, since nothing behind it is ever seen.
+class AllHits : public b2RayCastCallback {
+ public:
+  AllHits(const std::vector<sensors::SurfaceKind>& kinds, const b2Vec2& p1, const b2Vec2& p2,
+          std::vector<sensors::SurfaceHit>& hits)
+      : kinds_(kinds), p1_(p1), length_(static_cast<double>((p2 - p1).Length())), hits_(hits) {}
+  float ReportFixture(b2Fixture* f, const b2Vec2& point, const b2Vec2& normal, float fr) override {
+    const uintptr_t tag = f->GetUserData().pointer;
+    if (tag == kRobotTag) return -1.0f;
+    sensors::SurfaceHit h;
+    h.distance_m = fr * length_;
+    h.surface_id = static_cast<int>(tag - 2);
+    h.kind = kinds_.at(tag - 2);
+    h.point_W = {point.x, point.y};
+    h.normal_W = {normal.x, normal.y};
+    hits_.push_back(h);
+    return h.kind == sensors::SurfaceKind::kWall ? fr : 1.0f;
+  }
+
+ private:
+  const std::vector<sensors::SurfaceKind>& kinds_;
+  b2Vec2 p1_;
+  double length_;
+  std::vector<sensors::SurfaceHit>& hits_;
+};
+
+sensors::SurfaceKind surface_kind(const WorldSpec& w, int obstacle_index) {
+  if (obstacle_index < 0) return sensors::SurfaceKind::kWall;
+  switch (w.obstacles.at(static_cast<size_t>(obstacle_index)).type) {
+    case ObstacleType::kCylinder: return sensors::SurfaceKind::kCylinder;
+    case ObstacleType::kBox: return sensors::SurfaceKind::kBox;
+    case ObstacleType::kPolygon: return sensors::SurfaceKind::kPolygon;
+    case ObstacleType::kPerson: return sensors::SurfaceKind::kPerson;
+  }
+  return sensors::SurfaceKind::kWall;
+}
+
 double step_toward(double current, double target, double max_delta) {
   if (max_delta <= 0.0) return target;
   return current + std::clamp(target - current, -max_delta, max_delta);
@@ -61,6 +98,7 @@ struct Simulator::Impl : sensors::RayCaster {
   b2Fixture* robot_fixture = nullptr;
   std::vector<std::pair<int, b2Body*>> people;   // obstacle index, body
   std::vector<std::string> fixture_labels;        // by fixture user data - 2
+  std::vector<sensors::SurfaceKind> fixture_kinds;  // the same index
 
   StepResult result;
   GroundTruth truth;
@@ -85,6 +123,7 @@ struct Simulator::Impl : sensors::RayCaster {
     b2 = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
     b2->SetAllowSleeping(false);
     fixture_labels.clear();
+    fixture_kinds.clear();
     people.clear();
 
     b2BodyDef ground_def;
@@ -94,6 +133,7 @@ struct Simulator::Impl : sensors::RayCaster {
       fd.shape = &s.shape();
       fd.userData.pointer = 2 + fixture_labels.size();
       fixture_labels.push_back(s.label);
+      fixture_kinds.push_back(surface_kind(world, s.obstacle_index));
       ground->CreateFixture(&fd);
     }
 
@@ -128,6 +168,7 @@ struct Simulator::Impl : sensors::RayCaster {
       pf.shape = &c;
       pf.userData.pointer = 2 + fixture_labels.size();
       fixture_labels.push_back("obstacles[" + std::to_string(i) + "] (person)");
+      fixture_kinds.push_back(sensors::SurfaceKind::kPerson);
       body->CreateFixture(&pf);
       people.emplace_back(static_cast<int>(i), body);
     }
@@ -163,6 +204,21 @@ struct Simulator::Impl : sensors::RayCaster {
     b2->RayCast(&cb, p1, p2);
     if (!cb.hit) return std::numeric_limits<double>::infinity();
     return cb.fraction * static_cast<double>((p2 - p1).Length());
+  }
+
+  void cast_all(const Vec2& origin, double dir_x, double dir_y, double max_range_m,
+                std::vector<sensors::SurfaceHit>& hits) const {
+    hits.clear();
+    const b2Vec2 p1(static_cast<float>(origin.x), static_cast<float>(origin.y));
+    const b2Vec2 p2(static_cast<float>(origin.x + dir_x * max_range_m),
+                    static_cast<float>(origin.y + dir_y * max_range_m));
+    AllHits cb(fixture_kinds, p1, p2, hits);
+    b2->RayCast(&cb, p1, p2);
+    std::sort(hits.begin(), hits.end(), [](const auto& a, const auto& b) { return a.distance_m < b.distance_m; });
+    // Hits reported before the wall clipped the ray may lie behind it.
+    const auto wall = std::find_if(hits.begin(), hits.end(),
+                                   [](const auto& h) { return h.kind == sensors::SurfaceKind::kWall; });
+    if (wall != hits.end()) hits.erase(wall + 1, hits.end());
   }
 
   void observe(std::int64_t utime) {
@@ -295,6 +351,11 @@ const GroundTruth& Simulator::ground_truth() const { return impl_->truth; }
 const sensors::LaserScan& Simulator::scan() const { return impl_->scan; }
 const sensors::OdometryReading& Simulator::odometry() const { return impl_->odometry.reading(); }
 double Simulator::clearance_m() const { return impl_->clearance(); }
+
+void Simulator::cast_all(const Vec2& origin, double dir_x, double dir_y, double max_range_m,
+                         std::vector<sensors::SurfaceHit>& hits) const {
+  impl_->cast_all(origin, dir_x, dir_y, max_range_m, hits);
+}
 
 double Simulator::cast_ray(const Vec2& origin, double dir_x, double dir_y,
                            double max_range_m) const {

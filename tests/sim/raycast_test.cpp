@@ -1,6 +1,7 @@
 // Lidar raycasts through Box2D against analytic answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -147,6 +148,39 @@ TEST(Raycast, ClosestOfSeveralShapesWins) {
   w.obstacles.push_back(cylinder(12.0, 10.0, 0.3));
   Simulator sim(w, 1);
   EXPECT_NEAR(sim.scan().ranges_m[180], 1.7, kTol);
+}
+
+// The camera's query: every surface along the ray, nearest first, with its class, and a wall
+// ends it (nothing behind a wall is visible).
+TEST(Raycast, CastAllListsEverySurfaceNearestFirstUpToAWall) {
+  WorldSpec w = open_room();
+  w.obstacles.push_back(cylinder(14.0, 10.0, 0.5));
+  w.obstacles.push_back(box(12.0, 10.0, 0.4, 0.4, 0.0));
+  w.obstacles.push_back(testing::person({{16.0, 9.0}, {16.0, 11.0}}, 0.5, PathMode::kPingPong, 1.0));
+  w.walls.push_back({{17.0, 8.0}, {17.0, 12.0}, 0.2});
+  w.obstacles.push_back(cylinder(18.5, 10.0, 0.3));  // behind the wall
+  Simulator sim(w, 1);
+  std::vector<sensors::SurfaceHit> hits;
+  sim.cast_all({10.0, 10.0}, 1.0, 0.0, 9.0, hits);
+  // Each shape is met where the ray enters it; the cylinder behind the wall is not listed.
+  ASSERT_EQ(hits.size(), 4u);
+  EXPECT_EQ(hits[0].kind, sensors::SurfaceKind::kBox);
+  EXPECT_NEAR(hits[0].distance_m, 1.8, kTol);
+  EXPECT_NEAR(hits[0].normal_W.x, -1.0, 1e-5);
+  EXPECT_EQ(hits[1].kind, sensors::SurfaceKind::kCylinder);
+  EXPECT_NEAR(hits[1].distance_m, 3.5, kTol);
+  EXPECT_NEAR(hits[1].point_W.x, 13.5, kTol);
+  EXPECT_EQ(hits[2].kind, sensors::SurfaceKind::kPerson);  // 1 m along its path: at (16, 10)
+  EXPECT_NEAR(hits[2].distance_m, 5.75, kTol);
+  EXPECT_EQ(hits[3].kind, sensors::SurfaceKind::kWall);
+  EXPECT_NEAR(hits[3].distance_m, 6.9, kTol);  // the extra wall's near face
+  EXPECT_NEAR(hits[0].distance_m, sim.cast_ray({10.0, 10.0}, 1.0, 0.0, 9.0), kTol);
+  // Surfaces keep their ids from ray to ray: the camera's colours stay on their objects.
+  std::vector<sensors::SurfaceHit> again;
+  sim.cast_all({10.0, 10.05}, 1.0, 0.0, 9.0, again);
+  ASSERT_EQ(again.size(), 4u);
+  EXPECT_EQ(again[1].surface_id, hits[1].surface_id);
+  EXPECT_NE(hits[0].surface_id, hits[1].surface_id);
 }
 
 }  // namespace

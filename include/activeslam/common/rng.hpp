@@ -26,6 +26,7 @@ enum class RngStream : std::uint64_t {
   kWorldGenerator = 3,
   kPolicy = 4,
   kSlam = 5,
+  kCamera = 6,
 };
 
 class Rng {

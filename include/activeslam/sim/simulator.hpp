@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "activeslam/common/pose2.hpp"
+#include "activeslam/sensors/camera.hpp"
 #include "activeslam/sensors/lidar.hpp"
 #include "activeslam/sensors/odometry.hpp"
 #include "activeslam/sim/world_spec.hpp"
@@ -48,7 +49,7 @@ struct StepResult {
   bool done() const { return outcome != Outcome::kRunning; }
 };
 
-class Simulator : public sensors::RayCaster {
+class Simulator : public sensors::RayCaster, public sensors::SurfaceCaster {
  public:
   /// Validates the world (validate_world) and starts an episode seeded with `seed`.
   Simulator(const WorldSpec& world, std::uint64_t seed);
@@ -80,6 +81,10 @@ class Simulator : public sensors::RayCaster {
   /// Closest hit along a ray through the Box2D world, ignoring the robot; +inf for none.
   double cast_ray(const Vec2& origin, double dir_x, double dir_y,
                   double max_range_m) const override;
+
+  /// Every surface along a ray (people included, the robot not), nearest first: the camera's.
+  void cast_all(const Vec2& origin, double dir_x, double dir_y, double max_range_m,
+                std::vector<sensors::SurfaceHit>& hits) const override;
 
  private:
   struct Impl;
