@@ -57,6 +57,7 @@ target_link_libraries(activeslam_lcmtypes INTERFACE lcm::lcm)
 add_library(activeslam_core
   src/common/config_error.cpp
   src/sensors/camera.cpp
+  src/sensors/depth_net.cpp
   src/sensors/lidar.cpp
   src/sensors/odometry.cpp
   src/sim/shapes.cpp
@@ -78,6 +79,7 @@ add_library(activeslam_core
   src/bus/messages.cpp
   src/bus/log.cpp
   src/bus/staleness.cpp
+  src/app/camera_frames.cpp
   src/app/episode.cpp
   src/slam/dead_reckoning.cpp
   src/slam/rbpf_slam.cpp
@@ -114,6 +116,9 @@ target_link_libraries(activeslam_rawlog PRIVATE activeslam_core CLI11::CLI11 nlo
 
 add_executable(activeslam_policy_eval src/app/policy_eval_main.cpp)
 target_link_libraries(activeslam_policy_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(activeslam_depth_eval src/app/depth_eval_main.cpp)
+target_link_libraries(activeslam_depth_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(activeslam_eval src/app/eval_main.cpp)
 target_link_libraries(activeslam_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -4,6 +4,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
+
+#include "activeslam/app/camera_frames.hpp"
 #include "activeslam/app/training_env.hpp"
 
 namespace py = pybind11;
@@ -15,8 +18,11 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
                                    int sectors, int stack, bool with_goal,
                                    const py::dict& reward_params = {},
                                    const py::dict& random_world = {},
-                                   bool motion_compensated = false) {
+                                   bool motion_compensated = false,
+                                   const std::string& sensor = "lidar") {
   app::TrainingEnvParams p;
+  if (sensor == "camera") p.camera = true;
+  else if (sensor != "lidar") throw std::invalid_argument("sensor must be 'lidar' or 'camera', got '" + sensor + "'");
   for (const auto& kv : random_world) {
     const std::string k = py::str(kv.first);
     auto& r = p.random;
@@ -57,6 +63,29 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
 // stride 0, every element reading the first.
 py::array_t<float> to_array(const std::vector<float>& v) {
   return py::array_t<float>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())}, v.data());
+}
+
+// Camera frames for the depth network (app::drive_frames, which activeslam_depth_eval uses too).
+py::tuple render_frames(int n, std::uint64_t seed, int every, int people_max) {
+  const sensors::CameraParams cp;
+  const int H = cp.height_px, W = cp.width_px;
+  if (n < 1) throw std::invalid_argument("render_frames: n must be >= 1");
+  py::array_t<std::uint8_t> rgb({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(H),
+                                 static_cast<py::ssize_t>(W), static_cast<py::ssize_t>(3)});
+  py::array_t<float> depth({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(H),
+                            static_cast<py::ssize_t>(W)});
+  app::DriveFramesParams dp;
+  dp.frames = n;
+  dp.seed = seed;
+  dp.every = every;
+  dp.people_max = people_max;
+  int made = 0;
+  app::drive_frames(dp, cp, [&](const sensors::CameraFrame& f) {
+    std::memcpy(rgb.mutable_data(made), f.rgb.data(), f.rgb.size());
+    std::memcpy(depth.mutable_data(made), f.depth_m.data(), f.depth_m.size() * sizeof(float));
+    ++made;
+  });
+  return py::make_tuple(rgb, depth);
 }
 
 // N environments; step() takes N actions and returns arrays, resetting finished ones.
@@ -141,12 +170,13 @@ PYBIND11_MODULE(activeslam_py, m) {
   m.def("action", [](int i) { const auto& a = policy::action(i); return py::make_tuple(a.v_mps, a.omega_radps); });
   py::class_<app::TrainingEnv>(m, "Env")
       .def(py::init([](const std::string& world, const std::string& reward, int sectors,
-                       int stack, bool with_goal, bool motion_compensated) {
+                       int stack, bool with_goal, bool motion_compensated, const std::string& sensor) {
              return std::make_unique<app::TrainingEnv>(
-                 make_params(world, reward, sectors, stack, with_goal, {}, {}, motion_compensated));
+                 make_params(world, reward, sectors, stack, with_goal, {}, {}, motion_compensated, sensor));
            }),
            py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
-           py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("motion_compensated") = false)
+           py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("motion_compensated") = false,
+           py::arg("sensor") = "lidar")
       .def_property_readonly("observation_size", &app::TrainingEnv::observation_size)
       .def("reset", [](app::TrainingEnv& e, std::uint64_t seed) { return to_array(e.reset(seed)); },
            py::arg("seed"))
@@ -157,19 +187,32 @@ PYBIND11_MODULE(activeslam_py, m) {
   py::class_<VecEnv>(m, "VecEnv")
       .def(py::init([](int n, const std::string& world, const std::string& reward, int sectors,
                        int stack, bool with_goal, std::uint64_t seed, const py::dict& reward_params,
-                       const py::dict& random_world, bool motion_compensated) {
+                       const py::dict& random_world, bool motion_compensated, const std::string& sensor) {
              return std::make_unique<VecEnv>(
                  n, make_params(world, reward, sectors, stack, with_goal, reward_params, random_world,
-                                motion_compensated),
+                                motion_compensated, sensor),
                  seed);
            }),
            py::arg("n"), py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0,
            py::arg("reward_params") = py::dict(), py::arg("random_world") = py::dict(),
-           py::arg("motion_compensated") = false)
+           py::arg("motion_compensated") = false, py::arg("sensor") = "lidar")
       .def("reset", &VecEnv::reset)
       .def("step", &VecEnv::step, "-> (observations, rewards, terminated, truncated, outcomes)")
       .def("final_observation", &VecEnv::final_observation, py::arg("index"))
       .def_property_readonly("num_envs", &VecEnv::size);
+  m.def("render_frames", &render_frames, py::arg("n"), py::arg("seed"), py::arg("every") = 4,
+        py::arg("people_max") = 2,
+        "n camera frames (rgb uint8 [n, H, W, 3], true depth float32 [n, H, W] in m) along "
+        "random drives through random worlds: a new world on a collision or after 200 steps");
+  {
+    const sensors::Camera cam{sensors::CameraParams{}};
+    m.attr("camera") = py::dict(py::arg("width_px") = cam.params().width_px,
+                                py::arg("height_px") = cam.params().height_px,
+                                py::arg("fx_px") = cam.fx_px(), py::arg("cx_px") = cam.cx_px(),
+                                py::arg("cy_px") = cam.cy_px(),
+                                py::arg("mount_height_m") = cam.params().mount_height_m,
+                                py::arg("max_depth_m") = cam.params().max_depth_m);
+  }
   py::register_exception<sim::WorldError>(m, "WorldError", PyExc_ValueError);
 }

@@ -26,14 +26,25 @@ const sim::Simulator& TrainingEnv::simulator() const {
 
 std::vector<float> TrainingEnv::observe() {
   const auto& w = sim_->world();
+  const auto& truth = sim_->ground_truth();
   // Training reads the true pose for the goal's bearing; the robot uses the SLAM estimate.
-  return builder_.push(sim_->scan(), w.lidar.X_RL, sim_->ground_truth().X_WR, w.goal.position);
+  if (camera_) {
+    camera_->render_depth(truth.X_WR, *sim_, truth.utime, frame_);
+    return builder_.push(sensors::pseudo_scan(*camera_, frame_.depth_m, p_.pseudo_scan, truth.utime),
+                         camera_->params().X_RC, truth.X_WR, w.goal.position);
+  }
+  return builder_.push(sim_->scan(), w.lidar.X_RL, truth.X_WR, w.goal.position);
 }
 
 std::vector<float> TrainingEnv::reset(std::uint64_t seed) {
   const sim::WorldSpec w = fixed_world_ ? *fixed_world_ : sim::generate_random_world(p_.random, seed);
   sim_ = std::make_unique<sim::Simulator>(w, seed);
   sim_->set_goal_ends_episode(p_.reward == policy::RewardKind::kGoal);
+  if (p_.camera) {
+    sensors::CameraParams cp = p_.camera_params;
+    cp.appearance_seed = seed;
+    camera_.emplace(cp);
+  }
   builder_.reset();
   over_ = false;
   return observe();

@@ -69,18 +69,29 @@ Camera::Camera(const CameraParams& p) : p_(p) {
 
 void Camera::render(const Pose2& X_WR, const SurfaceCaster& caster, Rng& rng, std::int64_t utime,
                     CameraFrame& out) const {
+  draw(X_WR, caster, &rng, utime, out);
+}
+
+void Camera::render_depth(const Pose2& X_WR, const SurfaceCaster& caster, std::int64_t utime,
+                          CameraFrame& out) const {
+  draw(X_WR, caster, nullptr, utime, out);
+}
+
+void Camera::draw(const Pose2& X_WR, const SurfaceCaster& caster, Rng* rng, std::int64_t utime,
+                  CameraFrame& out) const {
   const int W = p_.width_px, H = p_.height_px;
   out.utime = utime;
   out.width_px = W;
   out.height_px = H;
-  out.rgb.resize(static_cast<size_t>(W) * H * 3);
+  if (rng) out.rgb.resize(static_cast<size_t>(W) * H * 3);
+  else out.rgb.clear();
   out.depth_m.resize(static_cast<size_t>(W) * H);
   const Pose2 X_WC = X_WR * p_.X_RC;
   const double c = std::cos(X_WC.yaw), s = std::sin(X_WC.yaw);
   const Vec2 origin{X_WC.x, X_WC.y};
   const double hc = p_.mount_height_m, top = p_.ceiling_height_m - hc;
   // Triangular noise (sum of two uniforms) with std noise_std: one draw per frame seeds it.
-  const std::uint64_t frame_key = static_cast<std::uint64_t>(rng.uniform() * 0x1.0p53);
+  const std::uint64_t frame_key = rng ? static_cast<std::uint64_t>(rng->uniform() * 0x1.0p53) : 0;
   const double noise_amp = p_.noise_std * std::sqrt(6.0);
   const std::uint64_t look = splitmix(p_.appearance_seed ^ 0x5bd1e995ULL);
   const double floor_tile_m = 0.5 + 0.3 * unit(look, 0);
@@ -112,6 +123,7 @@ void Camera::render(const Pose2& X_WR, const SurfaceCaster& caster, Rng& rng, st
       z = std::min(z, p_.max_depth_m);
       const size_t i = static_cast<size_t>(v) * W + u;
       out.depth_m[i] = static_cast<float>(z);
+      if (!rng) continue;
 
       Rgb col;
       double shade;

@@ -129,4 +129,21 @@ void BM_PolicyForward(benchmark::State& state) {
 }
 BENCHMARK(BM_PolicyForward)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// One camera frame (RGB and true depth, 160x128) on four_static from the start pose;
+// BM_CameraFrame/1 adds the pseudo-scan from its depth.
+void BM_CameraFrame(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(360);
+  sim::Simulator sim(w, 1);
+  const sensors::Camera camera{sensors::CameraParams{}};
+  Rng rng(1);
+  sensors::CameraFrame frame;
+  for (auto _ : state) {
+    camera.render(w.robot.start, sim, rng, 0, frame);
+    if (state.range(0) != 0) benchmark::DoNotOptimize(sensors::pseudo_scan(camera, frame.depth_m));
+    benchmark::DoNotOptimize(frame.rgb.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CameraFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK_MAIN();

@@ -117,6 +117,10 @@ TEST(Camera, SeededNoiseOnColourOnlyAndDeterministic) {
   cam.render({0.2, -0.1, 0.3}, scene, r3, 0, c);
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.depth_m, c.depth_m);
+  CameraFrame depth_only;
+  cam.render_depth({0.2, -0.1, 0.3}, scene, 0, depth_only);
+  EXPECT_EQ(depth_only.depth_m, a.depth_m);
+  EXPECT_TRUE(depth_only.rgb.empty());
   EXPECT_NE(a.rgb, c.rgb);
   // The noise has about the std asked for: differences of two frames, std * sqrt(2).
   double sum2 = 0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "activeslam/policy/actions.hpp"
+#include "activeslam/sensors/camera.hpp"
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/sim/random_world.hpp"
 #include "activeslam/sim/simulator.hpp"
@@ -22,6 +23,12 @@ struct TrainingEnvParams {
   policy::ObservationParams observation;
   policy::RewardKind reward = policy::RewardKind::kGoal;
   policy::RewardParams reward_params;
+  /// The observation from the camera's pseudo-scan of the true depth (camera mode's policy
+  /// trains on it and runs on predicted depth) instead of the lidar. The camera's colours
+  /// take each world's seed.
+  bool camera = false;
+  sensors::CameraParams camera_params;
+  sensors::PseudoScanParams pseudo_scan;
 };
 
 struct EnvStep {
@@ -52,6 +59,8 @@ class TrainingEnv {
   std::optional<sim::WorldSpec> fixed_world_;
   std::unique_ptr<sim::Simulator> sim_;
   policy::ObservationBuilder builder_;
+  std::optional<sensors::Camera> camera_;
+  sensors::CameraFrame frame_;
   bool over_ = true;
 };
 

@@ -75,7 +75,13 @@ class Camera {
   void render(const Pose2& X_WR, const SurfaceCaster& caster, Rng& rng, std::int64_t utime,
               CameraFrame& out) const;
 
+  /// The true depth alone (out.rgb is left empty): what training on true depth needs.
+  void render_depth(const Pose2& X_WR, const SurfaceCaster& caster, std::int64_t utime,
+                    CameraFrame& out) const;
+
  private:
+  void draw(const Pose2& X_WR, const SurfaceCaster& caster, Rng* rng, std::int64_t utime,
+            CameraFrame& out) const;
   CameraParams p_;
   double f_;
   mutable std::vector<SurfaceHit> hits_;  // per column, reused: no allocation per frame
