@@ -115,7 +115,8 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         text = (f"the best of the validation runs every {s.validate_steps} steps: step "
                 f"{v['step']}, score {v['score']:.3f} on {s.validation_episodes} worlds from seed 2^61")
         selected = [f"  selected: {yaml_value(text)}"]
-    layout = (f"[{s.stack} frames newest first] x [{s.sectors} lidar sectors, sector 0 from -pi "
+    source = "lidar" if s.sensor == "lidar" else "camera pseudo-scan (57 deg ahead; unseen sectors read 1)"
+    layout = (f"[{s.stack} frames newest first] x [{s.sectors} {source} sectors, sector 0 from -pi "
               f"(behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]]")
     if s.motion_compensated:
         layout += ", older frames re-projected into the newest frame's robot pose"
@@ -130,6 +131,7 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         f"  with_goal: {yaml_value(s.reward == 'goal')}",
         "  goal_distance_max_m: 8.0",
         f"  motion_compensated: {yaml_value(s.motion_compensated)}",
+        f"  sensor: {s.sensor}",
         f"  layout: {yaml_value(layout)}",
         "actions:  # [v_mps, omega_radps], index = network output",
     ]

@@ -61,6 +61,8 @@ class Settings:
     sectors: int = 72               # lidar sectors of 5 deg (observation)
     stack: int = 3                  # stacked frames (observation)
     motion_compensated: bool = True  # older frames re-projected into the current robot frame
+    sensor: str = "lidar"           # lidar | camera (the pseudo-scan of the camera's true depth,
+                                    # 57 deg ahead; deployed on the FCRN's predicted depth)
     hidden: int = 256               # width of the two shared hidden layers
     stream_hidden: int = 128        # width of each dueling stream's hidden layer
     buffer_size: int = 300_000
@@ -106,6 +108,8 @@ def parse_settings(argv=None) -> Settings:
         p.error(f"--algo must be dqn, ddqn or d3qn, got '{s.algo}'")
     if s.reward not in ("paper", "goal"):
         p.error(f"--reward must be paper or goal, got '{s.reward}'")
+    if s.sensor not in ("lidar", "camera"):
+        p.error(f"--sensor must be lidar or camera, got '{s.sensor}'")
     if not s.out:
         s.out = os.path.join("runs", f"{s.algo}_{s.reward}_s{s.seed}")
     return s
@@ -114,7 +118,7 @@ def parse_settings(argv=None) -> Settings:
 # Settings added after runs were saved, with the value those runs had (the default since
 # differs): a checkpoint without the key was made that way.
 _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
-                      collision_margin_m=0.0)
+                      collision_margin_m=0.0, sensor="lidar")
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -321,7 +325,7 @@ def make_envs(s: Settings, n: int, seed: int, world: dict | None = None, trainin
                                 with_goal=s.reward == "goal", seed=seed,
                                 reward_params=reward_params(s, training),
                                 random_world=random_world(s) if world is None else world,
-                                motion_compensated=s.motion_compensated)
+                                motion_compensated=s.motion_compensated, sensor=s.sensor)
 
 
 def validation_world(s: Settings) -> dict:

@@ -52,15 +52,15 @@ NYU_FCRN = dict(rel=0.127, rms=0.573, delta1=0.811, delta2=0.953, delta3=0.988)
 @dataclass
 class Settings:
     seed: int = 1
-    train_frames: int = 24_000     # rendered frames to train on
+    train_frames: int = 12_000     # rendered frames to train on
     test_frames: int = 1_000       # frames from held-out worlds
     every: int = 4                 # a frame every this many steps of a random drive
-    epochs: int = 12
+    epochs: int = 5
     batch_size: int = 32
     learning_rate: float = 2e-3
     weight_decay: float = 1e-4
     width: int = 16                # channels of the first stage; later stages x2, x4, x6
-    torch_threads: int = 2
+    torch_threads: int = 1
     out: str = "runs/fcrn_s1"
     export: str = ""               # write models/<export>.onnx and its card after training
     models_dir: str = "models"

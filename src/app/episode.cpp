@@ -180,6 +180,7 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   }
   NavParams nav = options.nav ? *options.nav : nav_params_for(world);
   if (!options.nav) nav.seed = seed;
+  if (nav.planner.sensor == "camera") sim_node.enable_camera(sensors::CameraParams{});
   NavNode nav_node(bus, nav);
   const sim::Simulator& sim = sim_node.simulator();
   if (options.on_bus) options.on_bus(bus);
@@ -198,6 +199,9 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
       throw std::logic_error("lock-step: the planner did not answer step " +
                              std::to_string(sim.last_result().step) + " (bus: " +
                              std::to_string(bus.total_dropped()) + " messages dropped)");
+    if (options.on_camera && sim_node.camera_frame())
+      options.on_camera(sim.last_result().step, *sim_node.camera_frame(),
+                        nav_node.planner().predicted_depth());
     const Pose2 before = sim.ground_truth().X_WR;
     sim_node.step();
     rec.stepped(before, options.observer);

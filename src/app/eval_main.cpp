@@ -41,6 +41,8 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
   nav.planner.mode = nav_cli.planner.mode;
   nav.planner.model = nav_cli.planner.model;
   nav.planner.hybrid = nav_cli.planner.hybrid;
+  nav.planner.sensor = nav_cli.planner.sensor;
+  nav.depth_model = nav_cli.depth_model;
   app::LockstepOptions o;
   o.nav = nav;
   const app::EpisodeRecord r = app::run_lockstep_episode(w, episode_seed, o);
@@ -58,7 +60,8 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
     replay = "activeslam_run --world " + yaml.string() + " --seed " + std::to_string(episode_seed) +
              " --mode " + nav.planner.mode + (nav.planner.model.empty() ? "" : " --model " + nav.planner.model) +
              (nav.planner.mode == "hybrid" ? " --hybrid-avoid-m " + std::to_string(nav.planner.hybrid.avoid_distance_m) : "") +
-             (nav.estimator == "rbpf" ? "" : " --estimator " + nav.estimator);
+             (nav.estimator == "rbpf" ? "" : " --estimator " + nav.estimator) +
+             (nav.planner.sensor == "lidar" ? "" : " --sensor " + nav.planner.sensor + " --depth-model " + nav.depth_model);
   }
   return {{"episode", i},
           {"replay", replay},
@@ -176,7 +179,7 @@ int main(int argc, char** argv) {
   }
   const double n = episodes;
   const nlohmann::json summary = {
-      {"world", base->name}, {"mode", nav.planner.mode}, {"estimator", nav.estimator},
+      {"world", base->name}, {"mode", nav.planner.mode}, {"sensor", nav.planner.sensor}, {"estimator", nav.estimator},
       {"seed", seed}, {"episodes", episodes},
       {"jitter", {{"start_goal_m", jitter.start_goal_m}, {"start_yaw_rad", jitter.start_yaw_rad},
                   {"obstacle_m", jitter.obstacle_m}}},
@@ -185,7 +188,7 @@ int main(int argc, char** argv) {
       {"mean_ate_rmse_m", ate / n}, {"mean_policy_forward_us", fwd / n}};
   std::cout << std::fixed << std::setprecision(3) << "| world | mode | episodes | success | collision | timeout | SPL | time s | path m | ATE m |\n"
             << "|---|---|---|---|---|---|---|---|---|---|\n"
-            << "| " << base->name << " | " << nav.planner.mode << " | " << episodes << " | "
+            << "| " << base->name << " | " << nav.planner.mode << (nav.planner.sensor == "camera" ? " (camera)" : "") << " | " << episodes << " | "
             << goal / n << " | " << coll / n << " | " << timeout / n << " | " << spl / n << " | "
             << std::setprecision(1) << time_s / n << " | " << std::setprecision(2) << path / n
             << " | " << std::setprecision(3) << ate / n << " |\n";

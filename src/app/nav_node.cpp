@@ -1,6 +1,7 @@
 #include "activeslam/app/nav_node.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "activeslam/bus/channels.hpp"
@@ -125,6 +126,13 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
     pose_ = m;
     maybe_tick();
   });
+  if (params_.planner.sensor == "camera") {
+    depth_ = std::make_unique<sensors::DepthNet>(params_.depth_model);
+    bus_.subscribe<activeslam::camera_image_t>(params_.channels.camera, [this](const activeslam::camera_image_t& m) {
+      image_ = m;
+      maybe_tick();
+    });
+  }
   bus_.subscribe<activeslam::episode_event_t>(params_.channels.event, [this](const activeslam::episode_event_t& e) {
     using E = activeslam::episode_event_t;
     if (e.type == E::GOAL || e.type == E::COLLISION || e.type == E::TIMEOUT) episode_over_ = true;
@@ -133,6 +141,7 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
 
 void PlannerNode::maybe_tick() {
   if (!scan_ || !pose_ || scan_->utime != pose_->utime || !goal_) return;
+  if (depth_ && (!image_ || image_->utime != scan_->utime)) return;  // camera mode: its frame too
   const std::int64_t utime = scan_->utime;
   if (utime == last_tick_utime_) {
     // Asked again: the answer may have been lost on the way (UDP). Same answer.
@@ -144,8 +153,30 @@ void PlannerNode::maybe_tick() {
   ++ticks_;
   const sensors::LaserScan scan = bus::from_lcm(*scan_);
   const Pose2* X_OR = odom_ && odom_->utime == utime ? &odom_->X_OR : nullptr;
-  const nav::Decision d = planner_->decide({scan, params_.X_RL, bus::pose_of(*pose_),
-                                            {goal_->x_m, goal_->y_m}, map_ ? &*map_ : nullptr, X_OR});
+  nav::PlanInput in{scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m},
+                    map_ ? &*map_ : nullptr, X_OR};
+  sensors::LaserScan camera_scan;
+  if (depth_) {
+    const Pose2 X_RC{image_->mount_x_m, image_->mount_y_m, image_->mount_yaw_rad};
+    if (!camera_ || camera_->fx_px() != image_->fx_px || camera_->params().width_px != image_->width_px ||
+        camera_->params().height_px != image_->height_px || camera_->params().X_RC.x != X_RC.x ||
+        camera_->params().X_RC.y != X_RC.y || camera_->params().X_RC.yaw != X_RC.yaw ||
+        camera_->params().mount_height_m != image_->mount_height_m) {
+      sensors::CameraParams cp;
+      cp.width_px = image_->width_px;
+      cp.height_px = image_->height_px;
+      cp.hfov_rad = 2.0 * std::atan(0.5 * image_->width_px / image_->fx_px);
+      cp.mount_height_m = image_->mount_height_m;
+      cp.X_RC = X_RC;
+      camera_.emplace(cp);
+      depth_->check_camera(*camera_);  // a camera the network was not trained for: refuse
+    }
+    depth_->predict(bus::from_lcm(*image_), predicted_depth_);
+    camera_scan = sensors::pseudo_scan(*camera_, predicted_depth_, params_.pseudo_scan, utime);
+    in.camera_scan = &camera_scan;
+    in.X_RC = X_RC;
+  }
+  const nav::Decision d = planner_->decide(in);
   const nav::Twist& t = d.twist;
   activeslam::policy_decision_t p;
   p.utime = utime;

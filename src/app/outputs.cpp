@@ -179,6 +179,45 @@ void write_trajectory_png(const std::string& path, const sim::WorldSpec& w,
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
 }
 
+void write_camera_png(const std::string& path, const std::vector<CameraSnapshot>& frames,
+                      double depth_max_m) {
+  if (frames.empty()) throw std::runtime_error(path + ": no camera frames to write");
+  const int W = frames[0].width_px, H = frames[0].height_px, scale = 2, label = 22, gap = 6;
+  cv::Mat img(static_cast<int>(frames.size()) * (H * scale + label) + label,
+              3 * W * scale + 2 * gap, CV_8UC3, cv::Scalar(255, 255, 255));
+  const char* titles[] = {"RGB", "true depth", "predicted depth (FCRN)"};
+  for (int k = 0; k < 3; ++k)
+    cv::putText(img, titles[k], {k * (W * scale + gap) + 4, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  auto depth_image = [&](const std::vector<float>& d) {
+    cv::Mat g(H, W, CV_8U);
+    for (int i = 0; i < W * H; ++i)
+      g.data[i] = static_cast<std::uint8_t>(std::clamp(d[static_cast<size_t>(i)] / depth_max_m, 0.0, 1.0) * 255.0);
+    cv::Mat c;
+    cv::applyColorMap(g, c, cv::COLORMAP_VIRIDIS);
+    return c;
+  };
+  for (size_t r = 0; r < frames.size(); ++r) {
+    const CameraSnapshot& f = frames[r];
+    if (f.width_px != W || f.height_px != H || f.rgb.size() != static_cast<size_t>(W) * H * 3 ||
+        f.true_depth_m.size() != static_cast<size_t>(W) * H || f.predicted_depth_m.size() != static_cast<size_t>(W) * H)
+      throw std::runtime_error(path + ": camera frame of step " + std::to_string(f.step) + " is incomplete");
+    cv::Mat rgb(H, W, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data())), bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    const cv::Mat tiles[] = {bgr, depth_image(f.true_depth_m), depth_image(f.predicted_depth_m)};
+    const int y0 = label + static_cast<int>(r) * (H * scale + label);
+    for (int k = 0; k < 3; ++k) {
+      cv::Mat big;
+      cv::resize(tiles[k], big, {W * scale, H * scale}, 0, 0, cv::INTER_NEAREST);
+      big.copyTo(img(cv::Rect(k * (W * scale + gap), y0, W * scale, H * scale)));
+    }
+    cv::putText(img, "step " + std::to_string(f.step) + "   depth 0 (dark) to " +
+                         std::to_string(static_cast<int>(depth_max_m)) + " m (yellow)",
+                {4, y0 + H * scale + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+}
+
 void write_actions_png(const std::string& path, const std::vector<int>& actions,
                        const std::vector<std::string>& modes, double dt_s) {
   const int left = 60, right = 200, top = 20, bottom = 40, row = 22;

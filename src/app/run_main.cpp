@@ -86,6 +86,8 @@ int main(int argc, char** argv) {
     nav.planner.mode = from_cli.planner.mode;
     nav.planner.model = from_cli.planner.model;
     nav.planner.hybrid = from_cli.planner.hybrid;
+    nav.planner.sensor = from_cli.planner.sensor;
+    nav.depth_model = from_cli.depth_model;
   }
   if (!nav_options.apply(nav, "activeslam_run")) return 2;
   if (view) {
@@ -137,6 +139,13 @@ int main(int argc, char** argv) {
     progress(s, r);
     if (live) live->draw(r.steps, s.last_result().t_s);
   };
+  // Camera mode: a few frames as the planner saw them, for camera.png.
+  std::vector<app::CameraSnapshot> snapshots;
+  if (nav.planner.sensor == "camera")
+    options.on_camera = [&](int step, const sensors::CameraFrame& f, const std::vector<float>& predicted) {
+      if (snapshots.size() >= 4 || step % 20 != 5) return;
+      snapshots.push_back({step, f.width_px, f.height_px, f.rgb, f.depth_m, predicted});
+    };
   options.realtime = realtime;
   options.mirror_url = mirror_url;
   options.nav = nav;
@@ -161,6 +170,7 @@ int main(int argc, char** argv) {
                               rec.map ? &*rec.map : nullptr, rec.X_WR_true, rec.X_WR_slam);
     app::write_actions_png((fs::path(out_dir) / "actions.png").string(), rec.actions, rec.modes,
                            world.dt_s);
+    if (!snapshots.empty()) app::write_camera_png((fs::path(out_dir) / "camera.png").string(), snapshots);
     app::MapQuality mq;
     if (rec.map) {
       app::write_map(out_dir, *rec.map);
@@ -171,7 +181,9 @@ int main(int argc, char** argv) {
         {"world_file", world.source},
         {"seed", seed},
         {"mode", nav.planner.mode},
+        {"sensor", nav.planner.sensor},
         {"model", !nav.planner.model.empty() ? nav.planner.model
+                  : nav.planner.sensor == "camera" ? "d3qn_camera"
                   : nav.planner.mode == "d3qn" ? "d3qn_goal"
                   : nav.planner.mode == "hybrid" ? "d3qn_paper" : ""},
         {"outcome", sim::to_string(rec.outcome)},

@@ -33,6 +33,14 @@ void SimNode::publish_observation() {
   // The map frame is the world frame: SLAM starts where the robot starts.
   bus_.publish(ch::kInitialPose, bus::make_pose(0, w.robot.start, {}, 0, 0.0));
   bus_.publish(ch::kScan, bus::to_lcm(sim_.scan(), w.dt_s));
+  if (camera_) {
+    const auto& truth = sim_.ground_truth();
+    if (frame_utime_ != truth.utime) {  // once per step: a repeat publishes the same frame
+      camera_->render(truth.X_WR, sim_, camera_rng_, truth.utime, frame_);
+      frame_utime_ = truth.utime;
+    }
+    bus_.publish(ch::kCamera, bus::to_lcm(frame_, *camera_));
+  }
   bus_.publish(ch::kOdom, bus::to_lcm(sim_.odometry()));
   bus_.publish(ch::kGroundTruth, bus::to_lcm(sim_.ground_truth()));
 }
@@ -54,6 +62,14 @@ const sim::StepResult& SimNode::step(std::optional<std::int64_t> latest_max_age_
     publish_event(activeslam::episode_event_t::COLLISION, r.collided_with);
   if (r.outcome == sim::Outcome::kTimeout) publish_event(activeslam::episode_event_t::TIMEOUT, "");
   return r;
+}
+
+void SimNode::enable_camera(const sensors::CameraParams& params) {
+  sensors::CameraParams p = params;
+  p.appearance_seed = seed_;
+  camera_.emplace(p);
+  camera_rng_ = Rng(seed_, RngStream::kCamera);
+  frame_utime_ = -1;
 }
 
 void SimNode::publish_event(std::int8_t type, const std::string& detail) {

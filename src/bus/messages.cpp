@@ -51,6 +51,21 @@ std::string check_message(const activeslam::laser_scan_t& m) {
   return "";
 }
 
+std::string check_message(const activeslam::camera_image_t& m) {
+  RETURN_IF(check_utime(m.utime));
+  RETURN_IF(check_count("num_bytes", m.num_bytes, m.data));
+  if (m.width_px < 2 || m.height_px < 2 || m.width_px > 4096 || m.height_px > 4096)
+    return "width_px x height_px " + std::to_string(m.width_px) + "x" + std::to_string(m.height_px) +
+           " is not within 2x2 and 4096x4096";
+  if (static_cast<std::int64_t>(m.num_bytes) != std::int64_t{m.width_px} * m.height_px * 3)
+    return "num_bytes " + std::to_string(m.num_bytes) + " is not width_px * height_px * 3 = " +
+           std::to_string(std::int64_t{m.width_px} * m.height_px * 3);
+  RETURN_IF(non_finite({{"fx_px", m.fx_px}, {"mount_height_m", m.mount_height_m}, {"mount_x_m", m.mount_x_m},
+                        {"mount_y_m", m.mount_y_m}, {"mount_yaw_rad", m.mount_yaw_rad}}));
+  if (!(m.fx_px > 0.0)) return "fx_px " + std::to_string(m.fx_px) + " is not positive";
+  return "";
+}
+
 std::string check_message(const activeslam::odometry_t& m) {
   RETURN_IF(check_utime(m.utime));
   return non_finite({{"x_m", m.x_m},
@@ -198,6 +213,11 @@ const WireLayout& wire_layout<activeslam::policy_decision_t>() {
   return l;
 }
 template <>
+const WireLayout& wire_layout<activeslam::camera_image_t>() {
+  static const WireLayout l{fixed(8), count(0), fixed(4 + 4 + 5 * 8), array(0, 1), str()};
+  return l;
+}
+template <>
 const WireLayout& wire_layout<activeslam::episode_event_t>() {
   static const WireLayout l{fixed(8 + 4 + 1 + 8), str(), str()};
   return l;
@@ -292,6 +312,31 @@ slam::OccupancyGrid from_lcm(const activeslam::occupancy_grid_t& m) {
   g.origin_y_m = m.origin_y_m;
   g.cells = m.cells;
   return g;
+}
+
+activeslam::camera_image_t to_lcm(const sensors::CameraFrame& f, const sensors::Camera& camera) {
+  activeslam::camera_image_t m;
+  m.utime = f.utime;
+  m.width_px = f.width_px;
+  m.height_px = f.height_px;
+  m.num_bytes = static_cast<std::int32_t>(f.rgb.size());
+  m.fx_px = camera.fx_px();
+  m.mount_height_m = camera.params().mount_height_m;
+  m.mount_x_m = camera.params().X_RC.x;
+  m.mount_y_m = camera.params().X_RC.y;
+  m.mount_yaw_rad = camera.params().X_RC.yaw;
+  m.data = f.rgb;
+  m.frame_id = "camera";
+  return m;
+}
+
+sensors::CameraFrame from_lcm(const activeslam::camera_image_t& m) {
+  sensors::CameraFrame f;
+  f.utime = m.utime;
+  f.width_px = m.width_px;
+  f.height_px = m.height_px;
+  f.rgb = m.data;
+  return f;
 }
 
 sensors::LaserScan from_lcm(const activeslam::laser_scan_t& m) {

@@ -27,7 +27,13 @@ D3qnPlanner::D3qnPlanner(const std::string& model_path)
 
 Decision D3qnPlanner::decide(const PlanInput& in) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M, in.X_OR);
+  const bool camera = policy_.card().sensor == "camera";
+  if (camera && !in.camera_scan)
+    throw std::logic_error("D3qnPlanner: " + policy_.card().name +
+                           " was trained on the camera, and no camera pseudo-scan came with the input");
+  const std::vector<float>& obs = camera
+      ? builder_.push(*in.camera_scan, in.X_RC, in.X_MR, in.goal_M, in.X_OR)
+      : builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M, in.X_OR);
   const auto q = policy_.q_values(obs);
   forward_us_.push_back(
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
@@ -212,8 +218,28 @@ int HybridPlanner::safe_action(const Pose2& X_MR, const std::vector<Vec2>& pts_R
 }
 
 std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
+  if (p.sensor == "camera") {
+    if (p.mode != "d3qn")
+      throw std::invalid_argument("the camera sensor drives the d3qn mode only (a network trained on "
+                                  "pseudo-scans), not '" + p.mode + "'");
+    auto planner = std::make_unique<D3qnPlanner>(p.model.empty() ? "d3qn_camera" : p.model);
+    if (planner->card().sensor != "camera")
+      throw ConfigError(planner->card().card_path, "observation.sensor",
+                        planner->card().name + " was trained on the " + planner->card().sensor +
+                            "; camera mode needs a camera-trained network such as d3qn_camera");
+    return planner;
+  }
+  if (p.sensor != "lidar")
+    throw std::invalid_argument("unknown sensor '" + p.sensor + "' (known: lidar, camera)");
   if (p.mode == "goal_seeker") return std::make_unique<GoalSeekerPlanner>(p.seeker);
-  if (p.mode == "d3qn") return std::make_unique<D3qnPlanner>(p.model.empty() ? "d3qn_goal" : p.model);
+  if (p.mode == "d3qn") {
+    auto planner = std::make_unique<D3qnPlanner>(p.model.empty() ? "d3qn_goal" : p.model);
+    if (planner->card().sensor != "lidar")
+      throw ConfigError(planner->card().card_path, "observation.sensor",
+                        planner->card().name + " was trained on the " + planner->card().sensor +
+                            "; run it with --sensor " + planner->card().sensor);
+    return planner;
+  }
   if (p.mode == "classical") return std::make_unique<ClassicalPlanner>();
   if (p.mode == "hybrid")
     return std::make_unique<HybridPlanner>(p.model.empty() ? "d3qn_paper" : p.model, p.hybrid);

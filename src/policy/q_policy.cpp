@@ -78,7 +78,7 @@ ModelCard load_model_card(const std::string& card_path) {
 
   common::MapReader o = r.map("observation");
   o.expect_keys({"size", "sectors", "clip_range_m", "stack", "with_goal", "goal_distance_max_m",
-                 "motion_compensated", "layout"});
+                 "motion_compensated", "sensor", "layout"});
   c.observation_size = o.integer("size", 0, 1, 100000);
   if (!o.has("size")) o.fail_missing("size");
   for (const char* k : {"sectors", "stack", "with_goal", "clip_range_m", "goal_distance_max_m"})
@@ -89,6 +89,9 @@ ModelCard load_model_card(const std::string& card_path) {
   c.observation.clip_range_m = o.positive("clip_range_m");
   c.observation.goal_distance_max_m = o.positive("goal_distance_max_m");
   c.observation.motion_compensated = o.boolean("motion_compensated", false);  // older cards: off
+  c.sensor = o.string("sensor", "lidar");  // older cards: the lidar
+  if (c.sensor != "lidar" && c.sensor != "camera")
+    o.fail(o.field("sensor"), "expected lidar or camera", o.get("sensor"));
   const int expected = ObservationBuilder(c.observation).size();
   if (expected != c.observation_size)
     o.fail(o.field("size"),

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace activeslam::app {
 namespace {
 
@@ -57,6 +59,36 @@ TEST(TrainingEnv, ClearancePenaltyNearAWall) {
   env2.reset(1);
   const double off = env2.step(7).reward;
   EXPECT_LT(near, off - 0.5);
+}
+
+// Camera mode sees only ahead: the far wall through the pseudo-scan of the true depth, and
+// not the side walls 1.5 m away that the lidar sees.
+TEST(TrainingEnv, CameraObservationSeesTheWallAheadAndNothingBeside) {
+  sim::WorldSpec w = empty_room();
+  w.robot.start = {4.0, 1.5, 0.0};  // camera 0.1 m ahead: 1.9 m from the far wall
+  TrainingEnvParams p;
+  p.observation.sectors = 72;
+  p.observation.stack = 1;
+  p.observation.with_goal = false;
+  p.reward = policy::RewardKind::kPaper;
+  TrainingEnv lidar(p, w);
+  p.camera = true;
+  TrainingEnv camera(p, w);
+  const auto seen = camera.reset(1), scanned = lidar.reset(1);
+  ASSERT_EQ(seen.size(), 72u);
+  // Sector 36 covers 0..5 deg to the left: the wall at 1.9 m / cos, of the 3.5 m clip.
+  EXPECT_NEAR(seen[36], 1.9 / 3.5, 0.01);
+  EXPECT_NEAR(seen[35], 1.9 / 3.5, 0.01);
+  // Beside (90 deg: sector 54) the camera sees nothing, the lidar the wall 1.5 m away.
+  EXPECT_FLOAT_EQ(seen[54], 1.0f);
+  EXPECT_LT(scanned[54], 1.6 / 3.5);
+  int ahead = 0;
+  for (int k = 0; k < 72; ++k) {
+    const double a = -kPi + (k + 0.5) * 2 * kPi / 72;
+    if (std::abs(a) > 0.55) EXPECT_FLOAT_EQ(seen[static_cast<size_t>(k)], 1.0f) << k;
+    else ahead += seen[static_cast<size_t>(k)] < 0.7f;
+  }
+  EXPECT_GE(ahead, 10);
 }
 
 // The training-time collision detector: with a margin the episode ends with the penalty

@@ -107,6 +107,14 @@ activeslam::episode_event_t sample_event() {
   e.detail = "obstacles[1] (box)";
   return e;
 }
+activeslam::camera_image_t sample_camera() {
+  sensors::CameraFrame f;
+  f.utime = 400000;
+  f.width_px = 4;
+  f.height_px = 3;
+  for (int i = 0; i < 36; ++i) f.rgb.push_back(static_cast<std::uint8_t>(7 * i));
+  return to_lcm(f, sensors::Camera{sensors::CameraParams{}});
+}
 
 template <class T>
 void expect_round_trip(const T& m) {
@@ -127,6 +135,11 @@ TEST(Messages, EveryTypeRoundTrips) {
   expect_round_trip(sample_truth());
   expect_round_trip(sample_policy());
   expect_round_trip(sample_event());
+  expect_round_trip(sample_camera());
+  const sensors::CameraFrame cam = from_lcm(sample_camera());
+  EXPECT_EQ(cam.width_px, 4);
+  EXPECT_EQ(cam.rgb.size(), 36u);
+  EXPECT_EQ(cam.rgb[5], 35);
   // And the conversions from the plain structs come back exact.
   const sensors::LaserScan s = from_lcm(sample_scan());
   EXPECT_EQ(s.ranges_m.size(), 7u);
@@ -157,6 +170,7 @@ TEST(Messages, WireLayoutsAccountForEveryByte) {
   expect_layout_covers(sample_truth());
   expect_layout_covers(sample_policy());
   expect_layout_covers(sample_event());
+  expect_layout_covers(sample_camera());
   auto empty_truth = sample_truth();
   empty_truth.obstacles.clear();
   empty_truth.num_obstacles = 0;
@@ -188,6 +202,12 @@ TEST(Messages, ChecksNameWhatIsWrong) {
   auto ev = sample_event();
   ev.type = 9;
   EXPECT_NE(check_message(ev).find("type"), std::string::npos);
+  auto cam = sample_camera();
+  cam.width_px = 5;  // 5 x 3 x 3 is not the 36 bytes it holds
+  EXPECT_NE(check_message(cam).find("num_bytes"), std::string::npos);
+  cam = sample_camera();
+  cam.fx_px = std::nan("");
+  EXPECT_NE(check_message(cam).find("fx_px"), std::string::npos);
   auto goal = sample_goal();
   goal.tolerance_m = 0;
   EXPECT_NE(check_message(goal).find("tolerance_m"), std::string::npos);

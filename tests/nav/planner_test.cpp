@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "../sim/test_worlds.hpp"
+#include "activeslam/common/config_error.hpp"
 #include "activeslam/sim/simulator.hpp"
 
 namespace activeslam::nav {
@@ -51,6 +52,28 @@ TEST(HybridPlanner, RefusesBadParams) {
   p = {};
   p.clear_distance_m = p.avoid_distance_m / 2;
   EXPECT_THROW(HybridPlanner("d3qn_paper", p), std::invalid_argument);
+}
+
+// Camera mode pairs only with a camera-trained network in the d3qn mode, and the other way
+// round: a network would otherwise steer on a scan shaped unlike any it was trained on.
+TEST(MakePlanner, SensorAndNetworkMustAgree) {
+  PlannerParams p;
+  p.sensor = "camera";
+  p.mode = "hybrid";
+  EXPECT_THROW(make_planner(p), std::invalid_argument);
+  p.mode = "d3qn";
+  p.model = "d3qn_goal";
+  try {
+    make_planner(p);
+    FAIL() << "a lidar network in camera mode";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("observation.sensor"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lidar"), std::string::npos) << e.what();
+  }
+  p.sensor = "sonar";
+  EXPECT_THROW(make_planner(p), std::invalid_argument);
+  p.sensor = "lidar";
+  EXPECT_NE(make_planner(p), nullptr);
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ TEST(QPolicy, OpenCvReproducesPyTorchsQValuesForEveryShippedModel) {
     EXPECT_TRUE(fs::exists(kModels / (std::string(required) + ".yaml"))) << required;
   for (const auto& e : fs::directory_iterator(kModels)) {
     if (e.path().extension() != ".yaml") continue;
+    if (slurp(e.path()).find("format: activeslam-policy-1") == std::string::npos) continue;  // e.g. the depth network
     ++models;
     QPolicy q(e.path().string());
     const ReferenceCheck c = check_reference(q, reference_path_for(q.card()));
@@ -185,6 +186,9 @@ TEST_F(BadModel, UnknownKeysWrongOutputsAndMalformedYaml) {
   EXPECT_NE(m.find("outputs"), std::string::npos) << m;
   m = load(replace(card_, "format: activeslam-policy-1", "format: [unclosed"));
   EXPECT_NE(m.find("malformed YAML"), std::string::npos) << m;
+  m = load(replace(card_, "  motion_compensated: true", "  motion_compensated: true\n  sensor: sonar"));
+  EXPECT_NE(m.find("observation.sensor"), std::string::npos) << m;
+  EXPECT_NE(m.find("sonar"), std::string::npos) << m;
   m = load(replace(card_, "algo: d3qn", "algo: ppo"));
   EXPECT_NE(m.find("algo"), std::string::npos) << m;
   EXPECT_NE(m.find("ppo"), std::string::npos) << m;

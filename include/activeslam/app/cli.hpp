@@ -63,6 +63,15 @@ struct NavOptions {
     cli.add_option("--model", params.planner.model,
                    "network: models/NAME.onnx, its card, or NAME (default d3qn_goal for d3qn, "
                    "d3qn_paper for hybrid)");
+    cli.add_option("--sensor", params.planner.sensor,
+                   "what the planner's obstacles come from: lidar, or camera (depth predicted "
+                   "from RGB by the FCRN, its pseudo-scan fed to a camera-trained D3QN; d3qn "
+                   "mode only; SLAM keeps the lidar)")
+        ->check(CLI::IsMember({"lidar", "camera"}))
+        ->capture_default_str();
+    cli.add_option("--depth-model", params.depth_model,
+                   "camera: the depth network, models/NAME.onnx, its card, or NAME")
+        ->capture_default_str();
     cli.add_option("--hybrid-avoid-m", params.planner.hybrid.avoid_distance_m,
                    "hybrid: an obstacle this close ahead hands over to the D3QN, m")
         ->capture_default_str()->check(CLI::PositiveNumber);
@@ -84,8 +93,17 @@ struct NavOptions {
       nav::make_planner(params.planner);
     } catch (const std::exception& e) {
       std::cerr << tool << ": cannot use the planner (--mode " << params.planner.mode
-                << "): " << e.what() << '\n';
+                << (params.planner.sensor == "camera" ? ", --sensor camera" : "") << "): " << e.what() << '\n';
       return false;
+    }
+    if (params.planner.sensor == "camera") {
+      try {
+        sensors::DepthNet(params.depth_model).check_camera(sensors::Camera{sensors::CameraParams{}});
+      } catch (const std::exception& e) {
+        std::cerr << tool << ": cannot use the depth network (--depth-model " << params.depth_model
+                  << "): " << e.what() << '\n';
+        return false;
+      }
     }
     return true;
   }

@@ -67,6 +67,10 @@ struct LockstepOptions {
   bool realtime = false;  ///< pace the steps at wall-clock speed (dt_s each) instead of flat out
   /// Called once with the run's bus after the components are on it (e.g. a live view).
   std::function<void(bus::Bus&)> on_bus;
+  /// Camera mode (nav.planner.sensor camera): after each step's decision, the frame the
+  /// planner saw (RGB and true depth) and the depth it predicted from it.
+  std::function<void(int step, const sensors::CameraFrame& frame, const std::vector<float>& predicted)>
+      on_camera;
 };
 
 /// SimNode and NavNode on one in-process (memq://) bus, stepped in lock-step.

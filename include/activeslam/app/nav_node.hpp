@@ -17,6 +17,7 @@
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/staleness.hpp"
 #include "activeslam/nav/planner.hpp"
+#include "activeslam/sensors/depth_net.hpp"
 #include "activeslam/slam/dead_reckoning.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
 
@@ -44,6 +45,10 @@ struct NavParams {
   /// that restarted its clock; go on with the map instead of waiting for time to catch up.
   bool accept_clock_restart = false;
   bus::channel::Names channels;             ///< the channels it reads and writes
+  /// Camera mode (planner.sensor camera): the depth network that turns CAMERA frames into
+  /// the pseudo-scan the planner steers on, and the pseudo-scan's settings.
+  std::string depth_model = "fcrn_depth";
+  sensors::PseudoScanParams pseudo_scan;
 };
 
 /// The estimator NavParams asks for. Throws std::invalid_argument on an unknown name.
@@ -91,6 +96,8 @@ class PlannerNode {
   const std::optional<activeslam::pose_estimate_t>& last_pose() const { return pose_; }
   const std::optional<activeslam::laser_scan_t>& last_scan() const { return scan_; }
   const std::optional<activeslam::goal_t>& goal() const { return goal_; }
+  /// Camera mode: the depth predicted from the last CAMERA frame it steered on (empty before).
+  const std::vector<float>& predicted_depth() const { return predicted_depth_; }
   /// Called with every command the planner decides (and the decision), published or not.
   std::function<void(const activeslam::velocity_command_t&, const nav::Decision&)> on_command;
 
@@ -106,6 +113,11 @@ class PlannerNode {
   std::optional<activeslam::pose_estimate_t> pose_;
   std::optional<sensors::OdometryReading> odom_;  // the latest ODOM
   std::optional<activeslam::goal_t> goal_;
+  // Camera mode: the depth network, the camera the frames come from, the latest frame.
+  std::unique_ptr<sensors::DepthNet> depth_;
+  std::optional<sensors::Camera> camera_;
+  std::optional<activeslam::camera_image_t> image_;
+  std::vector<float> predicted_depth_;
   std::int64_t last_tick_utime_ = -1;
   std::optional<activeslam::velocity_command_t> last_cmd_;
   std::uint64_t ticks_ = 0;

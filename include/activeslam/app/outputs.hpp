@@ -35,4 +35,17 @@ void write_trajectory_png(const std::string& path, const sim::WorldSpec& world,
 void write_actions_png(const std::string& path, const std::vector<int>& actions,
                        const std::vector<std::string>& modes, double dt_s);
 
+/// One camera frame as camera mode saw it: the RGB, its true depth and the depth the network
+/// predicted (both coloured over 0..depth_max_m), side by side, like the paper's Figs. 8 and 10.
+struct CameraSnapshot {
+  int step = 0;
+  int width_px = 0, height_px = 0;
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> true_depth_m, predicted_depth_m;
+};
+/// Rows of [RGB | true depth | predicted depth], each row labelled with its step.
+/// Throws std::runtime_error naming the file.
+void write_camera_png(const std::string& path, const std::vector<CameraSnapshot>& frames,
+                      double depth_max_m = 6.0);
+
 }  // namespace activeslam::app

@@ -33,6 +33,11 @@ class SimNode {
   /// velocity, as a robot's watchdog would. Publishes EVENT at the end.
   const sim::StepResult& step(std::optional<std::int64_t> latest_max_age_us = std::nullopt);
 
+  /// Renders a camera frame every step and publishes its RGB on CAMERA with the scan's utime
+  /// (camera mode). Its colours and noise take the run's seed.
+  void enable_camera(const sensors::CameraParams& params);
+  /// The current step's frame, with its true depth; nullptr without a camera.
+  const sensors::CameraFrame* camera_frame() const { return camera_ ? &frame_ : nullptr; }
   sim::Simulator& simulator() { return sim_; }
   const sim::Simulator& simulator() const { return sim_; }
   std::int64_t utime() const { return sim_.ground_truth().utime; }
@@ -49,6 +54,10 @@ class SimNode {
   std::optional<std::int64_t> latest_utime_;  // its stamp, or its arrival on receive_clock_
   std::function<std::int64_t()> receive_clock_;
   std::uint64_t unanswered_ = 0;
+  std::optional<sensors::Camera> camera_;
+  Rng camera_rng_;
+  sensors::CameraFrame frame_;
+  std::int64_t frame_utime_ = -1;
   bool started_ = false;
 };
 

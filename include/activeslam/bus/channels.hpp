@@ -15,6 +15,7 @@ constexpr const char* kGoal = "GOAL";                  // goal_t, user or simula
 constexpr const char* kGroundTruth = "GROUND_TRUTH";   // ground_truth_t, simulator -> evaluation
 constexpr const char* kPolicy = "POLICY";              // policy_decision_t, planner -> monitoring
 constexpr const char* kEvent = "EVENT";                // episode_event_t, simulator -> everyone
+constexpr const char* kCamera = "CAMERA";              // camera_image_t, robot -> planner (camera mode)
 
 /// The channel names one program uses: the defaults above, renamed in activeslam_robot's
 /// config when a robot's drivers use others.
@@ -28,6 +29,7 @@ struct Names {
   std::string goal = kGoal;
   std::string policy = kPolicy;
   std::string event = kEvent;
+  std::string camera = kCamera;
 };
 
 }  // namespace activeslam::bus::channel

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <activeslam/camera_image_t.hpp>
 #include <activeslam/episode_event_t.hpp>
 #include <activeslam/goal_t.hpp>
 #include <activeslam/ground_truth_t.hpp>
@@ -21,6 +22,7 @@
 #include <activeslam/velocity_command_t.hpp>
 
 #include "activeslam/common/pose2.hpp"
+#include "activeslam/sensors/camera.hpp"
 #include "activeslam/sensors/lidar.hpp"
 #include "activeslam/sensors/odometry.hpp"
 #include "activeslam/sim/simulator.hpp"
@@ -64,6 +66,7 @@ std::string check_message(const activeslam::goal_t& m);
 std::string check_message(const activeslam::ground_truth_t& m);
 std::string check_message(const activeslam::policy_decision_t& m);
 std::string check_message(const activeslam::episode_event_t& m);
+std::string check_message(const activeslam::camera_image_t& m);
 
 /// Decodes `size` bytes into `msg` the way every receiver must: the wire layout walked
 /// first, a fresh message (lcm-gen's decode leaves a variable-length array alone when its
@@ -88,6 +91,11 @@ std::string decode_checked(const void* data, std::size_t size, T& msg) {
 activeslam::laser_scan_t to_lcm(const sensors::LaserScan& s, double scan_time_s,
                                 const std::string& frame_id = "laser");
 sensors::LaserScan from_lcm(const activeslam::laser_scan_t& m);
+
+/// The frame's RGB with the camera's intrinsics and mount (depth stays in the simulator).
+activeslam::camera_image_t to_lcm(const sensors::CameraFrame& f, const sensors::Camera& camera);
+/// The RGB frame (depth empty) of a checked message.
+sensors::CameraFrame from_lcm(const activeslam::camera_image_t& m);
 
 activeslam::odometry_t to_lcm(const sensors::OdometryReading& o);
 sensors::OdometryReading from_lcm(const activeslam::odometry_t& m);

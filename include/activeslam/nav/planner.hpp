@@ -25,6 +25,10 @@ struct PlanInput {
   Vec2 goal_M;                     ///< the goal in the map frame
   const slam::OccupancyGrid* map = nullptr;  ///< the latest SLAM map, if any
   const Pose2* X_OR = nullptr;     ///< odometry at the scan's time, if any (smooth, drifts)
+  /// Camera mode: the pseudo-scan of the predicted depth (camera frame) and the camera's mount
+  /// in base_link. A network trained on the camera (card observation.sensor) steers on it.
+  const sensors::LaserScan* camera_scan = nullptr;
+  Pose2 X_RC;
 };
 
 struct Decision {
@@ -60,7 +64,8 @@ class GoalSeekerPlanner : public Planner {
 
 /// The goal-directed D3QN end to end: the observation the network was trained on (built by
 /// policy::ObservationBuilder with the card's settings, here on the pose estimate) and the
-/// greedy action. Throws ConfigError for a bad model or one not trained on the goal reward.
+/// greedy action, on the lidar or (a camera-trained card) the camera's pseudo-scan. Throws
+/// ConfigError for a bad model or one not trained on the goal reward.
 class D3qnPlanner : public Planner {
  public:
   explicit D3qnPlanner(const std::string& model_path);
@@ -135,6 +140,9 @@ class HybridPlanner : public Planner {
 
 struct PlannerParams {
   std::string mode = "goal_seeker";  ///< d3qn | hybrid | classical | goal_seeker
+  /// lidar, or camera: the d3qn mode on a camera-trained network (default d3qn_camera),
+  /// fed the pseudo-scan of the predicted depth (SLAM keeps the lidar).
+  std::string sensor = "lidar";
   std::string model;          ///< d3qn: the goal network (default d3qn_goal); hybrid: the
                               ///< avoidance network (default d3qn_paper)
   GoalSeekerParams seeker;

@@ -25,6 +25,9 @@ struct ModelCard {
   std::uint64_t onnx_fnv1a64 = 0;  ///< of the ONNX file's bytes
   int observation_size = 0;
   ObservationParams observation;
+  /// What the scan in the observation comes from: "lidar", or "camera" (the pseudo-scan of
+  /// a depth image over the camera's field of view: sensors::pseudo_scan).
+  std::string sensor = "lidar";
   std::vector<Action> actions;     ///< must equal kActions
   std::string card_path;
 };
