@@ -5,6 +5,7 @@ add_executable(activeslam_tests
   common/pose2_test.cpp
   common/rng_test.cpp
   sensors/camera_test.cpp
+  sensors/depth_net_test.cpp
   sensors/lidar_test.cpp
   sensors/odometry_test.cpp
   sim/raycast_test.cpp
@@ -107,5 +108,10 @@ foreach(m d3qn_goal d3qn_paper)
   add_test(NAME policy.parity.${m} COMMAND activeslam_policy_eval --model ${PROJECT_SOURCE_DIR}/models/${m}.onnx --parity)
   set_tests_properties(policy.parity.${m} PROPERTIES PASS_REGULAR_EXPRESSION "within 1e-4")
 endforeach()
+# Camera mode: the depth network's parity with PyTorch, a camera run and its refusals.
+add_test(NAME depth.parity COMMAND activeslam_depth_eval --model ${PROJECT_SOURCE_DIR}/models/fcrn_depth.onnx --parity)
+add_test(NAME cli.run.camera COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/camera_cli_test.sh
+  $<TARGET_FILE:activeslam_run> ${PROJECT_SOURCE_DIR}/models)
+set_tests_properties(cli.run.camera PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_model_cli.sh
   $<TARGET_FILE:activeslam_policy_eval> ${PROJECT_SOURCE_DIR}/models $<TARGET_FILE:activeslam_run>)

@@ -33,4 +33,20 @@ for m in smoke_d3qn smoke_dqn; do
   "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --episodes 4 --quiet --out "$T/$m.json"
   grep -q '"episodes": 4' "$T/$m.json"
 done
+# Camera mode's networks, small: a D3QN on the camera's pseudo-scan, and the FCRN (render,
+# train, loss plot, export), the depth network checked against PyTorch in C++.
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --sensor camera --total-steps 1500 --learning-starts 500 \
+    --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 4 \
+    --out "$T/camera" --no-progress
+"$PY" "$ROOT/tools/export_onnx.py" "$T/camera/q.pt" --name smoke_camera --out-dir "$T/models"
+grep -q "sensor: camera" "$T/models/smoke_camera.yaml"
+"$BUILD/activeslam_policy_eval" --model "$T/models/smoke_camera.onnx" --parity | grep -q "within 1e-4"
+"$PY" "$ROOT/tools/train_fcrn.py" --train-frames 64 --test-frames 16 --epochs 2 --batch-size 16 \
+    --out "$T/fcrn" --export smoke_fcrn --models-dir "$T/models" --no-progress
+test "$(tail -n +2 "$T/fcrn/losses.csv" | wc -l)" -eq 2
+test -s "$T/fcrn/fcrn_loss.png"
+ls "$T/fcrn/tb"/events.* >/dev/null
+"$BUILD/activeslam_depth_eval" --model "$T/models/smoke_fcrn.onnx" --parity | tee "$T/fcrn.parity"
+"$BUILD/activeslam_depth_eval" --model "$T/models/smoke_fcrn.onnx" --frames 4 --out "$T/fcrn.json"
+grep -q '"delta_1_25"' "$T/fcrn.json"
 echo "smoke test passed"

@@ -87,6 +87,9 @@ int main(int argc, char** argv) {
   env_params.random = worlds;
   env_params.observation = card.observation;
   env_params.reward = card.reward;
+  // A camera-trained network sees the pseudo-scan of the camera's true depth here, as in
+  // training (activeslam_eval --sensor camera runs it on the FCRN's predicted depth).
+  env_params.camera = card.sensor == "camera";
 
   std::vector<EpisodeResult> results(static_cast<size_t>(episodes));
   std::atomic<int> next{0}, done{0};
@@ -168,7 +171,7 @@ int main(int argc, char** argv) {
   }
   const double n = episodes;
   nlohmann::json j = {
-      {"model", card.name}, {"algo", card.algo},
+      {"model", card.name}, {"algo", card.algo}, {"sensor", card.sensor},
       {"reward", card.reward == policy::RewardKind::kGoal ? "goal" : "paper"},
       {"episodes", episodes}, {"seed_base", seed_base},
       {"worlds", {{"static_min", worlds.static_min}, {"static_max", worlds.static_max},

@@ -46,11 +46,11 @@ std::vector<int> shape4(common::MapReader& r, const std::string& key, int channe
   const auto v = r.numbers(n, r.field(key), 4);
   std::vector<int> out;
   for (double d : v) {
-    if (d != std::floor(d) || d < 1 || d > 4096) r.fail(key, "expected [1, C, H, W] of positive integers", n);
+    if (d != std::floor(d) || d < 1 || d > 4096) r.fail(r.field(key), "expected [1, C, H, W] of positive integers", n);
     out.push_back(static_cast<int>(d));
   }
   if (out[0] != 1 || out[1] != channels)
-    r.fail(key, "expected [1, " + std::to_string(channels) + ", H, W]", n);
+    r.fail(r.field(key), "expected [1, " + std::to_string(channels) + ", H, W]", n);
   return out;
 }
 
@@ -94,9 +94,9 @@ DepthNetCard load_depth_card(const std::string& card_path) {
   common::MapReader cam = r.map("camera");
   cam.expect_keys({"width_px", "height_px", "fx_px", "mount_height_m", "max_depth_m"});
   if (cam.integer("width_px", -1, 1, 4096) != c.input_width_px)
-    cam.fail("width_px", "differs from input.shape's width " + std::to_string(c.input_width_px), cam.get("width_px"));
+    cam.fail(cam.field("width_px"), "differs from input.shape's width " + std::to_string(c.input_width_px), cam.get("width_px"));
   if (cam.integer("height_px", -1, 1, 4096) != c.input_height_px)
-    cam.fail("height_px", "differs from input.shape's height " + std::to_string(c.input_height_px), cam.get("height_px"));
+    cam.fail(cam.field("height_px"), "differs from input.shape's height " + std::to_string(c.input_height_px), cam.get("height_px"));
   c.fx_px = cam.positive("fx_px");
   c.mount_height_m = cam.positive("mount_height_m");
   c.max_depth_m = cam.positive("max_depth_m");

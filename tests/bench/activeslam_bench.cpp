@@ -5,6 +5,7 @@
 #include "activeslam/app/episode.hpp"
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/policy/q_policy.hpp"
+#include "activeslam/sensors/depth_net.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -145,5 +146,26 @@ void BM_CameraFrame(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_CameraFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The shipped FCRN through OpenCV DNN on one rendered frame: the forward pass and the
+// resize to the camera's resolution (BM_DepthForward/0); /1 adds the pseudo-scan, i.e.
+// everything camera mode does per step before the policy.
+void BM_DepthForward(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(360);
+  sim::Simulator sim(w, 1);
+  const sensors::Camera camera{sensors::CameraParams{}};
+  sensors::DepthNet net(ACTIVESLAM_MODELS_DIR "/fcrn_depth.onnx");
+  Rng rng(1);
+  sensors::CameraFrame frame;
+  camera.render(w.robot.start, sim, rng, 0, frame);
+  std::vector<float> depth;
+  for (auto _ : state) {
+    net.predict(frame, depth);
+    if (state.range(0) != 0) benchmark::DoNotOptimize(sensors::pseudo_scan(camera, depth));
+    benchmark::DoNotOptimize(depth.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DepthForward)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
