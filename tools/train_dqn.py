@@ -57,6 +57,7 @@ class Settings:
                                      # (0: contact); validation and evaluation count contact
     people_min: int = 1             # walking people per training world, inclusive range
     people_max: int = 2
+    person_speed_max_mps: float = 0.6  # training people walk 0.3..this (the test worlds: 0.6)
     init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
     sectors: int = 72               # lidar sectors of 5 deg (observation)
     stack: int = 3                  # stacked frames (observation)
@@ -118,7 +119,7 @@ def parse_settings(argv=None) -> Settings:
 # Settings added after runs were saved, with the value those runs had (the default since
 # differs): a checkpoint without the key was made that way.
 _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
-                      collision_margin_m=0.0, sensor="lidar")
+                      collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6)
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -315,7 +316,8 @@ def reward_params(s: Settings, training: bool = True) -> dict:
 
 
 def random_world(s: Settings) -> dict:
-    return dict(people_min=s.people_min, people_max=s.people_max)
+    return dict(people_min=s.people_min, people_max=s.people_max,
+                person_speed_max_mps=s.person_speed_max_mps)
 
 
 def make_envs(s: Settings, n: int, seed: int, world: dict | None = None, training: bool = True):

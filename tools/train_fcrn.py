@@ -39,6 +39,7 @@ import torch.nn.functional as F
 _BUILD = os.environ.get("ACTIVESLAM_BUILD_DIR",
                         os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build"))
 sys.path.insert(0, os.path.join(_BUILD, "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import activeslam_py  # noqa: E402
 
 TRAIN_SEED_STRIDE = 10**9  # world seeds of run `seed` are seed * stride + k
@@ -275,14 +276,6 @@ def plot_losses(csv_path: str, png_path: str) -> None:
     plt.close(fig)
 
 
-def fnv1a64(data: bytes) -> int:
-    h = 14695981039346656037
-    for b in data:
-        h ^= b
-        h = (h * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-    return h
-
-
 def export(net: nn.Module, s: Settings, name: str, checkpoint: dict) -> None:
     """ONNX for OpenCV 4.6 (opset 13, TorchScript exporter), the card, and a parity reference:
     one rendered frame as PNG-free raw bytes plus PyTorch's output, for a test without torch."""
@@ -299,6 +292,7 @@ def export(net: nn.Module, s: Settings, name: str, checkpoint: dict) -> None:
     with open(ref, "wb") as f:
         f.write(rgb[0].tobytes())   # H x W x 3 uint8
         f.write(out.tobytes())      # H/4 x W/4 float32, little endian
+    from export_onnx import fnv1a64  # the policy's export: one hash for every card
     data = open(onnx_path, "rb").read()
     m = checkpoint["metrics"]
     st = checkpoint["settings"]

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../common/onnx_model.hpp"
 #include "../common/yaml_reader.hpp"
 #include "activeslam/common/hash.hpp"
 
@@ -18,28 +19,9 @@ namespace activeslam::policy {
 
 namespace fs = std::filesystem;
 
-namespace {
+using common::read_bytes;
 
-std::string read_bytes(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "", "cannot open the " + what);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-}  // namespace
-
-std::string card_path_for(const std::string& model_path) {
-  fs::path p(model_path);
-  // A bare name ("d3qn_goal") is looked up in the source tree's models/ folder.
-  if (!fs::exists(p) && p.parent_path().empty() && !p.has_extension()) {
-#ifdef ACTIVESLAM_MODELS_DIR
-    p = fs::path(ACTIVESLAM_MODELS_DIR) / p;
-#endif
-  }
-  if (p.extension() == ".yaml") return p.string();
-  if (p.extension() == ".onnx") return p.replace_extension(".yaml").string();
-  return p.string() + ".yaml";
-}
+std::string card_path_for(const std::string& model_path) { return common::card_path_for(model_path); }
 
 ModelCard load_model_card(const std::string& card_path) {
   const std::string text = read_bytes(card_path, "model card (a YAML file beside the .onnx)");
@@ -63,18 +45,7 @@ ModelCard load_model_card(const std::string& card_path) {
   else r.fail("reward", "expected paper or goal", r.get("reward"));
   const std::string onnx = r.string("onnx");
   c.onnx_path = (fs::path(card_path).parent_path() / onnx).string();
-  {
-    const std::string h = r.string("onnx_fnv1a64");
-    try {
-      size_t used = 0;
-      if (h.rfind("0x", 0) != 0) throw std::invalid_argument("no 0x");
-      c.onnx_fnv1a64 = std::stoull(h.substr(2), &used, 16);
-      if (used != h.size() - 2) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      r.fail("onnx_fnv1a64", "expected a 64-bit hex number like 0x0123456789abcdef",
-             r.get("onnx_fnv1a64"));
-    }
-  }
+  c.onnx_fnv1a64 = common::hash_field(r, "onnx_fnv1a64");
 
   common::MapReader o = r.map("observation");
   o.expect_keys({"size", "sectors", "clip_range_m", "stack", "with_goal", "goal_distance_max_m",
@@ -133,21 +104,7 @@ struct QPolicy::Impl {
 QPolicy::QPolicy(const std::string& model_path) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.card = load_model_card(card_path_for(model_path));
-  const std::string bytes = read_bytes(m.card.onnx_path, "ONNX network named by the card");
-  const std::uint64_t h = fnv1a(bytes.data(), bytes.size());
-  if (h != m.card.onnx_fnv1a64)
-    throw ConfigError(m.card.onnx_path, "onnx_fnv1a64",
-                      "the network's hash " + hex64(h) + " differs from its card's " +
-                          hex64(m.card.onnx_fnv1a64) + " (" + m.card.card_path +
-                          "): a network and card from different exports");
-  try {
-    m.net = cv::dnn::readNetFromONNX(bytes.data(), bytes.size());
-  } catch (const cv::Exception& e) {
-    throw ConfigError(m.card.onnx_path, "", std::string("OpenCV cannot read the network: ") + e.what());
-  }
-  if (m.net.empty()) throw ConfigError(m.card.onnx_path, "", "OpenCV read an empty network");
-  m.net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-  m.net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  m.net = common::read_onnx(m.card.onnx_path, m.card.onnx_fnv1a64, m.card.card_path);
   m.input = cv::Mat(1, m.card.observation_size, CV_32F, cv::Scalar(0.5f));
   // The card's shapes against the network's: one trial forward of an input of the card's size.
   cv::Mat out;

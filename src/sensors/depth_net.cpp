@@ -12,6 +12,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "../common/onnx_model.hpp"
 #include "../common/yaml_reader.hpp"
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/common/hash.hpp"
@@ -22,23 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_bytes(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "", "cannot open the " + what);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::string card_path_for(const std::string& model_path) {
-  fs::path p(model_path);
-  if (!fs::exists(p) && p.parent_path().empty() && !p.has_extension()) {
-#ifdef ACTIVESLAM_MODELS_DIR
-    p = fs::path(ACTIVESLAM_MODELS_DIR) / p;
-#endif
-  }
-  if (p.extension() == ".yaml") return p.string();
-  if (p.extension() == ".onnx") return p.replace_extension(".yaml").string();
-  return p.string() + ".yaml";
-}
+using common::read_bytes;
 
 // [1, C, H, W] as written in the card.
 std::vector<int> shape4(common::MapReader& r, const std::string& key, int channels) {
@@ -70,17 +55,7 @@ DepthNetCard load_depth_card(const std::string& card_path) {
   const fs::path dir = fs::path(card_path).parent_path();
   c.onnx_path = (dir / r.string("onnx")).string();
   c.reference_path = (dir / r.string("reference")).string();
-  {
-    const std::string h = r.string("onnx_fnv1a64");
-    try {
-      size_t used = 0;
-      if (h.rfind("0x", 0) != 0) throw std::invalid_argument("no 0x");
-      c.onnx_fnv1a64 = std::stoull(h.substr(2), &used, 16);
-      if (used != h.size() - 2) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      r.fail("onnx_fnv1a64", "expected a 64-bit hex number like 0x0123456789abcdef", r.get("onnx_fnv1a64"));
-    }
-  }
+  c.onnx_fnv1a64 = common::hash_field(r, "onnx_fnv1a64");
   common::MapReader in = r.map("input");
   in.expect_keys({"shape", "layout"});
   const auto is = shape4(in, "shape", 3);
@@ -113,22 +88,8 @@ struct DepthNet::Impl {
 
 DepthNet::DepthNet(const std::string& model_path) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.card = load_depth_card(card_path_for(model_path));
-  const std::string bytes = read_bytes(m.card.onnx_path, "ONNX network named by the card");
-  const std::uint64_t h = fnv1a(bytes.data(), bytes.size());
-  if (h != m.card.onnx_fnv1a64)
-    throw ConfigError(m.card.onnx_path, "onnx_fnv1a64",
-                      "the network's hash " + hex64(h) + " differs from its card's " +
-                          hex64(m.card.onnx_fnv1a64) + " (" + m.card.card_path +
-                          "): a network and card from different exports");
-  try {
-    m.net = cv::dnn::readNetFromONNX(bytes.data(), bytes.size());
-  } catch (const cv::Exception& e) {
-    throw ConfigError(m.card.onnx_path, "", std::string("OpenCV cannot read the network: ") + e.what());
-  }
-  if (m.net.empty()) throw ConfigError(m.card.onnx_path, "", "OpenCV read an empty network");
-  m.net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-  m.net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  m.card = load_depth_card(common::card_path_for(model_path));
+  m.net = common::read_onnx(m.card.onnx_path, m.card.onnx_fnv1a64, m.card.card_path);
   const int sz[4] = {1, 3, m.card.input_height_px, m.card.input_width_px};
   m.blob = cv::Mat(4, sz, CV_32F, cv::Scalar(0.5f));
   cv::Mat o;
