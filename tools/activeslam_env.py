@@ -23,10 +23,11 @@ class ActiveSlamEnv(gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, world: str = "", reward: str = "goal", sectors: int = 24,
-                 stack: int = 3, with_goal: bool = True, motion_compensated: bool = False):
+                 stack: int = 3, with_goal: bool = True, motion_compensated: bool = False,
+                 sensor: str = "lidar"):
         self._env = activeslam_py.Env(world=world, reward=reward, sectors=sectors,
                                       stack=stack, with_goal=with_goal,
-                                      motion_compensated=motion_compensated)
+                                      motion_compensated=motion_compensated, sensor=sensor)
         n = self._env.observation_size
         low = np.zeros(n, dtype=np.float32)
         high = np.ones(n, dtype=np.float32)

@@ -14,6 +14,8 @@ def test_passes_gymnasiums_env_checker():
     check_env(ActiveSlamEnv(world="four_static"), skip_render_check=True)
     check_env(ActiveSlamEnv(world="", reward="paper", with_goal=False), skip_render_check=True)
     check_env(ActiveSlamEnv(world="", sectors=72, motion_compensated=True), skip_render_check=True)
+    check_env(ActiveSlamEnv(world="", sectors=72, motion_compensated=True, sensor="camera"),
+              skip_render_check=True)
 
 
 def test_same_seed_same_episode_and_random_worlds_differ():
