@@ -1,25 +1,35 @@
 #!/usr/bin/env bash
 # Reproduces the shipped models: trains, exports to ONNX, evaluates in C++ (OpenCV DNN, 200
 # held-out random worlds) and writes the evaluation into each model card.
-#   bash tools/make_models.sh [goal|paper ...]      (default: both)
+#   bash tools/make_models.sh [goal|paper|camera|fcrn ...]      (default: all four)
 # d3qn_goal: tools/train_dqn.py's defaults (72 motion-compensated sectors, worlds with 1-2
 # people, 2.4M steps; about 25 min to the shipped network here, with other runs beside it).
 # d3qn_paper: the same observation on the paper reward with gamma 0.995 (a collision's loss
 # of the rest of the episode weighs more), worlds with 0-2 people, 1.5M steps, validated on
 # 128 worlds every 150k steps (its episodes run to 500 steps).
+# d3qn_camera: the goal recipe on the camera's pseudo-scan of the true depth (camera mode).
+# fcrn_depth: tools/train_fcrn.py's defaults (12,000 rendered frames, 5 epochs).
 # Each ships the network that scored best on the validation worlds (best.pt), which are
 # neither training worlds nor the evaluation's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=.venv/bin/python
-for which in "${@:-goal paper}"; do
+for which in "${@:-goal paper camera fcrn}"; do
   for r in $which; do
+    if [ "$r" = fcrn ]; then
+      # The depth network of camera mode: train (or reuse runs/fcrn_s1), export, check.
+      [ -f runs/fcrn_s1/fcrn.pt ] || $PY tools/train_fcrn.py --out runs/fcrn_s1
+      $PY tools/train_fcrn.py --epochs 0 --out runs/fcrn_s1 --export fcrn_depth
+      build/activeslam_depth_eval --parity
+      continue
+    fi
     case $r in
       goal) run=runs/d3qn_goal_s1; args=(--reward goal) ;;
       paper) run=runs/d3qn_paper_s1
              args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 1500000 --eps-fraction 0.24
                    --validation-episodes 128 --validate-steps 150000) ;;
-      *) echo "make_models.sh: unknown model '$r' (goal, paper)"; exit 2 ;;
+      camera) run=runs/d3qn_camera_s1; args=(--reward goal --sensor camera) ;;
+      *) echo "make_models.sh: unknown model '$r' (goal, paper, camera, fcrn)"; exit 2 ;;
     esac
     [ -f "$run/best.pt" ] || $PY tools/train_dqn.py --algo d3qn --seed 1 "${args[@]}" --out "$run"
     $PY tools/export_onnx.py "$run/best.pt" --name "d3qn_$r"
