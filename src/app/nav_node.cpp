@@ -157,24 +157,13 @@ void PlannerNode::maybe_tick() {
                     map_ ? &*map_ : nullptr, X_OR};
   sensors::LaserScan camera_scan;
   if (depth_) {
-    const Pose2 X_RC{image_->mount_x_m, image_->mount_y_m, image_->mount_yaw_rad};
-    if (!camera_ || camera_->fx_px() != image_->fx_px || camera_->params().width_px != image_->width_px ||
-        camera_->params().height_px != image_->height_px || camera_->params().X_RC.x != X_RC.x ||
-        camera_->params().X_RC.y != X_RC.y || camera_->params().X_RC.yaw != X_RC.yaw ||
-        camera_->params().mount_height_m != image_->mount_height_m) {
-      sensors::CameraParams cp;
-      cp.width_px = image_->width_px;
-      cp.height_px = image_->height_px;
-      cp.hfov_rad = 2.0 * std::atan(0.5 * image_->width_px / image_->fx_px);
-      cp.mount_height_m = image_->mount_height_m;
-      cp.X_RC = X_RC;
-      camera_.emplace(cp);
-      depth_->check_camera(*camera_);  // a camera the network was not trained for: refuse
-    }
+    // The camera the frame says it came from; one the network was not trained for is refused.
+    const sensors::Camera camera(bus::camera_params_of(*image_));
+    depth_->check_camera(camera);
     depth_->predict(bus::from_lcm(*image_), predicted_depth_);
-    camera_scan = sensors::pseudo_scan(*camera_, predicted_depth_, params_.pseudo_scan, utime);
+    camera_scan = sensors::pseudo_scan(camera, predicted_depth_, params_.pseudo_scan, utime);
     in.camera_scan = &camera_scan;
-    in.X_RC = X_RC;
+    in.X_RC = camera.params().X_RC;
   }
   const nav::Decision d = planner_->decide(in);
   const nav::Twist& t = d.twist;

@@ -339,6 +339,16 @@ sensors::CameraFrame from_lcm(const activeslam::camera_image_t& m) {
   return f;
 }
 
+sensors::CameraParams camera_params_of(const activeslam::camera_image_t& m) {
+  sensors::CameraParams p;
+  p.width_px = m.width_px;
+  p.height_px = m.height_px;
+  p.hfov_rad = 2.0 * std::atan(0.5 * m.width_px / m.fx_px);
+  p.mount_height_m = m.mount_height_m;
+  p.X_RC = {m.mount_x_m, m.mount_y_m, m.mount_yaw_rad};
+  return p;
+}
+
 sensors::LaserScan from_lcm(const activeslam::laser_scan_t& m) {
   sensors::LaserScan s;
   s.utime = m.utime;

@@ -140,6 +140,16 @@ TEST(Messages, EveryTypeRoundTrips) {
   EXPECT_EQ(cam.width_px, 4);
   EXPECT_EQ(cam.rgb.size(), 36u);
   EXPECT_EQ(cam.rgb[5], 35);
+  // The camera's geometry survives the trip: the same focal length and mount.
+  const sensors::Camera sent{sensors::CameraParams{}};
+  sensors::CameraFrame full;
+  full.width_px = sent.params().width_px;
+  full.height_px = sent.params().height_px;
+  full.rgb.assign(static_cast<size_t>(full.width_px) * full.height_px * 3, 0);
+  const sensors::Camera got{camera_params_of(to_lcm(full, sent))};
+  EXPECT_NEAR(got.fx_px(), sent.fx_px(), 1e-9);
+  EXPECT_DOUBLE_EQ(got.params().X_RC.x, sent.params().X_RC.x);
+  EXPECT_DOUBLE_EQ(got.params().mount_height_m, sent.params().mount_height_m);
   // And the conversions from the plain structs come back exact.
   const sensors::LaserScan s = from_lcm(sample_scan());
   EXPECT_EQ(s.ranges_m.size(), 7u);

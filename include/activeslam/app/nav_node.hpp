@@ -113,9 +113,8 @@ class PlannerNode {
   std::optional<activeslam::pose_estimate_t> pose_;
   std::optional<sensors::OdometryReading> odom_;  // the latest ODOM
   std::optional<activeslam::goal_t> goal_;
-  // Camera mode: the depth network, the camera the frames come from, the latest frame.
+  // Camera mode: the depth network and the latest frame.
   std::unique_ptr<sensors::DepthNet> depth_;
-  std::optional<sensors::Camera> camera_;
   std::optional<activeslam::camera_image_t> image_;
   std::vector<float> predicted_depth_;
   std::int64_t last_tick_utime_ = -1;

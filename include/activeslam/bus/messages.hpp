@@ -96,6 +96,9 @@ sensors::LaserScan from_lcm(const activeslam::laser_scan_t& m);
 activeslam::camera_image_t to_lcm(const sensors::CameraFrame& f, const sensors::Camera& camera);
 /// The RGB frame (depth empty) of a checked message.
 sensors::CameraFrame from_lcm(const activeslam::camera_image_t& m);
+/// The camera a checked message says it came from: size, focal length, mount; the rest
+/// (obstacle heights, noise) as CameraParams' defaults.
+sensors::CameraParams camera_params_of(const activeslam::camera_image_t& m);
 
 activeslam::odometry_t to_lcm(const sensors::OdometryReading& o);
 sensors::OdometryReading from_lcm(const activeslam::odometry_t& m);
