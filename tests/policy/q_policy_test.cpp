@@ -9,6 +9,7 @@
 
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/common/hash.hpp"
+#include "../common/model_files.hpp"
 
 namespace activeslam::policy {
 namespace {
@@ -16,11 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kModels = ACTIVESLAM_MODELS_DIR;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-void spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+using activeslam::testing::slurp;
+using activeslam::testing::spit;
 
 // Every shipped model against PyTorch's Q-values for the same inputs (written at export).
 TEST(QPolicy, OpenCvReproducesPyTorchsQValuesForEveryShippedModel) {
@@ -96,21 +94,12 @@ class BadModel : public ::testing::Test {
     card_ = replace(card_, "onnx: d3qn_goal.onnx", "onnx: m.onnx");
   }
   void TearDown() override { fs::remove_all(dir_); }
-  static std::string replace(std::string s, const std::string& from, const std::string& to) {
-    const auto at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    if (at != std::string::npos) s.replace(at, from.size(), to);
-    return s;
+  static std::string replace(const std::string& s, const std::string& from, const std::string& to) {
+    return activeslam::testing::replace_once(s, from, to);
   }
   // Loads dir_/m.yaml with `card`; returns the error message (empty if it loaded).
   std::string load(const std::string& card) {
-    spit(dir_ / "m.yaml", card);
-    try {
-      QPolicy q((dir_ / "m.onnx").string());
-      return "";
-    } catch (const ConfigError& e) {
-      return e.what();
-    }
+    return activeslam::testing::load_error<QPolicy>(dir_ / "m.yaml", card, dir_ / "m.onnx");
   }
   fs::path dir_;
   std::string onnx_, card_;

@@ -11,6 +11,7 @@
 #include "activeslam/app/camera_frames.hpp"
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/common/hash.hpp"
+#include "../common/model_files.hpp"
 
 namespace activeslam::sensors {
 namespace {
@@ -18,11 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kModels = ACTIVESLAM_MODELS_DIR;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-void spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+using activeslam::testing::slurp;
+using activeslam::testing::spit;
 
 TEST(DepthNet, OpenCvReproducesPyTorchOnTheReferenceFrame) {
   DepthNet net("fcrn_depth");
@@ -77,20 +75,11 @@ class BadDepthModel : public ::testing::Test {
     card_ = replace(card_, "onnx: fcrn_depth.onnx", "onnx: m.onnx");
   }
   void TearDown() override { fs::remove_all(dir_); }
-  static std::string replace(std::string s, const std::string& from, const std::string& to) {
-    const auto at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    if (at != std::string::npos) s.replace(at, from.size(), to);
-    return s;
+  static std::string replace(const std::string& s, const std::string& from, const std::string& to) {
+    return activeslam::testing::replace_once(s, from, to);
   }
   std::string load(const std::string& card) {
-    spit(dir_ / "m.yaml", card);
-    try {
-      DepthNet net((dir_ / "m.onnx").string());
-      return "";
-    } catch (const ConfigError& e) {
-      return e.what();
-    }
+    return activeslam::testing::load_error<DepthNet>(dir_ / "m.yaml", card, dir_ / "m.onnx");
   }
   fs::path dir_;
   std::string onnx_, card_;
