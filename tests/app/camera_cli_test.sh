@@ -16,6 +16,11 @@ fi
 grep -q '"sensor": "camera"' "$T/cam/metrics.json" || { echo "FAIL: metrics.json does not say camera"; fail=1; }
 grep -q '"model": "d3qn_camera"' "$T/cam/metrics.json" || { echo "FAIL: metrics.json model"; fail=1; }
 for f in trajectory_gt.tum map.pgm actions.png; do [ -s "$T/cam/$f" ] || { echo "FAIL: no $f"; fail=1; }; done
+# Seeded: the same seed renders the same frames, predicts the same depth, drives the same path.
+"$run_bin" --world four_static --sensor camera --seed 3 --quiet --no-log --out "$T/cam2"
+h1=$(grep -o '"trajectory_hash": "[^"]*"' "$T/cam/metrics.json"); h2=$(grep -o '"trajectory_hash": "[^"]*"' "$T/cam2/metrics.json")
+[ -n "$h1" ] && [ "$h1" = "$h2" ] || { echo "FAIL: the same seed gave $h1 and $h2"; fail=1; }
+cmp -s "$T/cam/camera.png" "$T/cam2/camera.png" || { echo "FAIL: camera.png differs between runs of one seed"; fail=1; }
 expect() {  # expect REGEX ARGS...
   out=$("$run_bin" --world four_static --quiet --out "$T/bad" "${@:2}" 2>&1); rc=$?
   if [ "$rc" -ne 2 ] || ! grep -Eq -- "$1" <<<"$out"; then
