@@ -357,6 +357,7 @@ TEST(Bus, FuzzEveryHandler) {
   add("F_TRUTH", sample_truth());
   add("F_POLICY", sample_policy());
   add("F_EVENT", sample_event());
+  add("F_CAMERA", sample_camera());
 
   Rng rng(2024);
   int sent = 0;
@@ -411,7 +412,7 @@ TEST(Bus, FuzzEveryHandler) {
   EXPECT_EQ(received, static_cast<std::uint64_t>(sent));
   EXPECT_EQ(dropped + static_cast<std::uint64_t>(got), static_cast<std::uint64_t>(sent));
   EXPECT_EQ(bus.total_handler_errors(), 0u);
-  EXPECT_LT(warnings, 9 * 10);  // rate-limited: 5 per channel, then every 1000th
+  EXPECT_LT(warnings, static_cast<int>(valid.size()) * 10);  // rate-limited: 5 per channel, then every 1000th
 }
 
 TEST(Staleness, ReportsChannelsThatStopAndComeBack) {
