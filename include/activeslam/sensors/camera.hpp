@@ -84,7 +84,7 @@ class Camera {
             CameraFrame& out) const;
   CameraParams p_;
   double f_;
-  mutable std::vector<SurfaceHit> hits_;  // per column, reused: no allocation per frame
+  mutable std::vector<SurfaceHit> hits_;  // per column, reused: no allocation per frame (so one Camera per thread)
 };
 
 /// Pseudo-scan settings: the rows of the image that see every obstacle class out to
