@@ -1,7 +1,6 @@
 #include "activeslam/app/nav_node.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <iostream>
 
 #include "activeslam/bus/channels.hpp"

@@ -46,6 +46,14 @@ double surface_height(const CameraParams& p, SurfaceKind k) {
   return p.ceiling_height_m;
 }
 
+// Depth of the empty room along a row whose ray falls yd per unit forward (down positive):
+// the floor below the horizon, the ceiling above, max_depth_m on it.
+double empty_room_depth(const CameraParams& p, double yd) {
+  if (yd > 0.0) return p.mount_height_m / yd;
+  if (yd < 0.0) return (p.ceiling_height_m - p.mount_height_m) / -yd;
+  return p.max_depth_m;
+}
+
 std::uint8_t to_byte(double v) {
   return static_cast<std::uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5);
 }
@@ -89,7 +97,7 @@ void Camera::draw(const Pose2& X_WR, const SurfaceCaster& caster, Rng* rng, std:
   const Pose2 X_WC = X_WR * p_.X_RC;
   const double c = std::cos(X_WC.yaw), s = std::sin(X_WC.yaw);
   const Vec2 origin{X_WC.x, X_WC.y};
-  const double hc = p_.mount_height_m, top = p_.ceiling_height_m - hc;
+  const double hc = p_.mount_height_m;
   // Triangular noise (sum of two uniforms) with std noise_std: one draw per frame seeds it.
   const std::uint64_t frame_key = rng ? static_cast<std::uint64_t>(rng->uniform() * 0x1.0p53) : 0;
   const double noise_amp = p_.noise_std * std::sqrt(6.0);
@@ -107,8 +115,7 @@ void Camera::draw(const Pose2& X_WR, const SurfaceCaster& caster, Rng* rng, std:
     caster.cast_all(origin, dx, dy, max_range, hits_);
     for (int v = 0; v < H; ++v) {
       const double yd = (v + 0.5 - cy_px()) / f_;  // down per unit forward
-      // The empty room: floor below the horizon, ceiling above.
-      double z = yd > 0.0 ? hc / yd : (yd < 0.0 ? top / -yd : p_.max_depth_m);
+      double z = empty_room_depth(p_, yd);
       const SurfaceHit* seen = nullptr;
       for (const SurfaceHit& h : hits_) {
         const double zh = h.distance_m / n;
@@ -189,7 +196,7 @@ LaserScan pseudo_scan(const Camera& camera, const std::vector<float>& depth_m,
     seen.clear();
     for (int v = v0; v <= v1; ++v) {
       const double yd = (v + 0.5 - cy) / f;
-      const double empty = yd > 0.0 ? hc / yd : (yd < 0.0 ? (p.ceiling_height_m - hc) / -yd : p.max_depth_m);
+      const double empty = empty_room_depth(p, yd);
       const float z = depth_m[static_cast<size_t>(v) * W + u];
       if (std::isfinite(z) && z > 0.0f && z < 0.9 * std::min(empty, p.max_depth_m)) seen.push_back(z);
     }

@@ -8,14 +8,11 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 
 #include "../common/onnx_model.hpp"
 #include "../common/yaml_reader.hpp"
 #include "activeslam/common/config_error.hpp"
-#include "activeslam/common/hash.hpp"
 
 namespace activeslam::sensors {
 

@@ -47,7 +47,7 @@ class AllHits : public b2RayCastCallback {
  public:
   AllHits(const std::vector<sensors::SurfaceKind>& kinds, const b2Vec2& p1, const b2Vec2& p2,
           std::vector<sensors::SurfaceHit>& hits)
-      : kinds_(kinds), p1_(p1), length_(static_cast<double>((p2 - p1).Length())), hits_(hits) {}
+      : kinds_(kinds), length_(static_cast<double>((p2 - p1).Length())), hits_(hits) {}
   float ReportFixture(b2Fixture* f, const b2Vec2& point, const b2Vec2& normal, float fr) override {
     const uintptr_t tag = f->GetUserData().pointer;
     if (tag == kRobotTag) return -1.0f;
@@ -63,7 +63,6 @@ class AllHits : public b2RayCastCallback {
 
  private:
   const std::vector<sensors::SurfaceKind>& kinds_;
-  b2Vec2 p1_;
   double length_;
   std::vector<sensors::SurfaceHit>& hits_;
 };

@@ -28,7 +28,7 @@ struct PlanInput {
   /// Camera mode: the pseudo-scan of the predicted depth (camera frame) and the camera's mount
   /// in base_link. A network trained on the camera (card observation.sensor) steers on it.
   const sensors::LaserScan* camera_scan = nullptr;
-  Pose2 X_RC;
+  Pose2 X_RC{};
 };
 
 struct Decision {
