@@ -191,10 +191,12 @@ bool PlannerNode::check_inputs() {
     std::cerr << params_.log_prefix << ": " << line
               << (inputs_.any_stale(now) ? "; commanding zero velocity" : "") << '\n';
   if (!inputs_.any_stale(now)) return false;
-  if (params_.publish_cmd_vel && now - last_stop_utime_ >= 100000) {
+  // Before the first tick no command has gone out, so there is nothing to stop; a stop
+  // stamped 0 would read as the answer to a simulator's first step.
+  if (params_.publish_cmd_vel && last_tick_utime_ >= 0 && now - last_stop_utime_ >= 100000) {
     last_stop_utime_ = now;
     // Stamped with the last sensor time it had, like every command it sends.
-    const std::int64_t stamp = std::max<std::int64_t>(0, last_tick_utime_);
+    const std::int64_t stamp = last_tick_utime_;
     activeslam::velocity_command_t cmd;
     cmd.utime = stamp;
     cmd.v_mps = 0.0;

@@ -13,7 +13,10 @@ SimNode::SimNode(bus::Bus& bus, const sim::WorldSpec& world, std::uint64_t seed,
       ch::kCmdVel, [this](const activeslam::velocity_command_t& m) {
         latest_ = {m.v_mps, m.omega_radps};
         latest_utime_ = receive_clock_ ? receive_clock_() : m.utime;
-        if (m.utime == utime()) answer_ = latest_;
+        // The first command stamped with this step answers it. A later one with the same stamp
+        // is a repeat, or a watchdog's stop sent while this process was too busy to step
+        // (activeslam_nav under load): it must not replace the planner's answer.
+        if (m.utime == utime() && !answer_) answer_ = latest_;
       });
 }
 
