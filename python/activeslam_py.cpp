@@ -19,7 +19,8 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
                                    const py::dict& reward_params = {},
                                    const py::dict& random_world = {},
                                    bool motion_compensated = false,
-                                   const std::string& sensor = "lidar") {
+                                   const std::string& sensor = "lidar",
+                                   const std::vector<int>& frame_offsets = {}) {
   app::TrainingEnvParams p;
   if (sensor == "camera") p.camera = true;
   else if (sensor != "lidar") throw std::invalid_argument("sensor must be 'lidar' or 'camera', got '" + sensor + "'");
@@ -56,6 +57,7 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
   p.observation.stack = stack;
   p.observation.with_goal = with_goal;
   p.observation.motion_compensated = motion_compensated;
+  p.observation.frame_offsets = frame_offsets;
   return p;
 }
 
@@ -170,13 +172,14 @@ PYBIND11_MODULE(activeslam_py, m) {
   m.def("action", [](int i) { const auto& a = policy::action(i); return py::make_tuple(a.v_mps, a.omega_radps); });
   py::class_<app::TrainingEnv>(m, "Env")
       .def(py::init([](const std::string& world, const std::string& reward, int sectors,
-                       int stack, bool with_goal, bool motion_compensated, const std::string& sensor) {
-             return std::make_unique<app::TrainingEnv>(
-                 make_params(world, reward, sectors, stack, with_goal, {}, {}, motion_compensated, sensor));
+                       int stack, bool with_goal, bool motion_compensated, const std::string& sensor,
+                       const std::vector<int>& frame_offsets) {
+             return std::make_unique<app::TrainingEnv>(make_params(
+                 world, reward, sectors, stack, with_goal, {}, {}, motion_compensated, sensor, frame_offsets));
            }),
            py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("motion_compensated") = false,
-           py::arg("sensor") = "lidar")
+           py::arg("sensor") = "lidar", py::arg("frame_offsets") = std::vector<int>{})
       .def_property_readonly("observation_size", &app::TrainingEnv::observation_size)
       .def("reset", [](app::TrainingEnv& e, std::uint64_t seed) { return to_array(e.reset(seed)); },
            py::arg("seed"))
@@ -187,16 +190,18 @@ PYBIND11_MODULE(activeslam_py, m) {
   py::class_<VecEnv>(m, "VecEnv")
       .def(py::init([](int n, const std::string& world, const std::string& reward, int sectors,
                        int stack, bool with_goal, std::uint64_t seed, const py::dict& reward_params,
-                       const py::dict& random_world, bool motion_compensated, const std::string& sensor) {
+                       const py::dict& random_world, bool motion_compensated, const std::string& sensor,
+                       const std::vector<int>& frame_offsets) {
              return std::make_unique<VecEnv>(
                  n, make_params(world, reward, sectors, stack, with_goal, reward_params, random_world,
-                                motion_compensated, sensor),
+                                motion_compensated, sensor, frame_offsets),
                  seed);
            }),
            py::arg("n"), py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0,
            py::arg("reward_params") = py::dict(), py::arg("random_world") = py::dict(),
-           py::arg("motion_compensated") = false, py::arg("sensor") = "lidar")
+           py::arg("motion_compensated") = false, py::arg("sensor") = "lidar",
+           py::arg("frame_offsets") = std::vector<int>{})
       .def("reset", &VecEnv::reset)
       .def("step", &VecEnv::step, "-> (observations, rewards, terminated, truncated, outcomes)")
       .def("final_observation", &VecEnv::final_observation, py::arg("index"))

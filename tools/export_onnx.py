@@ -27,7 +27,8 @@ import torch
 import torch.nn as nn
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from train_dqn import Settings, activeslam_py, make_envs, make_network, settings_of  # noqa: E402
+from train_dqn import (Settings, activeslam_py, make_envs, make_network, offsets_of,  # noqa: E402
+                       settings_of)
 
 OPSET = 17
 CARD_FORMAT = "activeslam-policy-1"
@@ -116,7 +117,10 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
                 f"{v['step']}, score {v['score']:.3f} on {s.validation_episodes} worlds from seed 2^61")
         selected = [f"  selected: {yaml_value(text)}"]
     source = "lidar" if s.sensor == "lidar" else "camera pseudo-scan (57 deg ahead; unseen sectors read 1)"
-    layout = (f"[{s.stack} frames newest first] x [{s.sectors} {source} sectors, sector 0 from -pi "
+    offsets = offsets_of(s)
+    frames = f"{s.stack} frames newest first" + (
+        f", {', '.join(map(str, offsets))} steps back" if offsets else "")
+    layout = (f"[{frames}] x [{s.sectors} {source} sectors, sector 0 from -pi "
               f"(behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]]")
     if s.motion_compensated:
         layout += ", older frames re-projected into the newest frame's robot pose"
@@ -128,6 +132,7 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         f"  sectors: {s.sectors}",
         "  clip_range_m: 3.5",
         f"  stack: {s.stack}",
+    ] + ([f"  frame_offsets: [{', '.join(map(str, offsets))}]"] if offsets else []) + [
         f"  with_goal: {yaml_value(s.reward == 'goal')}",
         "  goal_distance_max_m: 8.0",
         f"  motion_compensated: {yaml_value(s.motion_compensated)}",

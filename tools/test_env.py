@@ -79,6 +79,27 @@ def test_vector_env_elements_are_their_own():
         assert env.step([0, 2, 4][i])[1] == rew[i]
 
 
+def test_frame_offsets_reach_back_that_many_steps():
+    # Frames 0, 2 and 5 steps back: after 6 steps the last block is the frame of step 1, which
+    # a consecutive stack of 6 holds as its oldest block.
+    spaced = activeslam_py.VecEnv(1, world="four_static", sectors=8, stack=3, seed=3,
+                                  with_goal=False, reward="paper", frame_offsets=[0, 2, 5])
+    full = activeslam_py.VecEnv(1, world="four_static", sectors=8, stack=6, seed=3,
+                                with_goal=False, reward="paper")
+    a, b = spaced.reset(), full.reset()
+    assert a.shape == (1, 24) and b.shape == (1, 48)
+    for _ in range(6):
+        a, b = spaced.step([2])[0], full.step([2])[0]
+    for k, back in enumerate((0, 2, 5)):
+        assert np.array_equal(a[0, 8 * k:8 * k + 8], b[0, 8 * back:8 * back + 8])
+    assert not np.array_equal(a[0, :8], a[0, 16:])  # the robot moved: the frames differ
+    try:
+        activeslam_py.VecEnv(1, world="", stack=3, frame_offsets=[0, 2])
+        raise AssertionError("accepted 2 offsets for 3 frames")
+    except ValueError as e:
+        assert "frame_offsets" in str(e)
+
+
 def test_bad_input_is_a_clear_error():
     env = ActiveSlamEnv(world="four_static")
     env.reset(seed=0)

@@ -61,6 +61,8 @@ class Settings:
     init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
     sectors: int = 72               # lidar sectors of 5 deg (observation)
     stack: int = 3                  # stacked frames (observation)
+    frame_offsets: str = ""         # steps back of each stacked frame, e.g. "0,1,2,4,8" (sets
+                                    # stack); empty: consecutive frames 0..stack-1
     motion_compensated: bool = True  # older frames re-projected into the current robot frame
     sensor: str = "lidar"           # lidar | camera (the pseudo-scan of the camera's true depth,
                                     # 57 deg ahead; deployed on the FCRN's predicted depth)
@@ -111,15 +113,26 @@ def parse_settings(argv=None) -> Settings:
         p.error(f"--reward must be paper or goal, got '{s.reward}'")
     if s.sensor not in ("lidar", "camera"):
         p.error(f"--sensor must be lidar or camera, got '{s.sensor}'")
+    if s.frame_offsets:
+        try:
+            s.stack = len(offsets_of(s))
+        except ValueError:
+            p.error(f"--frame-offsets must be comma-separated whole steps, got '{s.frame_offsets}'")
     if not s.out:
         s.out = os.path.join("runs", f"{s.algo}_{s.reward}_s{s.seed}")
     return s
 
 
+def offsets_of(s: "Settings") -> list[int]:
+    """The stacked frames' steps back, newest first (the C++ builder checks them)."""
+    return [int(v) for v in s.frame_offsets.split(",")] if s.frame_offsets else []
+
+
 # Settings added after runs were saved, with the value those runs had (the default since
 # differs): a checkpoint without the key was made that way.
 _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
-                      collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6)
+                      collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6,
+                      frame_offsets="")
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -327,7 +340,8 @@ def make_envs(s: Settings, n: int, seed: int, world: dict | None = None, trainin
                                 with_goal=s.reward == "goal", seed=seed,
                                 reward_params=reward_params(s, training),
                                 random_world=random_world(s) if world is None else world,
-                                motion_compensated=s.motion_compensated, sensor=s.sensor)
+                                motion_compensated=s.motion_compensated, sensor=s.sensor,
+                                frame_offsets=offsets_of(s))
 
 
 def validation_world(s: Settings) -> dict:

@@ -26,6 +26,20 @@ ObservationBuilder::ObservationBuilder(const ObservationParams& p) : p_(p) {
   if (p.sectors < 1 || p.stack < 1 || !(p.clip_range_m > 0) || !(p.goal_distance_max_m > 0))
     throw std::invalid_argument("ObservationParams: sectors and stack must be >= 1, "
                                 "clip_range_m and goal_distance_max_m > 0");
+  if (p.frame_offsets.empty()) {
+    for (int k = 0; k < p.stack; ++k) offsets_.push_back(k);
+  } else {
+    offsets_ = p.frame_offsets;
+    bool ok = static_cast<int>(offsets_.size()) == p.stack && offsets_[0] == 0;
+    for (size_t k = 1; ok && k < offsets_.size(); ++k) ok = offsets_[k] > offsets_[k - 1];
+    if (!ok || offsets_.back() > 1000) {
+      std::string got;
+      for (int v : offsets_) got += (got.empty() ? "" : ", ") + std::to_string(v);
+      throw std::invalid_argument("ObservationParams: frame_offsets must be stack (" +
+                                  std::to_string(p.stack) + ") increasing steps from 0 up to 1000, got [" +
+                                  got + "]");
+    }
+  }
 }
 
 int ObservationBuilder::size() const { return p_.sectors * p_.stack + (p_.with_goal ? 2 : 0); }
@@ -86,14 +100,20 @@ const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& sca
       const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
       pts.push_back(X_FL.transform(Vec2{r * std::cos(a), r * std::sin(a)}));
     }
-    push_frame(points_F_, std::move(pts), p_.stack);
-    frames_.clear();
-    for (const auto& fr : points_F_) frames_.push_back(pool(fr, X_F));
+    push_frame(points_F_, std::move(pts), offsets_.back() + 1);
+    obs_.clear();
+    for (int k : offsets_) {
+      const auto fr = pool(points_F_[static_cast<size_t>(k)], X_F);
+      obs_.insert(obs_.end(), fr.begin(), fr.end());
+    }
   } else {
-    push_frame(frames_, sectors(scan, X_RL), p_.stack);
+    push_frame(frames_, sectors(scan, X_RL), offsets_.back() + 1);
+    obs_.clear();
+    for (int k : offsets_) {
+      const auto& fr = frames_[static_cast<size_t>(k)];
+      obs_.insert(obs_.end(), fr.begin(), fr.end());
+    }
   }
-  obs_.clear();
-  for (const auto& fr : frames_) obs_.insert(obs_.end(), fr.begin(), fr.end());
   if (p_.with_goal) {
     const Vec2 g = X_WR.inverse().transform(goal_W);
     obs_.push_back(static_cast<float>(std::min(1.0, std::hypot(g.x, g.y) / p_.goal_distance_max_m)));

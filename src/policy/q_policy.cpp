@@ -48,8 +48,8 @@ ModelCard load_model_card(const std::string& card_path) {
   c.onnx_fnv1a64 = common::hash_field(r, "onnx_fnv1a64");
 
   common::MapReader o = r.map("observation");
-  o.expect_keys({"size", "sectors", "clip_range_m", "stack", "with_goal", "goal_distance_max_m",
-                 "motion_compensated", "sensor", "layout"});
+  o.expect_keys({"size", "sectors", "clip_range_m", "stack", "frame_offsets", "with_goal",
+                 "goal_distance_max_m", "motion_compensated", "sensor", "layout"});
   c.observation_size = o.integer("size", 0, 1, 100000);
   if (!o.has("size")) o.fail_missing("size");
   for (const char* k : {"sectors", "stack", "with_goal", "clip_range_m", "goal_distance_max_m"})
@@ -60,6 +60,23 @@ ModelCard load_model_card(const std::string& card_path) {
   c.observation.clip_range_m = o.positive("clip_range_m");
   c.observation.goal_distance_max_m = o.positive("goal_distance_max_m");
   c.observation.motion_compensated = o.boolean("motion_compensated", false);  // older cards: off
+  if (o.has("frame_offsets")) {  // older cards: consecutive frames
+    const auto v = o.numbers(o.get("frame_offsets"), o.field("frame_offsets"),
+                             static_cast<size_t>(c.observation.stack));
+    bool ok = true;
+    for (double x : v) {
+      ok = ok && x == std::floor(x) && x >= 0 && x <= 1000;  // checked before the cast
+      if (ok) c.observation.frame_offsets.push_back(static_cast<int>(x));
+    }
+    try {
+      if (ok) ObservationBuilder check(c.observation);
+    } catch (const std::invalid_argument&) {
+      ok = false;
+    }
+    if (!ok)
+      o.fail(o.field("frame_offsets"),
+             "expected stack increasing whole steps from 0 (at most 1000)", o.get("frame_offsets"));
+  }
   c.sensor = o.string("sensor", "lidar");  // older cards: the lidar
   if (c.sensor != "lidar" && c.sensor != "camera")
     o.fail(o.field("sensor"), "expected lidar or camera", o.get("sensor"));

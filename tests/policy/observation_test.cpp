@@ -108,5 +108,36 @@ TEST(Observation, MotionCompensationHoldsStaticObstaclesStillAcrossFrames) {
   EXPECT_FLOAT_EQ(oz[3], 1.0f);
 }
 
+TEST(Observation, FrameOffsetsPickFramesThatManyStepsBack) {
+  ObservationParams p;
+  p.sectors = 1;
+  p.stack = 3;
+  p.frame_offsets = {0, 2, 5};
+  p.clip_range_m = 1.0;
+  p.with_goal = false;
+  for (const bool compensated : {false, true}) {
+    p.motion_compensated = compensated;
+    ObservationBuilder b(p);
+    ASSERT_EQ(b.size(), 3);
+    // Step k sees its obstacle at 0.1 * (k + 1) m; the robot stands still.
+    std::vector<float> o;
+    for (int k = 0; k < 8; ++k) o = b.push(scan_of({0.1f * (k + 1)}), {}, {}, {});
+    EXPECT_NEAR(o[0], 0.8f, 1e-5) << "compensated " << compensated;  // step 7
+    EXPECT_NEAR(o[1], 0.6f, 1e-5) << "compensated " << compensated;  // step 5
+    EXPECT_NEAR(o[2], 0.3f, 1e-5) << "compensated " << compensated;  // step 2
+    b.reset();  // the first frame after a reset fills the whole history
+    o = b.push(scan_of({0.5f}), {}, {}, {});
+    EXPECT_NEAR(o[2], 0.5f, 1e-5);
+    o = b.push(scan_of({0.9f}), {}, {}, {});
+    EXPECT_NEAR(o[0], 0.9f, 1e-5);
+    EXPECT_NEAR(o[1], 0.5f, 1e-5);
+  }
+  for (const std::vector<int>& bad : {std::vector<int>{0, 2}, {1, 2, 3}, {0, 2, 2}, {0, 3, 1},
+                                      {0, 1, 5000}}) {
+    p.frame_offsets = bad;
+    EXPECT_THROW(ObservationBuilder{p}, std::invalid_argument);
+  }
+}
+
 }  // namespace
 }  // namespace activeslam::policy
