@@ -115,6 +115,8 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         v = ck["validation"]
         text = (f"the best of the validation runs every {s.validate_steps} steps: step "
                 f"{v['step']}, score {v['score']:.3f} on {s.validation_episodes} worlds from seed 2^61")
+        if v.get("network") == "ema":
+            text += f", the weights' moving average (decay {s.ema_decay})"
         selected = [f"  selected: {yaml_value(text)}"]
     source = "lidar" if s.sensor == "lidar" else "camera pseudo-scan (57 deg ahead; unseen sectors read 1)"
     offsets = offsets_of(s)

@@ -89,6 +89,9 @@ class Settings:
     validation_people_max: int = 1   # people per validation world, 0..this (-1: as training);
                                      # 1 matches activeslam_policy_eval's test worlds
     lr_final_fraction: float = 0.1  # the learning rate decays linearly to this share of it
+    ema_decay: float = 0.0          # > 0: also keep an exponential moving average of the weights
+                                    # (per update; 0.9995 averages ~2000 updates), validate both,
+                                    # and ship whichever scored best (0: off)
     prioritized: bool = False       # proportional prioritised replay (Schaul 2016)
     per_alpha: float = 0.6          # priority = |TD error|^alpha
     per_beta_start: float = 0.4     # importance weights (N P)^-beta, beta rising linearly to 1
@@ -132,7 +135,7 @@ def offsets_of(s: "Settings") -> list[int]:
 # differs): a checkpoint without the key was made that way.
 _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
                       collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6,
-                      frame_offsets="")
+                      frame_offsets="", ema_decay=0.0)
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -385,6 +388,11 @@ def train(s: Settings) -> str:
     if s.init_from:
         q.load_state_dict(torch.load(s.init_from, weights_only=False)["q"])
     q_target.load_state_dict(q.state_dict())
+    # The average of the online weights: DQN's greedy policy swings between validations (the
+    # TD target moves), and an average over the last few thousand updates swings less.
+    q_ema = make_network(s, n_obs) if s.ema_decay > 0 else None
+    if q_ema is not None:
+        q_ema.load_state_dict(q.state_dict())
     opt = torch.optim.Adam(q.parameters(), lr=s.learning_rate)
     buf = (PrioritizedReplayBuffer(s.buffer_size, n_obs, s.per_alpha) if s.prioritized
            else ReplayBuffer(s.buffer_size, n_obs))
@@ -395,6 +403,8 @@ def train(s: Settings) -> str:
     if s.resume and os.path.exists(ckpt_path):
         ck = torch.load(ckpt_path, weights_only=False)
         q.load_state_dict(ck["q"]); q_target.load_state_dict(ck["q_target"])
+        if q_ema is not None:
+            q_ema.load_state_dict(ck["q_ema"])
         opt.load_state_dict(ck["opt"]); buf.load(ck["buffer"])
         step, updates, episodes, last_target = ck["step"], ck["updates"], ck["episodes"], ck["last_target"]
         best = ck.get("best", best)
@@ -472,6 +482,10 @@ def train(s: Settings) -> str:
                 loss.backward()
                 nn.utils.clip_grad_norm_(q.parameters(), s.max_grad_norm)
                 opt.step()
+                if q_ema is not None:
+                    with torch.no_grad():
+                        for pe, po in zip(q_ema.parameters(), q.parameters()):
+                            pe.mul_(s.ema_decay).add_(po, alpha=1.0 - s.ema_decay)
                 updates += 1
                 loss_acc += loss.item(); q_acc += q_sa.mean().item(); n_acc += 1
                 if updates % s.log_every_updates == 0:
@@ -489,30 +503,35 @@ def train(s: Settings) -> str:
             bar.set_postfix(R=f"{np.mean([r for r, _ in recent]):.2f}", goal=goals,
                             coll=hits, eps=f"{eps:.2f}", refresh=False)
         if s.validation_episodes > 0 and (step % s.validate_steps < s.num_envs or step >= s.total_steps):
-            v = validate(s, q)
-            tb.add_scalar("validation/score", v["score"], step)
-            tb.add_scalar("validation/collision", v["collision"], step)
-            with open(os.path.join(s.out, "validation.csv"), "a") as f:
-                f.write(f"{step},{v['goal']:.4f},{v['collision']:.4f},{v['score']:.4f}\n")
-            if v["score"] > best["score"]:
-                best = dict(score=v["score"], step=step, goal=v["goal"], collision=v["collision"])
-                torch.save(dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs,
-                                step=step, episodes=episodes, wall_s=time.time() - t0,
-                                validation=best), os.path.join(s.out, "best.pt"))
+            for name, net in [("online", q)] + ([("ema", q_ema)] if q_ema is not None else []):
+                v = validate(s, net)
+                tag = "validation" if name == "online" else "validation_ema"
+                tb.add_scalar(f"{tag}/score", v["score"], step)
+                tb.add_scalar(f"{tag}/collision", v["collision"], step)
+                # validation.csv: the online network's; validation_ema.csv: the average's
+                with open(os.path.join(s.out, tag + ".csv"), "a") as f:
+                    f.write(f"{step},{v['goal']:.4f},{v['collision']:.4f},{v['score']:.4f}\n")
+                if v["score"] > best["score"]:
+                    best = dict(score=v["score"], step=step, goal=v["goal"], collision=v["collision"],
+                                network=name)
+                    torch.save(dict(q=net.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs,
+                                    step=step, episodes=episodes, wall_s=time.time() - t0,
+                                    validation=best), os.path.join(s.out, "best.pt"))
         if step % s.checkpoint_steps < s.num_envs or step >= s.total_steps:
             loss_f.flush(); ep_f.flush()
             torch.save(dict(q=q.state_dict(), q_target=q_target.state_dict(), opt=opt.state_dict(),
                             buffer=buf.state(), step=step, updates=updates, episodes=episodes,
                             last_target=last_target, rng=rng.bit_generator.state,
                             torch_rng=torch.get_rng_state(), settings=dataclasses.asdict(s),
-                            best=best),
+                            best=best, **({"q_ema": q_ema.state_dict()} if q_ema is not None else {})),
                        ckpt_path + ".tmp")
             os.replace(ckpt_path + ".tmp", ckpt_path)  # a kill mid-write keeps the last one
     bar.close()
     loss_f.close(); ep_f.close(); tb.close()
     final_path = os.path.join(s.out, "q.pt")
     torch.save(dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs, step=step,
-                    episodes=episodes, wall_s=time.time() - t0), final_path)
+                    episodes=episodes, wall_s=time.time() - t0,
+                    **({"q_ema": q_ema.state_dict()} if q_ema is not None else {})), final_path)
     print(f"{s.algo} {s.reward} seed {s.seed}: {step} steps, {episodes} episodes, "
           f"{time.time() - t0:.0f} s -> {final_path}; best validation score "
           f"{best['score']:.3f} at step {best['step']} -> best.pt")
