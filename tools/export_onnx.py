@@ -110,6 +110,8 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
     if s.collision_margin_m > 0:
         lines += [f"  collision_margin_m: {yaml_value(s.collision_margin_m)}  # training's collision "
                   "detector fired this close to contact; the evaluation counts contact"]
+    if s.person_margin_m > 0:
+        lines += [f"  person_margin_m: {yaml_value(s.person_margin_m)}  # the same for people"]
     selected = []
     if "validation" in ck:
         v = ck["validation"]

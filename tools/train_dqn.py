@@ -55,6 +55,7 @@ class Settings:
     clearance_weight: float = 5.0   # goal reward: per metre inside clearance_safe_m
     collision_margin_m: float = 0.0  # training's collision detector fires this far from contact
                                      # (0: contact); validation and evaluation count contact
+    person_margin_m: float = 0.0    # the same for walking people only (0: as collision_margin_m)
     people_min: int = 1             # walking people per training world, inclusive range
     people_max: int = 2
     person_speed_max_mps: float = 0.6  # training people walk 0.3..this (the test worlds: 0.6)
@@ -135,7 +136,7 @@ def offsets_of(s: "Settings") -> list[int]:
 # differs): a checkpoint without the key was made that way.
 _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
                       collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6,
-                      frame_offsets="", ema_decay=0.0)
+                      frame_offsets="", ema_decay=0.0, person_margin_m=0.0)
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -328,7 +329,8 @@ def reward_params(s: Settings, training: bool = True) -> dict:
     return dict(collision_penalty=s.collision_penalty, progress_weight=s.progress_weight,
                 arrival_bonus=s.arrival_bonus, step_cost=s.step_cost,
                 clearance_safe_m=s.clearance_safe_m, clearance_weight=s.clearance_weight,
-                collision_margin_m=s.collision_margin_m if training else 0.0)
+                collision_margin_m=s.collision_margin_m if training else 0.0,
+                person_margin_m=s.person_margin_m if training else 0.0)
 
 
 def random_world(s: Settings) -> dict:

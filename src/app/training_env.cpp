@@ -66,12 +66,17 @@ EnvStep TrainingEnv::step(int index) {
   o.goal_distance_before_m = distance({before.x, before.y}, w.goal.position);
   o.goal_distance_after_m = distance({after.x, after.y}, w.goal.position);
   // The true clearance: the reward is for training only, the policy never sees it.
-  const bool margin = p_.reward_params.collision_margin_m > 0.0;
-  if ((p_.reward == policy::RewardKind::kGoal && p_.reward_params.clearance_weight != 0.0) || margin)
+  const auto& rp = p_.reward_params;
+  const bool margin = rp.collision_margin_m > 0.0;
+  const bool person_margin = rp.person_margin_m > 0.0;
+  if ((p_.reward == policy::RewardKind::kGoal && rp.clearance_weight != 0.0) || margin)
     o.clearance_m = sim_->clearance_m();
+  if (person_margin) o.person_clearance_m = sim_->person_clearance_m();
   EnvStep s;
   s.outcome = sim::to_string(r.outcome);
-  if (margin && !o.collided && !o.reached_goal && o.clearance_m < p_.reward_params.collision_margin_m) {
+  const bool within = (margin && o.clearance_m < rp.collision_margin_m) ||
+                      (person_margin && o.person_clearance_m < rp.person_margin_m);
+  if (within && !o.collided && !o.reached_goal) {
     o.collided = true;
     s.outcome = "margin";  // a collision to the learner; logs keep it apart from contact
   }

@@ -258,6 +258,16 @@ struct Simulator::Impl : sensors::RayCaster {
     return q.hit;
   }
 
+  double person_clearance() const {
+    const b2Vec2 c = robot->GetPosition();
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [index, body] : people)
+      for (const b2Fixture* f = body->GetFixtureList(); f; f = f->GetNext())
+        best = std::min(best, detail::disc_distance({c.x, c.y}, world.robot.radius_m,
+                                                    *f->GetShape(), body->GetTransform()));
+    return best;
+  }
+
   double clearance() const {
     const b2Vec2 c = robot->GetPosition();
     double best = std::numeric_limits<double>::infinity();
@@ -350,6 +360,7 @@ const GroundTruth& Simulator::ground_truth() const { return impl_->truth; }
 const sensors::LaserScan& Simulator::scan() const { return impl_->scan; }
 const sensors::OdometryReading& Simulator::odometry() const { return impl_->odometry.reading(); }
 double Simulator::clearance_m() const { return impl_->clearance(); }
+double Simulator::person_clearance_m() const { return impl_->person_clearance(); }
 
 void Simulator::cast_all(const Vec2& origin, double dir_x, double dir_y, double max_range_m,
                          std::vector<sensors::SurfaceHit>& hits) const {

@@ -127,5 +127,47 @@ TEST(TrainingEnv, CollisionMarginEndsTheEpisodeBeforeContact) {
   EXPECT_GT(margin_clearance, 0.2 - 0.4 * 0.2 - 1e-9);  // fired on the first step inside
 }
 
+// A person walking at the robot, and a wall ahead: the person margin fires on the person
+// only, well before contact; without it the person's contact ends the episode.
+TEST(TrainingEnv, PersonMarginKeepsThePersonAtADistanceButNotTheWalls) {
+  sim::WorldSpec w = empty_room();
+  w.robot.start = {1.0, 1.5, 0.0};
+  w.max_steps = 200;
+  sim::ObstacleSpec person;
+  person.type = sim::ObstacleType::kPerson;
+  person.radius_m = 0.25;
+  person.speed_mps = 0.5;
+  person.path = {{5.5, 1.5}, {0.5, 1.5}};  // along the robot's line, toward it
+  w.obstacles.push_back(person);
+  auto run = [&](double person_margin_m, const sim::WorldSpec& world) {
+    TrainingEnvParams p;
+    p.reward = policy::RewardKind::kPaper;
+    p.observation.with_goal = false;
+    p.reward_params.person_margin_m = person_margin_m;
+    TrainingEnv env(p, world);
+    env.reset(1);
+    EnvStep s;
+    do s = env.step(7);  // 0.2 m/s straight ahead
+    while (!s.terminated && !s.truncated);
+    return std::make_tuple(s.outcome, env.simulator().person_clearance_m(),
+                           env.simulator().clearance_m());
+  };
+  const auto [contact, contact_person_m, contact_m] = run(0.0, w);
+  EXPECT_EQ(contact, "collision");
+  EXPECT_LT(contact_person_m, 0.05);
+  const auto [margin, margin_person_m, margin_m] = run(0.4, w);
+  EXPECT_EQ(margin, "margin");
+  EXPECT_LT(margin_person_m, 0.4);
+  EXPECT_GT(margin_person_m, 0.4 - 0.7 * 0.2 - 1e-9);  // the first step inside (closing 0.7 m/s)
+  EXPECT_DOUBLE_EQ(margin_m, margin_person_m);  // nothing else is nearer
+  // Without the person the same margin lets the robot drive into the wall.
+  sim::WorldSpec no_person = w;
+  no_person.obstacles.clear();
+  const auto [wall, wall_person_m, wall_m] = run(0.4, no_person);
+  EXPECT_EQ(wall, "collision");
+  EXPECT_TRUE(std::isinf(wall_person_m));
+  EXPECT_LT(wall_m, 0.05);
+}
+
 }  // namespace
 }  // namespace activeslam::app

@@ -44,6 +44,9 @@ struct RewardParams {
   /// Like the lidar thresholds of turtlebot3_machine_learning and DRL-robot-navigation, a
   /// margin teaches the policy to leave room for its own errors; evaluation counts contact.
   double collision_margin_m = 0.0;
+  /// The same for walking people only (training only; 0: as collision_margin_m). People walk
+  /// without looking, so the robot has to keep further from them than from a wall.
+  double person_margin_m = 0.0;
 };
 
 struct StepOutcome {
@@ -53,6 +56,7 @@ struct StepOutcome {
   double goal_distance_before_m = 0.0;
   double goal_distance_after_m = 0.0;
   double clearance_m = 1e9;           ///< robot surface to the nearest obstacle, after the step
+  double person_clearance_m = 1e9;    ///< the same to the nearest person
 };
 
 double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p = {});

@@ -77,6 +77,8 @@ class Simulator : public sensors::RayCaster, public sensors::SurfaceCaster {
 
   /// Distance between the robot's surface and the nearest other surface, m.
   double clearance_m() const;
+  /// The same to the nearest walking person's surface; +inf without people.
+  double person_clearance_m() const;
 
   /// Closest hit along a ray through the Box2D world, ignoring the robot; +inf for none.
   double cast_ray(const Vec2& origin, double dir_x, double dir_y,
