@@ -186,18 +186,22 @@ TEST_F(BadModel, UnknownKeysWrongOutputsAndMalformedYaml) {
 TEST_F(BadModel, BadFrameOffsets) {
   const int stack = load_model_card((kModels / "d3qn_goal.yaml").string()).observation.stack;
   const std::string at = "  motion_compensated: true";
+  // Without the shipped card's own frame_offsets, if it has them.
+  std::string card = card_;
+  if (const auto k = card.find("\n  frame_offsets:"); k != std::string::npos)
+    card.erase(k, card.find('\n', k + 1) - k);
   // The right count, but not increasing from 0; then a count that is not the stack's.
   std::string offsets = "[0";
   for (int k = 1; k < stack; ++k) offsets += ", 0";
-  std::string m = load(replace(card_, at, at + "\n  frame_offsets: " + offsets + "]"));
+  std::string m = load(replace(card, at, at + "\n  frame_offsets: " + offsets + "]"));
   EXPECT_NE(m.find("observation.frame_offsets"), std::string::npos) << m;
   EXPECT_NE(m.find("increasing"), std::string::npos) << m;
-  m = load(replace(card_, at, at + "\n  frame_offsets: [0, 1.5]"));
+  m = load(replace(card, at, at + "\n  frame_offsets: [0, 1.5]"));
   EXPECT_NE(m.find("observation.frame_offsets"), std::string::npos) << m;
   // Consecutive offsets are what a card without the key means: it loads.
   std::string consecutive = "[0";
   for (int k = 1; k < stack; ++k) consecutive += ", " + std::to_string(k);
-  EXPECT_EQ(load(replace(card_, at, at + "\n  frame_offsets: " + consecutive + "]")), "");
+  EXPECT_EQ(load(replace(card, at, at + "\n  frame_offsets: " + consecutive + "]")), "");
 }
 
 }  // namespace
