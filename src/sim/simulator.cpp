@@ -258,25 +258,26 @@ struct Simulator::Impl : sensors::RayCaster {
     return q.hit;
   }
 
-  double person_clearance() const {
+  // The robot's surface to the nearest surface of body b (+inf for the robot itself).
+  double distance_to(const b2Body* b) const {
     const b2Vec2 c = robot->GetPosition();
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& [index, body] : people)
-      for (const b2Fixture* f = body->GetFixtureList(); f; f = f->GetNext())
+    for (const b2Fixture* f = b->GetFixtureList(); f; f = f->GetNext())
+      if (f != robot_fixture)
         best = std::min(best, detail::disc_distance({c.x, c.y}, world.robot.radius_m,
-                                                    *f->GetShape(), body->GetTransform()));
+                                                    *f->GetShape(), b->GetTransform()));
     return best;
   }
 
   double clearance() const {
-    const b2Vec2 c = robot->GetPosition();
     double best = std::numeric_limits<double>::infinity();
-    for (const b2Body* b = b2->GetBodyList(); b; b = b->GetNext())
-      for (const b2Fixture* f = b->GetFixtureList(); f; f = f->GetNext()) {
-        if (f == robot_fixture) continue;
-        best = std::min(best, detail::disc_distance({c.x, c.y}, world.robot.radius_m,
-                                                    *f->GetShape(), b->GetTransform()));
-      }
+    for (const b2Body* b = b2->GetBodyList(); b; b = b->GetNext()) best = std::min(best, distance_to(b));
+    return best;
+  }
+
+  double person_clearance() const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [index, body] : people) best = std::min(best, distance_to(body));
     return best;
   }
 
