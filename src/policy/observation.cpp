@@ -85,13 +85,14 @@ std::vector<float> ObservationBuilder::sectors(const sensors::LaserScan& scan,
 const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& scan,
                                                    const Pose2& X_RL, const Pose2& X_WR,
                                                    const Vec2& goal_W, const Pose2* X_FR) {
+  const Pose2& X_F = X_FR ? *X_FR : X_WR;
+  const int depth = offsets_.back() + 1;
   if (p_.motion_compensated) {
     // The returns within clip range as points in the fixed frame F; a too-close beam (-inf)
     // as a point 1 mm out along its beam, which reads ~0 m in its sector like the plain
     // sectors' 0.
     std::vector<Vec2> pts;
     pts.reserve(scan.ranges_m.size());
-    const Pose2& X_F = X_FR ? *X_FR : X_WR;
     const Pose2 X_FL = X_F * X_RL;
     for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
       double r = scan.ranges_m[i];
@@ -100,19 +101,16 @@ const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& sca
       const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
       pts.push_back(X_FL.transform(Vec2{r * std::cos(a), r * std::sin(a)}));
     }
-    push_frame(points_F_, std::move(pts), offsets_.back() + 1);
-    obs_.clear();
-    for (int k : offsets_) {
-      const auto fr = pool(points_F_[static_cast<size_t>(k)], X_F);
-      obs_.insert(obs_.end(), fr.begin(), fr.end());
-    }
+    push_frame(points_F_, std::move(pts), depth);
   } else {
-    push_frame(frames_, sectors(scan, X_RL), offsets_.back() + 1);
-    obs_.clear();
-    for (int k : offsets_) {
-      const auto& fr = frames_[static_cast<size_t>(k)];
-      obs_.insert(obs_.end(), fr.begin(), fr.end());
-    }
+    push_frame(frames_, sectors(scan, X_RL), depth);
+  }
+  obs_.clear();
+  for (int k : offsets_) {
+    const size_t i = static_cast<size_t>(k);
+    // Compensated frames are pooled from the newest pose, only those the observation takes.
+    const std::vector<float> fr = p_.motion_compensated ? pool(points_F_[i], X_F) : frames_[i];
+    obs_.insert(obs_.end(), fr.begin(), fr.end());
   }
   if (p_.with_goal) {
     const Vec2 g = X_WR.inverse().transform(goal_W);

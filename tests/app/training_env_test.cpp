@@ -19,6 +19,15 @@ sim::WorldSpec empty_room() {
   return w;
 }
 
+// The paper reward without a goal in the observation, with these reward parameters.
+TrainingEnvParams paper_params(const policy::RewardParams& r) {
+  TrainingEnvParams p;
+  p.reward = policy::RewardKind::kPaper;
+  p.observation.with_goal = false;
+  p.reward_params = r;
+  return p;
+}
+
 TEST(TrainingEnv, GoalsEndOnlyGoalRewardEpisodes) {
   for (auto kind : {policy::RewardKind::kGoal, policy::RewardKind::kPaper}) {
     TrainingEnvParams p;
@@ -99,10 +108,9 @@ TEST(TrainingEnv, CollisionMarginEndsTheEpisodeBeforeContact) {
   w.goal.position = {1.0, 1.5};
   w.max_steps = 200;
   auto run = [&](double margin_m, double* clearance_at_end) {
-    TrainingEnvParams p;
-    p.reward = policy::RewardKind::kPaper;
-    p.observation.with_goal = false;
-    p.reward_params.collision_margin_m = margin_m;
+    policy::RewardParams r;
+    r.collision_margin_m = margin_m;
+    const TrainingEnvParams p = paper_params(r);
     TrainingEnv env(p, w);
     env.reset(1);
     EnvStep s;
@@ -140,10 +148,9 @@ TEST(TrainingEnv, PersonMarginKeepsThePersonAtADistanceButNotTheWalls) {
   person.path = {{5.5, 1.5}, {0.5, 1.5}};  // along the robot's line, toward it
   w.obstacles.push_back(person);
   auto run = [&](double person_margin_m, const sim::WorldSpec& world) {
-    TrainingEnvParams p;
-    p.reward = policy::RewardKind::kPaper;
-    p.observation.with_goal = false;
-    p.reward_params.person_margin_m = person_margin_m;
+    policy::RewardParams r;
+    r.person_margin_m = person_margin_m;
+    const TrainingEnvParams p = paper_params(r);
     TrainingEnv env(p, world);
     env.reset(1);
     EnvStep s;

@@ -19,7 +19,7 @@ struct ObservationParams {
   /// How many control steps back each stacked frame is, newest first (size stack, starting
   /// at 0, increasing); empty: 0, 1, ..., stack - 1. Spaced-out offsets (0, 1, 2, 4, 8) give
   /// a walking person's track over a longer time at the same input size.
-  std::vector<int> frame_offsets;
+  std::vector<int> frame_offsets{};
   bool with_goal = true;          ///< append goal distance and bearing
   double goal_distance_max_m = 8.0;  ///< distance / this, clipped to 1
   /// Older frames re-projected into the current robot frame with the pose given to push():
@@ -57,8 +57,10 @@ class ObservationBuilder {
  private:
   ObservationParams p_;
   std::vector<int> offsets_;  ///< frame_offsets, or 0..stack-1
-  std::deque<std::vector<float>> frames_;   ///< the last offsets_.back() + 1 frames' sectors
-  std::deque<std::vector<Vec2>> points_F_;  ///< motion_compensated: their returns in the fixed frame
+  /// The last offsets_.back() + 1 frames: their sectors, or (motion_compensated) their returns
+  /// in the fixed frame.
+  std::deque<std::vector<float>> frames_;
+  std::deque<std::vector<Vec2>> points_F_;
   std::vector<float> pool(const std::vector<Vec2>& points_F, const Pose2& X_FR) const;
   std::vector<float> obs_;
 };
