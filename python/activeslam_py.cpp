@@ -32,8 +32,10 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
     else if (k == "static_min") r.static_min = kv.second.cast<int>();
     else if (k == "static_max") r.static_max = kv.second.cast<int>();
     else if (k == "person_speed_max_mps") r.person_speed_max_mps = kv.second.cast<double>();
+    else if (k == "person_route_half_min_m") r.person_route_half_min_m = kv.second.cast<double>();
     else throw std::invalid_argument("unknown random-world parameter '" + k + "' (known: people_min, "
-                                     "people_max, static_min, static_max, person_speed_max_mps)");
+                                     "people_max, static_min, static_max, person_speed_max_mps, "
+                                     "person_route_half_min_m)");
   }
   for (const auto& kv : reward_params) {
     const std::string k = py::str(kv.first);

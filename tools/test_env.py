@@ -100,6 +100,21 @@ def test_frame_offsets_reach_back_that_many_steps():
         assert "frame_offsets" in str(e)
 
 
+def test_person_route_length_reaches_the_world_generator():
+    # People on the same seed's worlds walk shorter routes: they turn round within the first
+    # 100 steps somewhere, so some observation differs; a bad value is refused by name.
+    def run(**random_world):
+        vec = activeslam_py.VecEnv(8, world="", seed=5, random_world=dict(people_min=1, **random_world))
+        return np.concatenate([vec.reset()] + [vec.step([2] * 8)[0] for _ in range(100)])
+    assert np.array_equal(run(), run(person_route_half_min_m=1.0))
+    assert not np.array_equal(run(), run(person_route_half_min_m=0.3))
+    try:
+        run(person_route_half_min_m=0.0)
+        raise AssertionError("accepted a zero route")
+    except ValueError as e:
+        assert "person_route_half_min_m" in str(e)
+
+
 def test_bad_input_is_a_clear_error():
     env = ActiveSlamEnv(world="four_static")
     env.reset(seed=0)

@@ -59,6 +59,8 @@ class Settings:
     people_min: int = 1             # walking people per training world, inclusive range
     people_max: int = 2
     person_speed_max_mps: float = 0.6  # training people walk 0.3..this (the test worlds: 0.6)
+    person_route_half_min_m: float = 1.0  # training people's routes are 2 x (this..2.5) m long
+                                          # (the test worlds: 2..5 m); shorter: more turns
     init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
     sectors: int = 72               # lidar sectors of 5 deg (observation)
     stack: int = 3                  # stacked frames (observation)
@@ -136,7 +138,8 @@ def offsets_of(s: "Settings") -> list[int]:
 # differs): a checkpoint without the key was made that way.
 _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
                       collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6,
-                      frame_offsets="", ema_decay=0.0, person_margin_m=0.0)
+                      frame_offsets="", ema_decay=0.0, person_margin_m=0.0,
+                      person_route_half_min_m=1.0)
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -335,7 +338,8 @@ def reward_params(s: Settings, training: bool = True) -> dict:
 
 def random_world(s: Settings) -> dict:
     return dict(people_min=s.people_min, people_max=s.people_max,
-                person_speed_max_mps=s.person_speed_max_mps)
+                person_speed_max_mps=s.person_speed_max_mps,
+                person_route_half_min_m=s.person_route_half_min_m)
 
 
 def make_envs(s: Settings, n: int, seed: int, world: dict | None = None, training: bool = True):

@@ -114,7 +114,7 @@ std::optional<WorldSpec> try_generate(const RandomWorldParams& P, Rng& rng,
     const Vec2 mid{start->x + f * (goal->x - start->x), start->y + f * (goal->y - start->y)};
     const double ang = std::atan2(goal->y - start->y, goal->x - start->x) + kPi / 2 +
                        rng.uniform(-0.5, 0.5);
-    const double half = rng.uniform(1.0, 2.5);
+    const double half = rng.uniform(P.person_route_half_min_m, P.person_route_half_max_m);
     ObstacleSpec p;
     p.type = ObstacleType::kPerson;
     p.radius_m = P.person_radius_m;
@@ -150,6 +150,10 @@ std::optional<WorldSpec> try_generate(const RandomWorldParams& P, Rng& rng,
 }  // namespace
 
 WorldSpec generate_random_world(const RandomWorldParams& P, std::uint64_t seed) {
+  if (!(P.person_route_half_min_m > 0.0 && P.person_route_half_min_m <= P.person_route_half_max_m))
+    throw std::invalid_argument("generate_random_world: person_route_half_min_m must be in (0, " +
+                                std::to_string(P.person_route_half_max_m) + "], got " +
+                                std::to_string(P.person_route_half_min_m));
   Rng rng(seed, RngStream::kWorldGenerator);
   for (int attempt = 0; attempt < 50; ++attempt)
     if (auto w = try_generate(P, rng, seed)) return *w;

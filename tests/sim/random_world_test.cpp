@@ -41,6 +41,41 @@ TEST(RandomWorld, SameSeedSameWorldOtherSeedOtherWorld) {
   EXPECT_NE(world_to_yaml(generate_random_world(p, 17)), world_to_yaml(generate_random_world(p, 18)));
 }
 
+// Distance walked between two turns of a person's route.
+double route_length(const ObstacleSpec& o) { return distance(o.path.front(), o.path.back()); }
+
+TEST(RandomWorld, ShorterRoutesTurnPeopleRoundSooner) {
+  RandomWorldParams p;
+  p.people_min = p.people_max = 1;
+  RandomWorldParams short_routes = p;
+  short_routes.person_route_half_min_m = 0.5;
+  short_routes.person_route_half_max_m = 0.8;
+  int n = 0;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    for (const auto& o : generate_random_world(p, seed).obstacles) {
+      if (o.type != ObstacleType::kPerson) continue;
+      EXPECT_GE(route_length(o), 2.0 - 1e-9) << "seed " << seed;
+      EXPECT_LE(route_length(o), 5.0 + 1e-9) << "seed " << seed;
+    }
+    for (const auto& o : generate_random_world(short_routes, seed).obstacles) {
+      if (o.type != ObstacleType::kPerson) continue;
+      EXPECT_GE(route_length(o), 1.0 - 1e-9) << "seed " << seed;
+      EXPECT_LE(route_length(o), 1.6 + 1e-9) << "seed " << seed;
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 30);
+  RandomWorldParams bad = p;
+  bad.person_route_half_min_m = 3.0;  // above the maximum
+  try {
+    generate_random_world(bad, 1);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("person_route_half_min_m"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("3.0"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RandomWorld, ImpossibleParametersFailClearly) {
   RandomWorldParams p;
   p.room_min_m = p.room_max_m = 2.0;

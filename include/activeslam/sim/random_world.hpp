@@ -20,6 +20,10 @@ struct RandomWorldParams {
   double person_radius_m = 0.25;
   double person_speed_min_mps = 0.3;  ///< the paper's dynamic world: 0.6
   double person_speed_max_mps = 0.6;  ///< faster than 1.5x the robot's 0.4 m/s is not avoidable
+  /// Half the length of a person's back-and-forth route, drawn in [min, max]. Shorter routes
+  /// turn people round more often (a training knob: the test worlds keep the defaults).
+  double person_route_half_min_m = 1.0;
+  double person_route_half_max_m = 2.5;
   double gap_m = 0.6;                 ///< free space kept between static obstacles
   double start_goal_clearance_m = 0.5;   ///< beyond the robot's radius: room to turn at 0.2 m/s
   double min_start_goal_distance_m = 3.0;
