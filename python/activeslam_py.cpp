@@ -48,9 +48,12 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
     else if (k == "clearance_weight") p.reward_params.clearance_weight = v;
     else if (k == "collision_margin_m") p.reward_params.collision_margin_m = v;
     else if (k == "person_margin_m") p.reward_params.person_margin_m = v;
+    else if (k == "person_clearance_safe_m") p.reward_params.person_clearance_safe_m = v;
+    else if (k == "person_clearance_weight") p.reward_params.person_clearance_weight = v;
     else throw std::invalid_argument("unknown reward parameter '" + k + "' (known: collision_penalty, "
                                      "progress_weight, arrival_bonus, step_cost, clearance_safe_m, clearance_weight, "
-                                     "collision_margin_m, person_margin_m)");
+                                     "collision_margin_m, person_margin_m, person_clearance_safe_m, "
+                                     "person_clearance_weight)");
   }
   p.world = world;
   if (reward == "paper") p.reward = policy::RewardKind::kPaper;
@@ -170,7 +173,9 @@ PYBIND11_MODULE(activeslam_py, m) {
         py::arg("collision_penalty") = d.collision_penalty, py::arg("progress_weight") = d.progress_weight,
         py::arg("arrival_bonus") = d.arrival_bonus, py::arg("step_cost") = d.step_cost,
         py::arg("clearance_safe_m") = d.clearance_safe_m, py::arg("clearance_weight") = d.clearance_weight,
-        py::arg("collision_margin_m") = d.collision_margin_m, py::arg("person_margin_m") = d.person_margin_m);
+        py::arg("collision_margin_m") = d.collision_margin_m, py::arg("person_margin_m") = d.person_margin_m,
+        py::arg("person_clearance_safe_m") = d.person_clearance_safe_m,
+        py::arg("person_clearance_weight") = d.person_clearance_weight);
   }
   m.def("action", [](int i) { const auto& a = policy::action(i); return py::make_tuple(a.v_mps, a.omega_radps); });
   py::class_<app::TrainingEnv>(m, "Env")

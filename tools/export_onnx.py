@@ -105,6 +105,10 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         lines += [f"  progress_weight: {yaml_value(s.progress_weight)}  # per metre closer",
                   f"  arrival_bonus: {yaml_value(s.arrival_bonus)}",
                   f"  step_cost: {yaml_value(s.step_cost)}"]
+        if s.person_clearance_weight != 0:
+            lines += [f"  person_clearance_safe_m: {yaml_value(s.person_clearance_safe_m)}",
+                      f"  person_clearance_weight: {yaml_value(s.person_clearance_weight)}  "
+                      "# per metre inside person_clearance_safe_m, per step"]
     else:
         lines += ["  per_step: \"v cos(omega) dt\"", "  max_steps: 500"]
     if s.collision_margin_m > 0:

@@ -53,6 +53,8 @@ class Settings:
     step_cost: float = -0.01        # goal reward: per step
     clearance_safe_m: float = 0.3   # goal reward: penalise clearance below this (0: off)
     clearance_weight: float = 5.0   # goal reward: per metre inside clearance_safe_m
+    person_clearance_safe_m: float = 1.0  # goal reward: the same term for walking people,
+    person_clearance_weight: float = 0.0  # with its own reach (0: off)
     collision_margin_m: float = 0.0  # training's collision detector fires this far from contact
                                      # (0: contact); validation and evaluation count contact
     person_margin_m: float = 0.0    # the same for walking people only (0: as collision_margin_m)
@@ -139,7 +141,8 @@ def offsets_of(s: "Settings") -> list[int]:
 _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
                       collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6,
                       frame_offsets="", ema_decay=0.0, person_margin_m=0.0,
-                      person_route_half_min_m=1.0)
+                      person_route_half_min_m=1.0, person_clearance_weight=0.0,
+                      person_clearance_safe_m=1.0)
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -332,6 +335,8 @@ def reward_params(s: Settings, training: bool = True) -> dict:
     return dict(collision_penalty=s.collision_penalty, progress_weight=s.progress_weight,
                 arrival_bonus=s.arrival_bonus, step_cost=s.step_cost,
                 clearance_safe_m=s.clearance_safe_m, clearance_weight=s.clearance_weight,
+                person_clearance_safe_m=s.person_clearance_safe_m,
+                person_clearance_weight=s.person_clearance_weight,
                 collision_margin_m=s.collision_margin_m if training else 0.0,
                 person_margin_m=s.person_margin_m if training else 0.0)
 

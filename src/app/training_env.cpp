@@ -71,7 +71,8 @@ EnvStep TrainingEnv::step(int index) {
   const bool person_margin = rp.person_margin_m > 0.0;
   if ((p_.reward == policy::RewardKind::kGoal && rp.clearance_weight != 0.0) || margin)
     o.clearance_m = sim_->clearance_m();
-  if (person_margin) o.person_clearance_m = sim_->person_clearance_m();
+  if (person_margin || (p_.reward == policy::RewardKind::kGoal && rp.person_clearance_weight != 0.0))
+    o.person_clearance_m = sim_->person_clearance_m();
   EnvStep s;
   s.outcome = sim::to_string(r.outcome);
   const bool within = (margin && o.clearance_m < rp.collision_margin_m) ||

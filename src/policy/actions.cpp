@@ -19,6 +19,8 @@ double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p) {
   double r = p.progress_weight * (s.goal_distance_before_m - s.goal_distance_after_m) + p.step_cost;
   if (s.reached_goal) r += p.arrival_bonus;
   if (s.clearance_m < p.clearance_safe_m) r -= p.clearance_weight * (p.clearance_safe_m - s.clearance_m);
+  if (s.person_clearance_m < p.person_clearance_safe_m)
+    r -= p.person_clearance_weight * (p.person_clearance_safe_m - s.person_clearance_m);
   return r;
 }
 

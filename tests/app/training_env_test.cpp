@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace activeslam::app {
 namespace {
@@ -174,6 +176,42 @@ TEST(TrainingEnv, PersonMarginKeepsThePersonAtADistanceButNotTheWalls) {
   EXPECT_EQ(wall, "collision");
   EXPECT_TRUE(std::isinf(wall_person_m));
   EXPECT_LT(wall_m, 0.05);
+}
+
+TEST(TrainingEnv, PersonClearanceTermPenalisesANearPersonNotAFarOne) {
+  // A person walks toward the robot along its line; the goal is beyond the person.
+  sim::WorldSpec w = empty_room();
+  w.goal.position = {5.0, 1.5};
+  sim::ObstacleSpec person;
+  person.type = sim::ObstacleType::kPerson;
+  person.radius_m = 0.25;
+  person.speed_mps = 0.5;
+  person.path = {{5.5, 1.5}, {0.5, 1.5}};
+  w.obstacles.push_back(person);
+  auto rewards = [&](double weight) {
+    TrainingEnvParams p;
+    p.reward_params.person_clearance_weight = weight;
+    TrainingEnv env(p, w);
+    env.reset(1);
+    std::vector<std::pair<double, double>> out;  // (reward, person clearance after the step)
+    for (int k = 0; k < 40; ++k) {
+      const EnvStep s = env.step(7);  // 0.2 m/s straight ahead
+      if (s.terminated) break;
+      out.emplace_back(s.reward, env.simulator().person_clearance_m());
+    }
+    return out;
+  };
+  const auto off = rewards(0.0), on = rewards(0.5);
+  ASSERT_EQ(off.size(), on.size());
+  int near = 0;
+  for (size_t k = 0; k < on.size(); ++k) {
+    const double d = on[k].second;
+    const double expected = d < 1.0 ? 0.5 * (1.0 - d) : 0.0;
+    EXPECT_NEAR(off[k].first - on[k].first, expected, 1e-9) << "step " << k << ", person at " << d;
+    near += d < 1.0;
+  }
+  EXPECT_GT(near, 3);  // the person came inside the term's reach before contact
+  EXPECT_LT(near, static_cast<int>(on.size()));
 }
 
 }  // namespace

@@ -54,5 +54,20 @@ TEST(Rewards, GoalRewardPenalisesClearanceInsideTheMarginOnly) {
   EXPECT_NEAR(reward(RewardKind::kGoal, s, off), -0.01, 1e-12);
 }
 
+TEST(Rewards, PersonClearanceTermReachesFurtherAndOnlyForPeople) {
+  StepOutcome s;
+  s.goal_distance_before_m = s.goal_distance_after_m = 2.0;
+  s.clearance_m = s.person_clearance_m = 0.6;  // a person 0.6 m away, nothing nearer
+  RewardParams p;
+  EXPECT_NEAR(reward(RewardKind::kGoal, s, p), -0.01, 1e-12);  // off by default
+  p.person_clearance_weight = 0.5;
+  EXPECT_NEAR(reward(RewardKind::kGoal, s, p), -0.01 - 0.5 * (1.0 - 0.6), 1e-12);
+  s.person_clearance_m = 1.2;  // the 0.6 m is a wall: only the (0.3 m) wall term would apply
+  EXPECT_NEAR(reward(RewardKind::kGoal, s, p), -0.01, 1e-12);
+  s.v_mps = 0.2;
+  s.person_clearance_m = 0.1;
+  EXPECT_NEAR(reward(RewardKind::kPaper, s, p), 0.2 * 0.2, 1e-12);  // the paper's, untouched
+}
+
 }  // namespace
 }  // namespace activeslam::policy

@@ -39,6 +39,11 @@ struct RewardParams {
   /// collision penalty alone arrives too late to teach keeping a margin.
   double clearance_safe_m = 0.3;
   double clearance_weight = 5.0;      ///< per metre inside clearance_safe_m
+  /// goal: the same term for walking people, with its own reach (0 weight switches it off).
+  /// A person can turn round and walk back at 0.6 m/s, faster than the robot drives and it
+  /// cannot stop, so the room to keep from people is wider than from a wall.
+  double person_clearance_safe_m = 1.0;
+  double person_clearance_weight = 0.0;  ///< per metre inside person_clearance_safe_m
   /// Both rewards, training only: the collision detector fires (the penalty, the end of the
   /// episode) when the robot's surface comes closer than this to an obstacle; 0 is contact.
   /// Like the lidar thresholds of turtlebot3_machine_learning and DRL-robot-navigation, a
