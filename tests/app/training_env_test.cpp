@@ -30,6 +30,16 @@ TrainingEnvParams paper_params(const policy::RewardParams& r) {
   return p;
 }
 
+// A person walking at 0.5 m/s along the line of empty_room()'s robot, toward it.
+sim::ObstacleSpec person_walking_at_the_robot() {
+  sim::ObstacleSpec person;
+  person.type = sim::ObstacleType::kPerson;
+  person.radius_m = 0.25;
+  person.speed_mps = 0.5;
+  person.path = {{5.5, 1.5}, {0.5, 1.5}};
+  return person;
+}
+
 TEST(TrainingEnv, GoalsEndOnlyGoalRewardEpisodes) {
   for (auto kind : {policy::RewardKind::kGoal, policy::RewardKind::kPaper}) {
     TrainingEnvParams p;
@@ -143,12 +153,7 @@ TEST(TrainingEnv, PersonMarginKeepsThePersonAtADistanceButNotTheWalls) {
   sim::WorldSpec w = empty_room();
   w.robot.start = {1.0, 1.5, 0.0};
   w.max_steps = 200;
-  sim::ObstacleSpec person;
-  person.type = sim::ObstacleType::kPerson;
-  person.radius_m = 0.25;
-  person.speed_mps = 0.5;
-  person.path = {{5.5, 1.5}, {0.5, 1.5}};  // along the robot's line, toward it
-  w.obstacles.push_back(person);
+  w.obstacles.push_back(person_walking_at_the_robot());
   auto run = [&](double person_margin_m, const sim::WorldSpec& world) {
     policy::RewardParams r;
     r.person_margin_m = person_margin_m;
@@ -179,15 +184,10 @@ TEST(TrainingEnv, PersonMarginKeepsThePersonAtADistanceButNotTheWalls) {
 }
 
 TEST(TrainingEnv, PersonClearanceTermPenalisesANearPersonNotAFarOne) {
-  // A person walks toward the robot along its line; the goal is beyond the person.
+  // The goal is beyond the person.
   sim::WorldSpec w = empty_room();
   w.goal.position = {5.0, 1.5};
-  sim::ObstacleSpec person;
-  person.type = sim::ObstacleType::kPerson;
-  person.radius_m = 0.25;
-  person.speed_mps = 0.5;
-  person.path = {{5.5, 1.5}, {0.5, 1.5}};
-  w.obstacles.push_back(person);
+  w.obstacles.push_back(person_walking_at_the_robot());
   auto rewards = [&](double weight) {
     TrainingEnvParams p;
     p.reward_params.person_clearance_weight = weight;
