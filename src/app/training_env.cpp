@@ -9,11 +9,13 @@ namespace activeslam::app {
 
 TrainingEnv::TrainingEnv(const TrainingEnvParams& params)
     : p_(params), builder_(params.observation) {
+  policy::validate_reward_params(p_.reward_params);
   if (!p_.world.empty()) fixed_world_ = sim::load_world_file(sim::resolve_world_path(p_.world));
 }
 
 TrainingEnv::TrainingEnv(const TrainingEnvParams& params, const sim::WorldSpec& world)
     : p_(params), fixed_world_(world), builder_(params.observation) {
+  policy::validate_reward_params(p_.reward_params);
   sim::validate_world(world);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace activeslam::policy {
 
@@ -11,6 +12,18 @@ const Action& action(int index) {
     throw std::out_of_range("action index " + std::to_string(index) + " is not in [0, " +
                             std::to_string(kNumActions) + ")");
   return kActions[static_cast<size_t>(index)];
+}
+
+void validate_reward_params(const RewardParams& p) {
+  const std::pair<const char*, double> fields[] = {
+      {"clearance_safe_m", p.clearance_safe_m}, {"clearance_weight", p.clearance_weight},
+      {"collision_margin_m", p.collision_margin_m}, {"person_margin_m", p.person_margin_m},
+      {"person_clearance_safe_m", p.person_clearance_safe_m},
+      {"person_clearance_weight", p.person_clearance_weight}};
+  for (const auto& [name, v] : fields)
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw std::invalid_argument(std::string("reward parameter ") + name +
+                                  " must be finite and >= 0, got " + std::to_string(v));
 }
 
 double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p) {

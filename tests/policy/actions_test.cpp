@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "activeslam/policy/actions.hpp"
 
@@ -67,6 +69,18 @@ TEST(Rewards, PersonClearanceTermReachesFurtherAndOnlyForPeople) {
   s.v_mps = 0.2;
   s.person_clearance_m = 0.1;
   EXPECT_NEAR(reward(RewardKind::kPaper, s, p), 0.2 * 0.2, 1e-12);  // the paper's, untouched
+  EXPECT_NO_THROW(validate_reward_params(p));
+  p.person_clearance_weight = -0.5;  // would pay for closing in on a person
+  try {
+    validate_reward_params(p);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("person_clearance_weight"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-0.5"), std::string::npos) << e.what();
+  }
+  p.person_clearance_weight = 0.5;
+  p.collision_margin_m = std::nan("");
+  EXPECT_THROW(validate_reward_params(p), std::invalid_argument);
 }
 
 }  // namespace

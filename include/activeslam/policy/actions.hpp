@@ -66,4 +66,8 @@ struct StepOutcome {
 
 double reward(RewardKind kind, const StepOutcome& s, const RewardParams& p = {});
 
+/// Throws std::invalid_argument naming the field and value if a margin, reach or clearance
+/// weight is negative or not finite (a negative weight would reward closing in).
+void validate_reward_params(const RewardParams& p);
+
 }  // namespace activeslam::policy
