@@ -20,7 +20,8 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
                                    const py::dict& random_world = {},
                                    bool motion_compensated = false,
                                    const std::string& sensor = "lidar",
-                                   const std::vector<int>& frame_offsets = {}) {
+                                   const std::vector<int>& frame_offsets = {},
+                                   double clip_range_m = policy::ObservationParams{}.clip_range_m) {
   app::TrainingEnvParams p;
   if (sensor == "camera") p.camera = true;
   else if (sensor != "lidar") throw std::invalid_argument("sensor must be 'lidar' or 'camera', got '" + sensor + "'");
@@ -64,6 +65,7 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
   p.observation.with_goal = with_goal;
   p.observation.motion_compensated = motion_compensated;
   p.observation.frame_offsets = frame_offsets;
+  p.observation.clip_range_m = clip_range_m;
   return p;
 }
 
@@ -181,13 +183,15 @@ PYBIND11_MODULE(activeslam_py, m) {
   py::class_<app::TrainingEnv>(m, "Env")
       .def(py::init([](const std::string& world, const std::string& reward, int sectors,
                        int stack, bool with_goal, bool motion_compensated, const std::string& sensor,
-                       const std::vector<int>& frame_offsets) {
+                       const std::vector<int>& frame_offsets, double clip_range_m) {
              return std::make_unique<app::TrainingEnv>(make_params(
-                 world, reward, sectors, stack, with_goal, {}, {}, motion_compensated, sensor, frame_offsets));
+                 world, reward, sectors, stack, with_goal, {}, {}, motion_compensated, sensor, frame_offsets,
+                 clip_range_m));
            }),
            py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("motion_compensated") = false,
-           py::arg("sensor") = "lidar", py::arg("frame_offsets") = std::vector<int>{})
+           py::arg("sensor") = "lidar", py::arg("frame_offsets") = std::vector<int>{},
+           py::arg("clip_range_m") = policy::ObservationParams{}.clip_range_m)
       .def_property_readonly("observation_size", &app::TrainingEnv::observation_size)
       .def("reset", [](app::TrainingEnv& e, std::uint64_t seed) { return to_array(e.reset(seed)); },
            py::arg("seed"))
@@ -199,17 +203,18 @@ PYBIND11_MODULE(activeslam_py, m) {
       .def(py::init([](int n, const std::string& world, const std::string& reward, int sectors,
                        int stack, bool with_goal, std::uint64_t seed, const py::dict& reward_params,
                        const py::dict& random_world, bool motion_compensated, const std::string& sensor,
-                       const std::vector<int>& frame_offsets) {
+                       const std::vector<int>& frame_offsets, double clip_range_m) {
              return std::make_unique<VecEnv>(
                  n, make_params(world, reward, sectors, stack, with_goal, reward_params, random_world,
-                                motion_compensated, sensor, frame_offsets),
+                                motion_compensated, sensor, frame_offsets, clip_range_m),
                  seed);
            }),
            py::arg("n"), py::arg("world") = "", py::arg("reward") = "goal", py::arg("sectors") = 24,
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("seed") = 0,
            py::arg("reward_params") = py::dict(), py::arg("random_world") = py::dict(),
            py::arg("motion_compensated") = false, py::arg("sensor") = "lidar",
-           py::arg("frame_offsets") = std::vector<int>{})
+           py::arg("frame_offsets") = std::vector<int>{},
+           py::arg("clip_range_m") = policy::ObservationParams{}.clip_range_m)
       .def("reset", &VecEnv::reset)
       .def("step", &VecEnv::step, "-> (observations, rewards, terminated, truncated, outcomes)")
       .def("final_observation", &VecEnv::final_observation, py::arg("index"))

@@ -138,7 +138,7 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
         "observation:",
         f"  size: {n_obs}",
         f"  sectors: {s.sectors}",
-        "  clip_range_m: 3.5",
+        f"  clip_range_m: {s.clip_range_m}",
         f"  stack: {s.stack}",
     ] + ([f"  frame_offsets: [{', '.join(map(str, offsets))}]"] if offsets else []) + [
         f"  with_goal: {yaml_value(s.reward == 'goal')}",

@@ -10,8 +10,8 @@ trap 'rm -rf "$T"' EXIT
 export ACTIVESLAM_BUILD_DIR="$BUILD"
 for algo in dqn ddqn d3qn; do
   # ddqn with prioritised replay, so that both replay buffers run; dqn with spaced-out frames;
-  # d3qn with the weights' moving average
-  extra=(); [ $algo = ddqn ] && extra=(--prioritized); [ $algo = dqn ] && extra=(--frame-offsets 0,1,3)
+  # d3qn with the weights' moving average; dqn also with a longer lidar clip
+  extra=(); [ $algo = ddqn ] && extra=(--prioritized); [ $algo = dqn ] && extra=(--frame-offsets 0,1,3 --clip-range-m 6)
   [ $algo = d3qn ] && extra=(--ema-decay 0.99)
   "$PY" "$ROOT/tools/train_dqn.py" --algo $algo "${extra[@]}" --total-steps 3000 --learning-starts 500 \
       --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
@@ -30,6 +30,8 @@ mkdir "$T/models"
 "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" --name smoke_d3qn --out-dir "$T/models"
 "$PY" "$ROOT/tools/export_onnx.py" "$T/dqn/q.pt" --name smoke_dqn --out-dir "$T/models"
 grep -q "frame_offsets: \[0, 1, 3\]" "$T/models/smoke_dqn.yaml"
+grep -q "clip_range_m: 6.0" "$T/models/smoke_dqn.yaml"
+grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
 for m in smoke_d3qn smoke_dqn; do
   # OpenCV DNN against PyTorch's Q-values on the exported reference inputs, then episodes.
   "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --parity | tee "$T/$m.parity"

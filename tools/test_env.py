@@ -100,6 +100,21 @@ def test_frame_offsets_reach_back_that_many_steps():
         assert "frame_offsets" in str(e)
 
 
+def test_clip_range_reaches_the_observation():
+    # The same seed's scan read through a 3.5 m and a 12 m clip: every sector agrees once
+    # both are turned back into metres and clipped at 3.5 m, and some sector sees past 3.5 m.
+    near, far = (activeslam_py.VecEnv(1, world="four_static", sectors=36, stack=1, seed=5,
+                                      with_goal=False, reward="paper", clip_range_m=c).reset()[0]
+                 for c in (3.5, 12.0))
+    assert np.allclose(near * 3.5, np.minimum(far * 12.0, 3.5), atol=1e-5)
+    assert (far * 12.0 > 3.6).any() and (near == 1.0).any()
+    try:
+        activeslam_py.VecEnv(1, world="", clip_range_m=-1.0)
+        raise AssertionError("accepted a negative clip range")
+    except ValueError as e:
+        assert "clip_range_m -1" in str(e)
+
+
 def test_person_route_length_reaches_the_world_generator():
     # People on the same seed's worlds walk shorter routes: they turn round within the first
     # 100 steps somewhere, so some observation differs; a bad value is refused by name.

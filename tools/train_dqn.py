@@ -69,6 +69,8 @@ class Settings:
     frame_offsets: str = ""         # steps back of each stacked frame, e.g. "0,1,2,4,8" (sets
                                     # stack); empty: consecutive frames 0..stack-1
     motion_compensated: bool = True  # older frames re-projected into the current robot frame
+    clip_range_m: float = 3.5       # lidar ranges are clipped here and divided by it (observation;
+                                    # the Rplidar A2 sees 12 m)
     sensor: str = "lidar"           # lidar | camera (the pseudo-scan of the camera's true depth,
                                     # 57 deg ahead; deployed on the FCRN's predicted depth)
     hidden: int = 256               # width of the two shared hidden layers
@@ -142,7 +144,7 @@ _BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prior
                       collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6,
                       frame_offsets="", ema_decay=0.0, person_margin_m=0.0,
                       person_route_half_min_m=1.0, person_clearance_weight=0.0,
-                      person_clearance_safe_m=1.0)
+                      person_clearance_safe_m=1.0, clip_range_m=3.5)
 
 
 def settings_of(checkpoint: dict) -> Settings:
@@ -355,7 +357,7 @@ def make_envs(s: Settings, n: int, seed: int, world: dict | None = None, trainin
                                 reward_params=reward_params(s, training),
                                 random_world=random_world(s) if world is None else world,
                                 motion_compensated=s.motion_compensated, sensor=s.sensor,
-                                frame_offsets=offsets_of(s))
+                                frame_offsets=offsets_of(s), clip_range_m=s.clip_range_m)
 
 
 def validation_world(s: Settings) -> dict:

@@ -24,8 +24,11 @@ void push_frame(std::deque<Frame>& stack, Frame frame, int depth) {
 
 ObservationBuilder::ObservationBuilder(const ObservationParams& p) : p_(p) {
   if (p.sectors < 1 || p.stack < 1 || !(p.clip_range_m > 0) || !(p.goal_distance_max_m > 0))
-    throw std::invalid_argument("ObservationParams: sectors and stack must be >= 1, "
-                                "clip_range_m and goal_distance_max_m > 0");
+    throw std::invalid_argument("ObservationParams: sectors and stack must be >= 1, clip_range_m and "
+                                "goal_distance_max_m > 0, got sectors " + std::to_string(p.sectors) +
+                                ", stack " + std::to_string(p.stack) + ", clip_range_m " +
+                                std::to_string(p.clip_range_m) + ", goal_distance_max_m " +
+                                std::to_string(p.goal_distance_max_m));
   if (p.frame_offsets.empty()) {
     for (int k = 0; k < p.stack; ++k) offsets_.push_back(k);
   } else {
