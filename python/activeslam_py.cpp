@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <deque>
 
 #include "activeslam/app/camera_frames.hpp"
 #include "activeslam/app/training_env.hpp"
@@ -105,14 +106,22 @@ class VecEnv {
     if (n < 1) throw std::invalid_argument("VecEnv needs at least one environment");
     for (int i = 0; i < n; ++i) envs_.emplace_back(std::make_unique<app::TrainingEnv>(p));
     final_.resize(static_cast<size_t>(n));
+    final_seed_.assign(static_cast<size_t>(n), 0);
+    seed_.assign(static_cast<size_t>(n), 0);
     next_seed_ = seed;
   }
+  // World seeds the next resets take, in order, before fresh ones: how a trainer replays
+  // worlds it failed on. Fresh seeds continue where they left off.
+  void queue_seeds(const std::vector<std::uint64_t>& seeds) {
+    queued_.insert(queued_.end(), seeds.begin(), seeds.end());
+  }
+  size_t queued() const { return queued_.size(); }
   py::array_t<float> reset() {
     py::array_t<float> obs({static_cast<py::ssize_t>(envs_.size()),
                             static_cast<py::ssize_t>(envs_[0]->observation_size())});
     auto o = obs.mutable_unchecked<2>();
     for (size_t i = 0; i < envs_.size(); ++i) {
-      const auto v = envs_[i]->reset(next_seed_++);
+      const auto v = reset_one(i);
       for (size_t k = 0; k < v.size(); ++k) o(i, k) = v[k];
     }
     return obs;
@@ -141,7 +150,8 @@ class VecEnv {
       // first of the next episode, and the finished one's last is kept for final_observation.
       if (s.terminated || s.truncated) {
         final_[i] = s.observation;
-        s.observation = envs_[i]->reset(next_seed_++);
+        final_seed_[i] = seed_[i];
+        s.observation = reset_one(i);
       }
       for (size_t k = 0; k < s.observation.size(); ++k) o(i, k) = s.observation[k];
     }
@@ -156,11 +166,28 @@ class VecEnv {
       throw std::logic_error("environment " + std::to_string(i) + " has not finished an episode");
     return to_array(final_[static_cast<size_t>(i)]);
   }
+  // The world seed of environment i's most recent finished episode.
+  std::uint64_t final_seed(int i) const {
+    (void)final_observation(i);  // the same index and "finished" checks
+    return final_seed_[static_cast<size_t>(i)];
+  }
   int size() const { return static_cast<int>(envs_.size()); }
 
  private:
+  std::vector<float> reset_one(size_t i) {
+    if (!queued_.empty()) {
+      seed_[i] = queued_.front();
+      queued_.pop_front();
+    } else {
+      seed_[i] = next_seed_++;
+    }
+    return envs_[i]->reset(seed_[i]);
+  }
+
   std::vector<std::unique_ptr<app::TrainingEnv>> envs_;
   std::vector<std::vector<float>> final_;
+  std::vector<std::uint64_t> seed_, final_seed_;  // world seed of the current / last finished episode
+  std::deque<std::uint64_t> queued_;
   std::uint64_t next_seed_ = 0;
 };
 
@@ -218,6 +245,11 @@ PYBIND11_MODULE(activeslam_py, m) {
       .def("reset", &VecEnv::reset)
       .def("step", &VecEnv::step, "-> (observations, rewards, terminated, truncated, outcomes)")
       .def("final_observation", &VecEnv::final_observation, py::arg("index"))
+      .def("final_seed", &VecEnv::final_seed, py::arg("index"),
+           "the world seed of environment index's most recent finished episode")
+      .def("queue_seeds", &VecEnv::queue_seeds, py::arg("seeds"),
+           "world seeds for the next resets to take, in order, before fresh ones")
+      .def_property_readonly("queued", &VecEnv::queued)
       .def_property_readonly("num_envs", &VecEnv::size);
   m.def("render_frames", &render_frames, py::arg("n"), py::arg("seed"), py::arg("every") = 4,
         py::arg("people_max") = 2,

@@ -79,6 +79,41 @@ def test_vector_env_elements_are_their_own():
         assert env.step([0, 2, 4][i])[1] == rew[i]
 
 
+def test_queued_seeds_replay_a_world_before_fresh_ones():
+    # A trainer replays a world it failed on by queueing the finished episode's seed.
+    vec = activeslam_py.VecEnv(2, world="", seed=500)
+    first = vec.reset()
+    assert vec.queued == 0
+    for _ in range(600):
+        _, _, term, trunc, _ = vec.step([0, 9])
+        if (term | trunc).any():
+            break
+    i = int(np.flatnonzero(term | trunc)[0])
+    fresh_next = 502 + int((term | trunc).sum())  # those resets took fresh seeds
+    assert vec.final_seed(i) in (500, 501)
+    vec.queue_seeds([vec.final_seed(i), 7])
+    assert vec.queued == 2
+    fresh = [activeslam_py.Env(world="").reset(k) for k in (vec.final_seed(i), 7)]
+    seen = []
+    for _ in range(2000):
+        obs, _, term, trunc, _ = vec.step([0, 9])
+        for j in np.flatnonzero(term | trunc):
+            seen.append(obs[j])
+        if len(seen) >= 3:
+            break
+    assert vec.queued == 0
+    # The two queued worlds come first, in order, as a fresh reset with those seeds gives them;
+    # then the fresh seeds go on where they left off.
+    assert np.array_equal(seen[0], fresh[0]) and np.array_equal(seen[1], fresh[1])
+    assert np.array_equal(seen[2], activeslam_py.Env(world="").reset(fresh_next))
+    assert not np.array_equal(first[0], first[1])
+    try:
+        activeslam_py.VecEnv(1, world="", seed=1).final_seed(0)
+        raise AssertionError("a seed before any episode finished")
+    except RuntimeError as e:
+        assert "has not finished" in str(e)
+
+
 def test_frame_offsets_reach_back_that_many_steps():
     # Frames 0, 2 and 5 steps back: after 6 steps the last block is the frame of step 1, which
     # a consecutive stack of 6 holds as its oldest block.

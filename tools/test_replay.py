@@ -83,6 +83,41 @@ def test_checkpoints_from_before_a_setting_keep_the_value_they_were_trained_with
     assert t.settings_of({"settings": new}).motion_compensated is True
 
 
+def test_failed_worlds_are_replayed_until_a_success_or_replay_max():
+    import collections
+    rng = np.random.default_rng(0)
+    env = t.activeslam_py.VecEnv(1, world="", seed=1000)
+    # The pool (replay_failures 0: nothing is queued): newest failures, retired by a success
+    # or after replay_max replays.
+    s = t.Settings(reward="goal", replay_failures=0.0, replay_pool=3, replay_max=2)
+    pool, pending = collections.OrderedDict(), set()
+    t.replay_failed_world(s, pool, pending, env, rng, 11, "goal")
+    assert not pool
+    for seed, outcome in ((12, "timeout"), (13, "collision"), (14, "collision"), (15, "collision")):
+        t.replay_failed_world(s, pool, pending, env, rng, seed, outcome)
+    assert list(pool.items()) == [(13, 0), (14, 0), (15, 0)]  # 12, the oldest, left
+    pool[13] = 1  # replayed once, failed again: kept, now the newest
+    t.replay_failed_world(s, pool, pending, env, rng, 13, "collision")
+    assert list(pool.items()) == [(14, 0), (15, 0), (13, 1)]
+    pool[13] = 2  # replay_max replays: retired
+    t.replay_failed_world(s, pool, pending, env, rng, 13, "collision")
+    t.replay_failed_world(s, pool, pending, env, rng, 14, "goal")
+    assert list(pool) == [15] and env.queued == 0
+    # Queueing: replay_failures 1 sends a pool world to the next reset, one copy at a time.
+    s = t.Settings(reward="goal", replay_failures=1.0, replay_pool=1, replay_max=2)
+    pool, pending = collections.OrderedDict(), set()
+    t.replay_failed_world(s, pool, pending, env, rng, 30, "collision")
+    assert list(pool.items()) == [(30, 1)] and pending == {30} and env.queued == 1
+    t.replay_failed_world(s, pool, pending, env, rng, 31, "goal")  # 30 still in flight
+    assert list(pool.items()) == [(30, 1)] and env.queued == 1
+    # Paper reward: a collision (or the training margin) is a failure, a timeout the aim.
+    paper = t.Settings(reward="paper")
+    pool = collections.OrderedDict()
+    t.replay_failed_world(paper, pool, set(), env, rng, 21, "timeout")
+    t.replay_failed_world(paper, pool, set(), env, rng, 22, "margin")
+    assert list(pool) == [22]
+
+
 if __name__ == "__main__":
     from testing import run_tests
     run_tests(globals())

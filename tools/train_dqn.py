@@ -17,6 +17,7 @@ evaluation (activeslam_policy_eval) uses seeds from 2^62, which training never r
 from __future__ import annotations
 
 import argparse
+import collections
 import csv
 import dataclasses
 import json
@@ -99,6 +100,11 @@ class Settings:
     ema_decay: float = 0.0          # > 0: also keep an exponential moving average of the weights
                                     # (per update; 0.9995 averages ~2000 updates), validate both,
                                     # and ship whichever scored best (0: off)
+    replay_failures: float = 0.0    # share of training episodes that replay a world the agent
+                                    # recently failed on, from its start (prioritised level
+                                    # replay, Jiang 2021; 0: off, every episode a fresh world)
+    replay_pool: int = 2000         # failed worlds kept for replay, the newest
+    replay_max: int = 3             # a world leaves the pool after this many replays, or a success
     prioritized: bool = False       # proportional prioritised replay (Schaul 2016)
     per_alpha: float = 0.6          # priority = |TD error|^alpha
     per_beta_start: float = 0.4     # importance weights (N P)^-beta, beta rising linearly to 1
@@ -123,6 +129,10 @@ def parse_settings(argv=None) -> Settings:
         p.error(f"--reward must be paper or goal, got '{s.reward}'")
     if s.sensor not in ("lidar", "camera"):
         p.error(f"--sensor must be lidar or camera, got '{s.sensor}'")
+    if not 0.0 <= s.replay_failures <= 1.0:
+        p.error(f"--replay-failures must be in [0, 1], got {s.replay_failures}")
+    if s.replay_pool < 1 or s.replay_max < 1:
+        p.error(f"--replay-pool and --replay-max must be at least 1, got {s.replay_pool} and {s.replay_max}")
     if s.frame_offsets:
         try:
             s.stack = len(offsets_of(s))
@@ -386,6 +396,26 @@ def validate(s: Settings, q: nn.Module) -> dict:
                 score=goal if s.reward == "goal" else 1.0 - collision)
 
 
+def replay_failed_world(s: Settings, pool: "collections.OrderedDict[int, int]", pending: set,
+                        envs, rng: np.random.Generator, world_seed: int, outcome: str) -> None:
+    """Keep a failed episode's world for replay (a success, or replay_max replays, retire it),
+    and with probability replay_failures send one of the pool's worlds to the next reset."""
+    failed = outcome != "goal" if s.reward == "goal" else outcome in ("collision", "margin")
+    pending.discard(world_seed)
+    replays = pool.pop(world_seed, 0)
+    if failed and replays < s.replay_max:
+        pool[world_seed] = replays
+    while len(pool) > s.replay_pool:
+        pool.popitem(last=False)
+    if pool and rng.random() < s.replay_failures:
+        k = list(pool)[int(rng.integers(len(pool)))]
+        # One copy of a world in flight at a time, so its count is that of finished replays.
+        if k not in pending:
+            pool[k] += 1
+            pending.add(k)
+            envs.queue_seeds([k])
+
+
 def make_network(s: Settings, n_obs: int) -> QNetwork:
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn")
 
@@ -412,6 +442,9 @@ def train(s: Settings) -> str:
     nstep = NStep(s.num_envs, s.n_step, s.gamma)
     step, updates, episodes, last_target = 0, 0, 0, 0
     best = dict(score=-1.0, step=0)
+    # Worlds of failed episodes (world seed -> replays queued so far), oldest first.
+    pool: collections.OrderedDict[int, int] = collections.OrderedDict()
+    pending: set[int] = set()  # pool worlds queued or being replayed
     ckpt_path = os.path.join(s.out, "checkpoint.pt")
     if s.resume and os.path.exists(ckpt_path):
         ck = torch.load(ckpt_path, weights_only=False)
@@ -421,6 +454,7 @@ def train(s: Settings) -> str:
         opt.load_state_dict(ck["opt"]); buf.load(ck["buffer"])
         step, updates, episodes, last_target = ck["step"], ck["updates"], ck["episodes"], ck["last_target"]
         best = ck.get("best", best)
+        pool = collections.OrderedDict((int(k), int(v)) for k, v in ck.get("replay_pool", []))
         rng.bit_generator.state = ck["rng"]
         torch.set_rng_state(ck["torch_rng"])
         # Episodes in flight at the checkpoint are not saved: the vector restarts on fresh
@@ -438,7 +472,7 @@ def train(s: Settings) -> str:
     loss_csv, ep_csv = csv.writer(loss_f), csv.writer(ep_f)
     if mode == "w":
         loss_csv.writerow(["step", "update", "loss", "q_mean", "epsilon"])
-        ep_csv.writerow(["step", "episode", "reward", "length", "outcome"])
+        ep_csv.writerow(["step", "episode", "reward", "length", "outcome", "world_seed"])
 
     from tqdm import tqdm
     bar = tqdm(total=s.total_steps, initial=step, disable=not s.progress, unit="step",
@@ -465,10 +499,14 @@ def train(s: Settings) -> str:
         ep_len += 1
         for i in np.flatnonzero(term | trunc):
             episodes += 1
-            ep_csv.writerow([step + i + 1, episodes, f"{ep_reward[i]:.4f}", int(ep_len[i]), outcome[i]])
+            world_seed = envs.final_seed(int(i))
+            ep_csv.writerow([step + i + 1, episodes, f"{ep_reward[i]:.4f}", int(ep_len[i]), outcome[i],
+                             world_seed])
             tb.add_scalar("episode/reward", ep_reward[i], step)
             recent = (recent + [(ep_reward[i], outcome[i])])[-100:]
             ep_reward[i], ep_len[i] = 0.0, 0
+            if s.replay_failures > 0:
+                replay_failed_world(s, pool, pending, envs, rng, world_seed, outcome[i])
         obs = next_obs
         step += s.num_envs
         bar.update(s.num_envs)
@@ -514,7 +552,10 @@ def train(s: Settings) -> str:
             goals = sum(o == "goal" for _, o in recent)
             hits = sum(o == "collision" for _, o in recent)
             bar.set_postfix(R=f"{np.mean([r for r, _ in recent]):.2f}", goal=goals,
-                            coll=hits, eps=f"{eps:.2f}", refresh=False)
+                            coll=hits, eps=f"{eps:.2f}", **({"pool": len(pool)} if s.replay_failures else {}),
+                            refresh=False)
+            if s.replay_failures > 0:
+                tb.add_scalar("train/replay_pool", len(pool), step)
         if s.validation_episodes > 0 and (step % s.validate_steps < s.num_envs or step >= s.total_steps):
             for name, net in [("online", q)] + ([("ema", q_ema)] if q_ema is not None else []):
                 v = validate(s, net)
@@ -536,7 +577,8 @@ def train(s: Settings) -> str:
                             buffer=buf.state(), step=step, updates=updates, episodes=episodes,
                             last_target=last_target, rng=rng.bit_generator.state,
                             torch_rng=torch.get_rng_state(), settings=dataclasses.asdict(s),
-                            best=best, **({"q_ema": q_ema.state_dict()} if q_ema is not None else {})),
+                            best=best, replay_pool=list(pool.items()),
+                            **({"q_ema": q_ema.state_dict()} if q_ema is not None else {})),
                        ckpt_path + ".tmp")
             os.replace(ckpt_path + ".tmp", ckpt_path)  # a kill mid-write keeps the last one
     bar.close()
