@@ -1,7 +1,7 @@
 """Export a trained Q-network (tools/train_dqn.py's q.pt) to ONNX for OpenCV 4.6's DNN module,
 with its model card and parity reference.
 
-  .venv/bin/python tools/export_onnx.py runs/d3qn_goal_s1/q.pt --name d3qn_goal \
+  .venv/bin/python tools/export_onnx.py runs/d3qn_goal_s1/q.pt [more.pt ...] --name d3qn_goal \
       [--evaluation eval.json] [--out-dir models]
 
 writes models/NAME.onnx, models/NAME.yaml (the card the C++ loader checks) and
@@ -13,6 +13,10 @@ aggregation as torch exports it (an [N,1] + [N,10] broadcast), and returns NaN f
 Q = V + A - mean(A) is linear in the streams' last hidden layers, so it folds exactly into one
 linear layer over the two streams' concatenated hidden units: the exported graph is a plain
 MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False).
+
+Several checkpoints of one observation layout export as one network whose Q-values are the
+mean of theirs (an ensemble): the members' layers side by side (the first concatenated, the
+hidden ones block-diagonal) and the mean folded into the last layer, again exact.
 """
 from __future__ import annotations
 
@@ -63,6 +67,47 @@ def fold(q: nn.Module) -> nn.Sequential:
     return nn.Sequential(*layers, hidden, nn.ReLU(), out)
 
 
+def merge(flats: list[nn.Sequential]) -> nn.Sequential:
+    """One plain MLP whose output is the mean of the members' (folded networks of one depth)."""
+    if len(flats) == 1:
+        return flats[0]
+    lins = [[m for m in f if isinstance(m, nn.Linear)] for f in flats]
+    if len({len(ls) for ls in lins}) != 1 or len({len(f) for f in flats}) != 1:
+        raise SystemExit("the ensemble's networks differ in depth; they cannot be merged")
+    k, depth, out = len(flats), len(lins[0]), []
+    for j in range(depth):
+        layer = [ls[j] for ls in lins]
+        if j == 0:  # every member reads the same observation
+            w, b = torch.cat([m.weight for m in layer]), torch.cat([m.bias for m in layer])
+        elif j < depth - 1:
+            w, b = torch.block_diag(*[m.weight for m in layer]), torch.cat([m.bias for m in layer])
+        else:  # the mean of the members' outputs
+            w = torch.cat([m.weight for m in layer], dim=1) / k
+            b = torch.stack([m.bias for m in layer]).mean(dim=0)
+        lin = nn.Linear(w.shape[1], w.shape[0])
+        with torch.no_grad():
+            lin.weight.copy_(w)
+            lin.bias.copy_(b)
+        out += [lin] + ([nn.ReLU()] if j < depth - 1 else [])
+    return nn.Sequential(*out)
+
+
+class MeanQ(nn.Module):
+    """The ensemble as trained: the mean of the members' Q-values (the parity reference)."""
+
+    def __init__(self, members: list[nn.Module]):
+        super().__init__()
+        self.members = nn.ModuleList(members)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.stack([m(x) for m in self.members]).mean(dim=0)
+
+
+# Settings that must agree for networks to share one observation (and one card).
+_SAME_OBSERVATION = ("algo", "reward", "sectors", "stack", "frame_offsets", "motion_compensated",
+                     "clip_range_m", "sensor")
+
+
 def reference_observations(s: Settings, n: int, seed: int) -> np.ndarray:
     """Real observations from random play in random worlds, plus the extremes."""
     env = make_envs(s, 4, seed, world={})
@@ -87,8 +132,29 @@ def yaml_value(v) -> str:
     return str(v)
 
 
-def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_file: str,
-               onnx_hash: int, max_diff: float, evaluation: dict | None) -> None:
+def training_lines(s: Settings, ck: dict, indent: str) -> list[str]:
+    selected = []
+    if "validation" in ck:
+        v = ck["validation"]
+        text = (f"the best of the validation runs every {s.validate_steps} steps: step "
+                f"{v['step']}, score {v['score']:.3f} on {s.validation_episodes} worlds from seed 2^61")
+        if v.get("network") == "ema":
+            text += f", the weights' moving average (decay {s.ema_decay})"
+        selected = [f"{indent}selected: {yaml_value(text)}"]
+    return [
+        f"{indent}steps: {ck['step']}",
+        f"{indent}episodes: {ck['episodes']}",
+        f"{indent}seed: {s.seed}",
+        f"{indent}wall_time_s: {ck.get('wall_s', 0.0):.0f}  # training time up to this network",
+        *selected,
+        f"{indent}world_seeds: {yaml_value(f'{s.seed} * 10^9 + k, k = 0, 1, ...')}",
+        f"{indent}settings: {yaml_value(json.dumps({k: v for k, v in vars(s).items() if k not in ('out', 'resume', 'progress')}))}",
+    ]
+
+
+def write_card(path: str, name: str, members: list[tuple[Settings, dict]], n_obs: int,
+               onnx_file: str, onnx_hash: int, max_diff: float, evaluation: dict | None) -> None:
+    s, ck = members[0]
     lines = [
         f"# Model card of {name}: what the network expects and how it was made.",
         "# Read by the C++ loader (src/policy/q_policy.cpp), which checks it against the network.",
@@ -116,14 +182,6 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
                   "detector fired this close to contact; the evaluation counts contact"]
     if s.person_margin_m > 0:
         lines += [f"  person_margin_m: {yaml_value(s.person_margin_m)}  # the same for people"]
-    selected = []
-    if "validation" in ck:
-        v = ck["validation"]
-        text = (f"the best of the validation runs every {s.validate_steps} steps: step "
-                f"{v['step']}, score {v['score']:.3f} on {s.validation_episodes} worlds from seed 2^61")
-        if v.get("network") == "ema":
-            text += f", the weights' moving average (decay {s.ema_decay})"
-        selected = [f"  selected: {yaml_value(text)}"]
     source = "lidar" if s.sensor == "lidar" else "camera pseudo-scan (57 deg ahead; unseen sectors read 1)"
     offsets = offsets_of(s)
     frames = f"{s.stack} frames newest first" + (
@@ -151,21 +209,24 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
     for i in range(activeslam_py.num_actions):
         v, w = activeslam_py.action(i)
         lines.append(f"  - [{yaml_value(float(v))}, {yaml_value(float(w))}]")
+    lines += [f"outputs: {activeslam_py.num_actions}", "training:"]
+    if len(members) == 1:
+        lines += training_lines(s, ck, "  ")
+    else:
+        lines += [f"  ensemble: {len(members)}  # the network's Q-values are the mean of these "
+                  "networks', trained side by side"]
+        for i, (si, cki) in enumerate(members, 1):
+            lines += [f"  member_{i}:"] + training_lines(si, cki, "    ")
+    graph = "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer"
+    if len(members) > 1:
+        graph = (f"plain MLP (Gemm, Relu): the {len(members)} networks side by side (block-diagonal "
+                 "hidden layers), the dueling aggregation and their mean folded into the last layer")
     lines += [
-        f"outputs: {activeslam_py.num_actions}",
-        "training:",
-        f"  steps: {ck['step']}",
-        f"  episodes: {ck['episodes']}",
-        f"  seed: {s.seed}",
-        f"  wall_time_s: {ck.get('wall_s', 0.0):.0f}  # training time up to this network",
-        *selected,
-        f"  world_seeds: {yaml_value(f'{s.seed} * 10^9 + k, k = 0, 1, ...')}",
-        f"  settings: {yaml_value(json.dumps({k: v for k, v in vars(s).items() if k not in ('out', 'resume', 'progress')}))}",
         f"  torch: {yaml_value(torch.__version__)}",
         "export:",
         f"  opset: {OPSET}",
         "  exporter: \"torch.onnx.export, dynamo=False\"",
-        "  graph: \"plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer\"",
+        f"  graph: {yaml_value(graph)}",
         f"  max_abs_diff_folded_vs_trained: {max_diff:.3g}",
     ]
     if evaluation:
@@ -184,21 +245,33 @@ def write_card(path: str, name: str, s: Settings, ck: dict, n_obs: int, onnx_fil
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("checkpoint", help="q.pt (or checkpoint.pt) written by tools/train_dqn.py")
+    p.add_argument("checkpoint", nargs="+", help="q.pt, best.pt or checkpoint.pt written by "
+                   "tools/train_dqn.py; several: one network, the mean of their Q-values")
     p.add_argument("--name", required=True, help="model name, e.g. d3qn_goal")
     p.add_argument("--out-dir", default=os.path.join(os.path.dirname(__file__), "..", "models"))
     p.add_argument("--evaluation", help="eval.json from activeslam_policy_eval, for the card")
     p.add_argument("--reference-count", type=int, default=64)
     a = p.parse_args()
 
-    ck = torch.load(a.checkpoint, weights_only=False)
-    s = settings_of(ck)
-    # q.pt or a checkpoint.pt (which has no n_obs or wall time)
-    n_obs = ck.get("n_obs", s.sectors * s.stack + (2 if s.reward == "goal" else 0))
-    q = make_network(s, n_obs)
-    q.load_state_dict(ck["q"])
-    q.eval()
-    flat = fold(q).eval()
+    members, nets = [], []
+    for path in a.checkpoint:
+        ck = torch.load(path, weights_only=False)
+        s = settings_of(ck)
+        # q.pt or a checkpoint.pt (which has no n_obs or wall time)
+        n_obs = ck.get("n_obs", s.sectors * s.stack + (2 if s.reward == "goal" else 0))
+        if members:
+            s0 = members[0][0]
+            for k in _SAME_OBSERVATION:
+                if getattr(s, k) != getattr(s0, k):
+                    raise SystemExit(f"{path}: {k} is {getattr(s, k)!r}, but {a.checkpoint[0]}'s is "
+                                     f"{getattr(s0, k)!r}; an ensemble's networks share one observation")
+        q = make_network(s, n_obs)
+        q.load_state_dict(ck["q"])
+        members.append((s, ck))
+        nets.append(q.eval())
+    s = members[0][0]
+    q = MeanQ(nets).eval() if len(nets) > 1 else nets[0]
+    flat = merge([fold(m).eval() for m in nets]).eval()
 
     x = torch.from_numpy(reference_observations(s, a.reference_count, seed=12345))
     with torch.no_grad():
@@ -221,7 +294,7 @@ def main() -> None:
             evaluation = json.load(f)
         if evaluation.get("model") != a.name:
             raise SystemExit(f"{a.evaluation} evaluates '{evaluation.get('model')}', not '{a.name}'")
-    write_card(os.path.join(a.out_dir, a.name + ".yaml"), a.name, s, ck, n_obs, onnx_file,
+    write_card(os.path.join(a.out_dir, a.name + ".yaml"), a.name, members, n_obs, onnx_file,
                onnx_hash, max_diff, evaluation)
     # The parity reference: the *trained* network's Q-values, not the folded copy's.
     ref_path = os.path.join(a.out_dir, a.name + ".reference.csv")

@@ -36,7 +36,18 @@ mkdir "$T/models"
 grep -q "frame_offsets: \[0, 1, 3\]" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 6.0" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
-for m in smoke_d3qn smoke_dqn; do
+# An ensemble: a second d3qn (seed 2) beside the first, one network of the mean Q-values.
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --total-steps 1500 --learning-starts 500 \
+    --num-envs 8 --validation-episodes 0 --out "$T/d3qn_s2" --no-progress
+"$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --name smoke_ens --out-dir "$T/models"
+grep -q "ensemble: 2" "$T/models/smoke_ens.yaml"
+grep -q "member_2:" "$T/models/smoke_ens.yaml"
+# Networks of different observations cannot share one input: refused by name.
+if "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/dqn/q.pt" --name smoke_bad --out-dir "$T/models" \
+    2> "$T/bad.err"; then echo "an ensemble of different observations was exported"; exit 1; fi
+grep -q "algo is 'dqn'" "$T/bad.err"
+test ! -e "$T/models/smoke_bad.onnx"
+for m in smoke_d3qn smoke_dqn smoke_ens; do
   # OpenCV DNN against PyTorch's Q-values on the exported reference inputs, then episodes.
   "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --parity | tee "$T/$m.parity"
   grep -q "within 1e-4" "$T/$m.parity"
