@@ -119,7 +119,8 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
   // motion-compensated frame stack (smooth where the SLAM estimate may jump).
   bus_.subscribe<activeslam::odometry_t>(params_.channels.odom, [this](const activeslam::odometry_t& m) {
     inputs_.seen(params_.channels.odom, clock_ ? clock_() : m.utime);
-    odom_ = bus::from_lcm(m);
+    odom_.push_back(bus::from_lcm(m));
+    if (odom_.size() > 16) odom_.pop_front();
   });
   bus_.subscribe<activeslam::pose_estimate_t>(params_.channels.pose, [this](const activeslam::pose_estimate_t& m) {
     pose_ = m;
@@ -151,7 +152,9 @@ void PlannerNode::maybe_tick() {
   last_tick_utime_ = utime;
   ++ticks_;
   const sensors::LaserScan scan = bus::from_lcm(*scan_);
-  const Pose2* X_OR = odom_ && odom_->utime == utime ? &odom_->X_OR : nullptr;
+  const Pose2* X_OR = nullptr;
+  for (auto it = odom_.rbegin(); it != odom_.rend() && !X_OR; ++it)
+    if (it->utime == utime) X_OR = &it->X_OR;
   nav::PlanInput in{scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m},
                     map_ ? &*map_ : nullptr, X_OR};
   sensors::LaserScan camera_scan;

@@ -140,6 +140,56 @@ TEST(PlannerNode, SteersOnThePoseMessagesItReceives) {
   EXPECT_EQ(planner.ticks(), 2u);
 }
 
+TEST(PlannerNode, ALateRepeatOfOlderOdometryDoesNotChangeTheDecision) {
+  // Over UDP a re-published older ODOM can arrive after the newer one. The motion-compensated
+  // frames must still use the step's own odometry (the odometry frame differs from the map
+  // frame here, so a frame moved with the pose instead reads differently).
+  auto run = [](bool late_repeats) {
+    bus::Bus b(bus::kInProcessUrl);
+    NavParams p;
+    p.planner.mode = "d3qn";  // d3qn_goal: motion-compensated frames
+    PlannerNode planner(b, p);
+    std::vector<std::vector<float>> q;
+    planner.on_command = [&](const activeslam::velocity_command_t&, const nav::Decision& d) {
+      q.push_back(d.q_values);
+    };
+    activeslam::goal_t g;
+    g.utime = 0;
+    g.x_m = 4;
+    g.y_m = 1;
+    g.tolerance_m = 0.3;
+    g.frame_id = "map";
+    b.publish(ch::kGoal, g);
+    for (int k = 0; k < 8; ++k) {
+      const std::int64_t t = k * 200000;
+      sensors::LaserScan s = open_scan(t);
+      s.ranges_m.assign(360, 1.5f + 0.1f * static_cast<float>(k % 3));
+      s.angle_increment_rad = 2 * kPi / 360;
+      for (int i = 0; i < 60; ++i) s.ranges_m[static_cast<size_t>(i)] = 0.6f;
+      b.publish(ch::kScan, bus::to_lcm(s, 0.2));
+      sensors::OdometryReading o;
+      o.utime = t;
+      o.X_OR = {3.0 + 0.08 * k, -2.0, 1.0 + 0.1 * k};
+      b.publish(ch::kOdom, bus::to_lcm(o));
+      if (late_repeats && k > 0) {
+        sensors::OdometryReading old = o;
+        old.utime = t - 200000;
+        old.X_OR = {3.0 + 0.08 * (k - 1), -2.0, 1.0 + 0.1 * (k - 1)};
+        b.publish(ch::kOdom, bus::to_lcm(old));
+      }
+      b.publish(ch::kPose, bus::make_pose(t, {0.08 * k, 0, 0.25 * k}, {}, 0, 0));
+      b.handle_pending();
+    }
+    return q;
+  };
+  const auto in_order = run(false);
+  const auto with_repeats = run(true);
+  ASSERT_EQ(in_order.size(), 8u);
+  ASSERT_EQ(with_repeats.size(), 8u);
+  ASSERT_EQ(in_order[0].size(), 10u);
+  for (size_t k = 0; k < 8; ++k) EXPECT_EQ(in_order[k], with_repeats[k]) << "step " << k;
+}
+
 TEST(SlamNode, PublishesAPoseForEveryStepAndAMapOncePerSecond) {
   bus::Bus b(bus::kInProcessUrl);
   NavParams p;

@@ -7,6 +7,7 @@
 // on one bus (activeslam_run, activeslam_nav, activeslam_replay).
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -111,7 +112,9 @@ class PlannerNode {
   std::function<std::int64_t()> clock_;
   std::optional<activeslam::laser_scan_t> scan_;
   std::optional<activeslam::pose_estimate_t> pose_;
-  std::optional<sensors::OdometryReading> odom_;  // the latest ODOM
+  // The latest few ODOM, newest last: a step's odometry is looked up by the scan's utime,
+  // since over UDP a repeated older reading can arrive after the newer one.
+  std::deque<sensors::OdometryReading> odom_;
   std::optional<activeslam::goal_t> goal_;
   // Camera mode: the depth network and the latest frame.
   std::unique_ptr<sensors::DepthNet> depth_;
