@@ -19,9 +19,12 @@ end=$(date +%s.%N)
 wait $nav || true
 cat "$tmp/sim.out" "$tmp/nav.out"
 awk -v s="$start" -v e="$end" 'BEGIN { d = e - s; if (d < 2.9 || d > 6) { print "FAIL: 15 steps took " d " s"; exit 1 } print "15 steps in " d " s" }'
-# The planner drove the robot: it moved towards the goal (two_static starts at x = 0.8).
-x=$(tail -n 1 "$tmp/rt.tum" | awk '{print $2}')
-awk -v x="$x" 'BEGIN { if (x < 1.4) { print "FAIL: robot at x = " x ", it did not follow the commands"; exit 1 } }'
+# The planner drove the robot: it came closer to the goal (two_static: start (0.8, 3.0), goal
+# (5.2, 3.0), 4.4 m apart). Which way round the obstacles it goes is the policy's choice, so
+# the check is the distance to the goal, not x.
+read -r x y < <(tail -n 1 "$tmp/rt.tum" | awk '{print $2, $3}')
+awk -v x="$x" -v y="$y" 'BEGIN { d = sqrt((5.2 - x)^2 + (3.0 - y)^2);
+  if (d > 4.0) { print "FAIL: robot at (" x ", " y "), " d " m from the goal: it did not follow the commands"; exit 1 } }'
 
 # No planner at all: the robot must stand still.
 "$B/activeslam_sim" --world two_static --realtime --max-steps 6 --lcm-url "$URL" \
