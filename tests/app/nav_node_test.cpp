@@ -21,6 +21,16 @@ sensors::LaserScan open_scan(std::int64_t utime) {
   return s;
 }
 
+activeslam::goal_t goal_at(double x_m, double y_m) {
+  activeslam::goal_t g;
+  g.utime = 0;
+  g.x_m = x_m;
+  g.y_m = y_m;
+  g.tolerance_m = 0.3;
+  g.frame_id = "map";
+  return g;
+}
+
 struct Rig {
   bus::Bus bus{bus::kInProcessUrl};
   std::int64_t clock = 0;
@@ -36,13 +46,7 @@ struct Rig {
         ch::kCmdVel, [this](const activeslam::velocity_command_t& c) { cmds.push_back(c); });
     bus.subscribe<activeslam::policy_decision_t>(
         ch::kPolicy, [this](const activeslam::policy_decision_t& p) { policies.push_back(p); });
-    activeslam::goal_t g;
-    g.utime = 0;
-    g.x_m = 4;
-    g.y_m = 0;
-    g.tolerance_m = 0.3;
-    g.frame_id = "map";
-    bus.publish(ch::kGoal, g);
+    bus.publish(ch::kGoal, goal_at(4, 0));
     bus.publish(ch::kInitialPose, bus::make_pose(0, {0, 0, 0}, {}, 0, 0));
   }
 
@@ -122,13 +126,7 @@ TEST(PlannerNode, SteersOnThePoseMessagesItReceives) {
   PlannerNode planner(b, NavParams{});
   std::vector<activeslam::velocity_command_t> cmds;
   b.subscribe<activeslam::velocity_command_t>(ch::kCmdVel, [&](const auto& c) { cmds.push_back(c); });
-  activeslam::goal_t g;
-  g.utime = 0;
-  g.x_m = 0;
-  g.y_m = 5;
-  g.tolerance_m = 0.3;
-  g.frame_id = "map";
-  b.publish(ch::kGoal, g);
+  b.publish(ch::kGoal, goal_at(0, 5));
   b.publish(ch::kScan, bus::to_lcm(open_scan(0), 0.2));
   b.publish(ch::kPose, bus::make_pose(0, {0, 0, 0}, {}, 0, 0));  // facing +x: goal on the left
   b.publish(ch::kScan, bus::to_lcm(open_scan(200000), 0.2));
@@ -153,13 +151,7 @@ TEST(PlannerNode, ALateRepeatOfOlderOdometryDoesNotChangeTheDecision) {
     planner.on_command = [&](const activeslam::velocity_command_t&, const nav::Decision& d) {
       q.push_back(d.q_values);
     };
-    activeslam::goal_t g;
-    g.utime = 0;
-    g.x_m = 4;
-    g.y_m = 1;
-    g.tolerance_m = 0.3;
-    g.frame_id = "map";
-    b.publish(ch::kGoal, g);
+    b.publish(ch::kGoal, goal_at(4, 1));
     for (int k = 0; k < 8; ++k) {
       const std::int64_t t = k * 200000;
       sensors::LaserScan s = open_scan(t);
