@@ -3,7 +3,7 @@
 format: activeslam-policy-1
 name: d3qn_goal
 onnx: d3qn_goal.onnx
-onnx_fnv1a64: "0x95ac061b6f401a8f"
+onnx_fnv1a64: "0xdb2799012b5183ef"
 algo: d3qn
 reward: goal
 reward_params:  # see README, Rewards
@@ -12,14 +12,15 @@ reward_params:  # see README, Rewards
   arrival_bonus: 10.0
   step_cost: -0.01
 observation:
-  size: 218
+  size: 362
   sectors: 72
   clip_range_m: 3.5
-  stack: 3
+  stack: 5
   with_goal: true
   goal_distance_max_m: 8.0
   motion_compensated: true
-  layout: "[3 frames newest first] x [72 lidar sectors, sector 0 from -pi (behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]], older frames re-projected into the newest frame's robot pose + [goal distance / goal_distance_max_m clipped to 1, goal bearing / pi]"
+  sensor: lidar
+  layout: "[5 frames newest first] x [72 lidar sectors, sector 0 from -pi (behind), counter-clockwise, each the minimum range / clip_range_m in [0, 1]], older frames re-projected into the newest frame's robot pose + [goal distance / goal_distance_max_m clipped to 1, goal bearing / pi]"
 actions:  # [v_mps, omega_radps], index = network output
   - [0.4, 0.5235987755982988]
   - [0.4, 0.2617993877991494]
@@ -33,27 +34,37 @@ actions:  # [v_mps, omega_radps], index = network output
   - [0.2, -0.5235987755982988]
 outputs: 10
 training:
-  steps: 1800000
-  episodes: 22326
-  seed: 1
-  wall_time_s: 1496  # training time up to this network
-  selected: "the best of the validation runs every 100000 steps: step 1800000, score 0.950 on 200 worlds from seed 2^61"
-  world_seeds: "1 * 10^9 + k, k = 0, 1, ..."
-  settings: "{\"algo\": \"d3qn\", \"reward\": \"goal\", \"seed\": 1, \"total_steps\": 2400000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"people_min\": 1, \"people_max\": 2, \"init_from\": \"\", \"sectors\": 72, \"stack\": 3, \"motion_compensated\": true, \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.99, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.15, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 200, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"torch_threads\": 1}"
+  ensemble: 2  # the network's Q-values are the mean of these networks', trained side by side
+  member_1:
+    steps: 2100000
+    episodes: 26469
+    seed: 1
+    wall_time_s: 2292  # training time up to this network
+    selected: "the best of the validation runs every 100000 steps: step 2100000, score 0.955 on 200 worlds from seed 2^61"
+    world_seeds: "1 * 10^9 + k, k = 0, 1, ..."
+    settings: "{\"algo\": \"d3qn\", \"reward\": \"goal\", \"seed\": 1, \"total_steps\": 2400000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.0, \"person_margin_m\": 0.0, \"people_min\": 1, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"init_from\": \"\", \"sectors\": 72, \"stack\": 5, \"frame_offsets\": \"\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"lidar\", \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.99, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.15, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 200, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.9995, \"replay_failures\": 0.3, \"replay_pool\": 2000, \"replay_max\": 3, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"torch_threads\": 1}"
+  member_2:
+    steps: 2400000
+    episodes: 31051
+    seed: 1
+    wall_time_s: 2627  # training time up to this network
+    selected: "the best of the validation runs every 100000 steps: step 2400000, score 0.970 on 200 worlds from seed 2^61"
+    world_seeds: "1 * 10^9 + k, k = 0, 1, ..."
+    settings: "{\"algo\": \"d3qn\", \"reward\": \"goal\", \"seed\": 1, \"total_steps\": 2400000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.0, \"person_margin_m\": 0.0, \"people_min\": 1, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"init_from\": \"\", \"sectors\": 72, \"stack\": 5, \"frame_offsets\": \"\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"lidar\", \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.99, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.15, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 200, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.9995, \"replay_failures\": 0.5, \"replay_pool\": 2000, \"replay_max\": 3, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"torch_threads\": 1}"
   torch: "2.15.0+cu132"
 export:
   opset: 17
   exporter: "torch.onnx.export, dynamo=False"
-  graph: "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer"
-  max_abs_diff_folded_vs_trained: 4.77e-07
+  graph: "plain MLP (Gemm, Relu): the 2 networks side by side (block-diagonal hidden layers), the dueling aggregation and their mean folded into the last layer"
+  max_abs_diff_folded_vs_trained: 2.38e-07
 evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   episodes: 200
   seed_base: 4611686018427387904
-  success_rate: 0.92
-  collision_rate: 0.08
+  success_rate: 0.975
+  collision_rate: 0.025
   timeout_rate: 0.0
-  survival_rate: 0.92
-  mean_steps: 76.505
-  mean_min_clearance_m: 0.3602773121744394
+  survival_rate: 0.975
+  mean_steps: 83.21
+  mean_min_clearance_m: 0.3559253766387701
   worlds: "{\"people_max\": 1, \"people_min\": 0, \"static_max\": 7, \"static_min\": 2}"
   command: "build/activeslam_policy_eval --model models/d3qn_goal.onnx --episodes 200"

@@ -2,8 +2,10 @@
 # Reproduces the shipped models: trains, exports to ONNX, evaluates in C++ (OpenCV DNN, 200
 # held-out random worlds) and writes the evaluation into each model card.
 #   bash tools/make_models.sh [goal|paper|camera|fcrn ...]      (default: all four)
-# d3qn_goal: tools/train_dqn.py's defaults (72 motion-compensated sectors, worlds with 1-2
-# people, 2.4M steps; about 25 min to the shipped network here, with other runs beside it).
+# d3qn_goal: two networks trained side by side (one per core, about 45 min) and shipped as one,
+# the mean of their Q-values: tools/train_dqn.py's defaults (72 motion-compensated sectors,
+# worlds with 1-2 people, 2.4M steps) with 5 stacked frames, the weights' moving average, and
+# replay of failed worlds, 30% of the episodes in one and 50% in the other.
 # d3qn_paper: the same observation on the paper reward with gamma 0.995 (a collision's loss
 # of the rest of the episode weighs more), worlds with 0-2 people, 1.5M steps, validated on
 # 128 worlds every 150k steps (its episodes run to 500 steps).
@@ -23,18 +25,29 @@ for which in "${@:-goal paper camera fcrn}"; do
       build/activeslam_depth_eval --parity
       continue
     fi
+    # runs: the network's members, "folder|flags" each; missing ones are trained side by side.
     case $r in
-      goal) run=runs/d3qn_goal_s1; args=(--reward goal) ;;
-      paper) run=runs/d3qn_paper_s1
+      goal) runs=("runs/goal_st5_plr3_ema_s1|--replay-failures 0.3" "runs/goal_st5_plr5_ema_s1|--replay-failures 0.5")
+            args=(--reward goal --stack 5 --ema-decay 0.9995) ;;
+      paper) runs=("runs/d3qn_paper_s1|")
              args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 1500000 --eps-fraction 0.24
                    --validation-episodes 128 --validate-steps 150000) ;;
-      camera) run=runs/d3qn_camera_s1; args=(--reward goal --sensor camera) ;;
+      camera) runs=("runs/d3qn_camera_s1|"); args=(--reward goal --sensor camera) ;;
       *) echo "make_models.sh: unknown model '$r' (goal, paper, camera, fcrn)"; exit 2 ;;
     esac
-    [ -f "$run/best.pt" ] || $PY tools/train_dqn.py --algo d3qn --seed 1 "${args[@]}" --out "$run"
-    $PY tools/export_onnx.py "$run/best.pt" --name "d3qn_$r"
+    nets=(); pids=()
+    mkdir -p runs
+    for m in "${runs[@]}"; do
+      run=${m%%|*}; read -ra extra <<< "${m#*|}"
+      nets+=("$run/best.pt")
+      [ -f "$run/best.pt" ] || $PY tools/train_dqn.py --algo d3qn --seed 1 "${args[@]}" "${extra[@]}" \
+          --out "$run" --no-progress > "$run.log" 2>&1 &
+      pids+=($!)
+    done
+    for p in "${pids[@]}"; do wait "$p" || { echo "make_models.sh: a $r training failed, see runs/*.log"; exit 1; }; done
+    $PY tools/export_onnx.py "${nets[@]}" --name "d3qn_$r"
     build/activeslam_policy_eval --model "models/d3qn_$r.onnx" --episodes 200 --out "$run/eval.json"
-    $PY tools/export_onnx.py "$run/best.pt" --name "d3qn_$r" --evaluation "$run/eval.json"
+    $PY tools/export_onnx.py "${nets[@]}" --name "d3qn_$r" --evaluation "$run/eval.json"
     build/activeslam_policy_eval --model "models/d3qn_$r.onnx" --parity
   done
 done
