@@ -3,7 +3,7 @@
 format: activeslam-policy-1
 name: d3qn_goal
 onnx: d3qn_goal.onnx
-onnx_fnv1a64: "0xdb2799012b5183ef"
+onnx_fnv1a64: "0xa3ed5e3df5cd0e1b"
 algo: d3qn
 reward: goal
 reward_params:  # see README, Rewards
@@ -55,7 +55,7 @@ training:
 export:
   opset: 17
   exporter: "torch.onnx.export, dynamo=False"
-  graph: "plain MLP (Gemm, Relu): the 2 networks side by side (block-diagonal hidden layers), the dueling aggregation and their mean folded into the last layer"
+  graph: "Gemm, Relu, Concat: the 2 folded networks as branches on one input, their last hidden layers concatenated into one last layer that takes the mean"
   max_abs_diff_folded_vs_trained: 2.38e-07
 evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   episodes: 200

@@ -15,8 +15,8 @@ linear layer over the two streams' concatenated hidden units: the exported graph
 MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False).
 
 Several checkpoints of one observation layout export as one network whose Q-values are the
-mean of theirs (an ensemble): the members' layers side by side (the first concatenated, the
-hidden ones block-diagonal) and the mean folded into the last layer, again exact.
+mean of theirs (an ensemble): the members' folded networks as branches on one input, their
+last hidden layers concatenated (Concat) into one last layer that takes the mean, again exact.
 """
 from __future__ import annotations
 
@@ -67,29 +67,31 @@ def fold(q: nn.Module) -> nn.Sequential:
     return nn.Sequential(*layers, hidden, nn.ReLU(), out)
 
 
-def merge(flats: list[nn.Sequential]) -> nn.Sequential:
-    """One plain MLP whose output is the mean of the members' (folded networks of one depth)."""
-    if len(flats) == 1:
-        return flats[0]
-    lins = [[m for m in f if isinstance(m, nn.Linear)] for f in flats]
-    if len({len(ls) for ls in lins}) != 1 or len({len(f) for f in flats}) != 1:
-        raise SystemExit("the ensemble's networks differ in depth; they cannot be merged")
-    k, depth, out = len(flats), len(lins[0]), []
-    for j in range(depth):
-        layer = [ls[j] for ls in lins]
-        if j == 0:  # every member reads the same observation
-            w, b = torch.cat([m.weight for m in layer]), torch.cat([m.bias for m in layer])
-        elif j < depth - 1:
-            w, b = torch.block_diag(*[m.weight for m in layer]), torch.cat([m.bias for m in layer])
-        else:  # the mean of the members' outputs
-            w = torch.cat([m.weight for m in layer], dim=1) / k
-            b = torch.stack([m.bias for m in layer]).mean(dim=0)
-        lin = nn.Linear(w.shape[1], w.shape[0])
+class Merged(nn.Module):
+    """The members' folded networks side by side on one input, their last hidden layers
+    concatenated into one last layer that takes the mean (exact: the mean is linear). Branches
+    and a Concat rather than block-diagonal layers: OpenCV's Gemm does not skip the zero
+    blocks, which made one decision 7x slower."""
+
+    def __init__(self, flats: list[nn.Sequential]):
+        super().__init__()
+        lasts = [f[-1] for f in flats]
+        if not all(isinstance(m, nn.Linear) for m in lasts):
+            raise SystemExit("a folded network must end in a linear layer")
+        self.branches = nn.ModuleList(nn.Sequential(*list(f)[:-1]) for f in flats)
+        k = len(flats)
+        self.out = nn.Linear(sum(m.in_features for m in lasts), lasts[0].out_features)
         with torch.no_grad():
-            lin.weight.copy_(w)
-            lin.bias.copy_(b)
-        out += [lin] + ([nn.ReLU()] if j < depth - 1 else [])
-    return nn.Sequential(*out)
+            self.out.weight.copy_(torch.cat([m.weight for m in lasts], dim=1) / k)
+            self.out.bias.copy_(torch.stack([m.bias for m in lasts]).mean(dim=0))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.out(torch.cat([br(x) for br in self.branches], dim=1))
+
+
+def merge(flats: list[nn.Sequential]) -> nn.Module:
+    """One network whose output is the mean of the members' (folded networks)."""
+    return flats[0] if len(flats) == 1 else Merged(flats)
 
 
 class MeanQ(nn.Module):
@@ -219,8 +221,8 @@ def write_card(path: str, name: str, members: list[tuple[Settings, dict]], n_obs
             lines += [f"  member_{i}:"] + training_lines(si, cki, "    ")
     graph = "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer"
     if len(members) > 1:
-        graph = (f"plain MLP (Gemm, Relu): the {len(members)} networks side by side (block-diagonal "
-                 "hidden layers), the dueling aggregation and their mean folded into the last layer")
+        graph = (f"Gemm, Relu, Concat: the {len(members)} folded networks as branches on one input, "
+                 "their last hidden layers concatenated into one last layer that takes the mean")
     lines += [
         f"  torch: {yaml_value(torch.__version__)}",
         "export:",
