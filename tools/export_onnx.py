@@ -71,7 +71,7 @@ class Merged(nn.Module):
     """The members' folded networks side by side on one input, their last hidden layers
     concatenated into one last layer that takes the mean (exact: the mean is linear). Branches
     and a Concat rather than block-diagonal layers: OpenCV's Gemm does not skip the zero
-    blocks, which made one decision 7x slower."""
+    blocks, which made the forward pass 70 us instead of 40."""
 
     def __init__(self, flats: list[nn.Sequential]):
         super().__init__()
