@@ -121,6 +121,8 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
     inputs_.seen(params_.channels.odom, clock_ ? clock_() : m.utime);
     odom_.push_back(bus::from_lcm(m));
     if (odom_.size() > 16) odom_.pop_front();
+    // Over UDP the step's ODOM may come after its SCAN and POSE; the step waits for it.
+    if (m.utime != last_tick_utime_) maybe_tick();
   });
   bus_.subscribe<activeslam::pose_estimate_t>(params_.channels.pose, [this](const activeslam::pose_estimate_t& m) {
     pose_ = m;
@@ -149,12 +151,15 @@ void PlannerNode::maybe_tick() {
     return;
   }
   if (old_news(utime, last_tick_utime_, params_.accept_clock_restart)) return;
-  last_tick_utime_ = utime;
-  ++ticks_;
-  const sensors::LaserScan scan = bus::from_lcm(*scan_);
+  // The step's own odometry too: without it the learned policies' frames would be moved with
+  // the SLAM pose instead, and the decision would depend on which message came first.
   const Pose2* X_OR = nullptr;
   for (auto it = odom_.rbegin(); it != odom_.rend() && !X_OR; ++it)
     if (it->utime == utime) X_OR = &it->X_OR;
+  if (!X_OR) return;
+  last_tick_utime_ = utime;
+  ++ticks_;
+  const sensors::LaserScan scan = bus::from_lcm(*scan_);
   nav::PlanInput in{scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m},
                     map_ ? &*map_ : nullptr, X_OR};
   sensors::LaserScan camera_scan;

@@ -127,9 +127,14 @@ TEST(PlannerNode, SteersOnThePoseMessagesItReceives) {
   std::vector<activeslam::velocity_command_t> cmds;
   b.subscribe<activeslam::velocity_command_t>(ch::kCmdVel, [&](const auto& c) { cmds.push_back(c); });
   b.publish(ch::kGoal, goal_at(0, 5));
+  sensors::OdometryReading o;  // the same odometry both times: it must not be what steers
+  o.utime = 0;
   b.publish(ch::kScan, bus::to_lcm(open_scan(0), 0.2));
+  b.publish(ch::kOdom, bus::to_lcm(o));
   b.publish(ch::kPose, bus::make_pose(0, {0, 0, 0}, {}, 0, 0));  // facing +x: goal on the left
+  o.utime = 200000;
   b.publish(ch::kScan, bus::to_lcm(open_scan(200000), 0.2));
+  b.publish(ch::kOdom, bus::to_lcm(o));
   b.publish(ch::kPose, bus::make_pose(200000, {0, 0, kPi}, {}, 0, 0));  // facing -x: on the right
   b.handle_pending();
   ASSERT_EQ(cmds.size(), 2u);
@@ -180,6 +185,72 @@ TEST(PlannerNode, ALateRepeatOfOlderOdometryDoesNotChangeTheDecision) {
   ASSERT_EQ(with_repeats.size(), 8u);
   ASSERT_EQ(in_order[0].size(), 10u);
   for (size_t k = 0; k < 8; ++k) EXPECT_EQ(in_order[k], with_repeats[k]) << "step " << k;
+}
+
+TEST(PlannerNode, WaitsForTheStepsOdometryWhateverOrderItsMessagesComeIn) {
+  // Over UDP the planner's SCAN, POSE and ODOM of one step come from two processes, in any
+  // order (activeslam_nav starting while the simulator repeats its first step gave POSE,
+  // SCAN, then ODOM). The decisions must be those of the in-process order.
+  enum class Order { kScanOdomPose, kPoseScanOdom, kScanPoseOdom };
+  auto run = [](Order order) {
+    bus::Bus b(bus::kInProcessUrl);
+    NavParams p;
+    p.planner.mode = "d3qn";  // d3qn_goal: motion-compensated frames
+    PlannerNode planner(b, p);
+    std::vector<std::vector<float>> q;
+    planner.on_command = [&](const activeslam::velocity_command_t&, const nav::Decision& d) {
+      q.push_back(d.q_values);
+    };
+    b.publish(ch::kGoal, goal_at(4, 1));
+    for (int k = 0; k < 6; ++k) {
+      const std::int64_t t = k * 200000;
+      sensors::LaserScan s = open_scan(t);
+      s.ranges_m.assign(360, 1.5f + 0.1f * static_cast<float>(k % 3));
+      s.angle_increment_rad = 2 * kPi / 360;
+      for (int i = 0; i < 60; ++i) s.ranges_m[static_cast<size_t>(i)] = 0.6f;
+      sensors::OdometryReading o;
+      o.utime = t;
+      // The odometry frame is not the map frame: a frame moved with the pose reads differently.
+      o.X_OR = {3.0 + 0.08 * k, -2.0, 1.0 + 0.1 * k};
+      auto scan = [&] { b.publish(ch::kScan, bus::to_lcm(s, 0.2)); };
+      auto odom = [&] { b.publish(ch::kOdom, bus::to_lcm(o)); };
+      auto pose = [&] { b.publish(ch::kPose, bus::make_pose(t, {0.08 * k, 0, 0.25 * k}, {}, 0, 0)); };
+      if (order == Order::kScanOdomPose) { scan(); odom(); pose(); }
+      if (order == Order::kPoseScanOdom) { pose(); scan(); odom(); }
+      if (order == Order::kScanPoseOdom) { scan(); pose(); odom(); }
+      b.handle_pending();
+    }
+    EXPECT_EQ(planner.ticks(), 6u);
+    return q;
+  };
+  const auto ref = run(Order::kScanOdomPose);
+  ASSERT_EQ(ref.size(), 6u);
+  ASSERT_EQ(ref[0].size(), 10u);
+  for (Order o : {Order::kPoseScanOdom, Order::kScanPoseOdom}) {
+    const auto q = run(o);
+    ASSERT_EQ(q.size(), 6u);
+    for (size_t k = 0; k < 6; ++k) EXPECT_EQ(q[k], ref[k]) << "order " << int(o) << " step " << k;
+  }
+}
+
+TEST(PlannerNode, WithoutTheStepsOdometryNoCommandGoesOut) {
+  bus::Bus b(bus::kInProcessUrl);
+  PlannerNode planner(b, NavParams{});
+  int cmds = 0;
+  b.subscribe<activeslam::velocity_command_t>(ch::kCmdVel, [&](const auto&) { ++cmds; });
+  b.publish(ch::kGoal, goal_at(0, 5));
+  sensors::OdometryReading o;
+  o.utime = 200000;  // another step's
+  b.publish(ch::kOdom, bus::to_lcm(o));
+  b.publish(ch::kScan, bus::to_lcm(open_scan(0), 0.2));
+  b.publish(ch::kPose, bus::make_pose(0, {0, 0, 0}, {}, 0, 0));
+  b.handle_pending();
+  EXPECT_EQ(cmds, 0);
+  o.utime = 0;
+  b.publish(ch::kOdom, bus::to_lcm(o));
+  b.handle_pending();
+  EXPECT_EQ(cmds, 1);
+  EXPECT_EQ(planner.ticks(), 1u);
 }
 
 TEST(SlamNode, PublishesAPoseForEveryStepAndAMapOncePerSecond) {

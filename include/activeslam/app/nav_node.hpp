@@ -1,8 +1,8 @@
 #pragma once
 // The navigation stack over LCM, as two components that talk only through messages:
 //   SlamNode:    SCAN + ODOM (+ INITIAL_POSE)  ->  POSE every control step, MAP at a rate;
-//   PlannerNode: SCAN + POSE (+ GOAL)          ->  CMD_VEL and POLICY every control step.
-// Each ticks once per control step, when its two inputs with the same utime have arrived,
+//   PlannerNode: SCAN + POSE + ODOM (+ GOAL)   ->  CMD_VEL and POLICY every control step.
+// Each ticks once per control step, when its inputs with the same utime have all arrived,
 // and stamps what it publishes with that utime. Neither reads GROUND_TRUTH. NavNode runs both
 // on one bus (activeslam_run, activeslam_nav, activeslam_replay).
 
