@@ -91,6 +91,9 @@ add_library(activeslam_core
   src/app/nav_node.cpp
   src/app/robot_config.cpp
 )
+# The pooling's branch-free loop vectorises only where FP operations may be assumed not to
+# trap (no code here enables FP exceptions); the results are the same.
+set_source_files_properties(src/policy/observation.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(activeslam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn opencv_highgui)
 target_compile_definitions(activeslam_core PRIVATE
@@ -149,6 +152,7 @@ if(ACTIVESLAM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(activeslam_bench tests/bench/activeslam_bench.cpp)
   target_link_libraries(activeslam_bench PRIVATE activeslam_core benchmark::benchmark)
+  target_include_directories(activeslam_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_compile_definitions(activeslam_bench PRIVATE
     ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
     ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

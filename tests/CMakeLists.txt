@@ -29,6 +29,7 @@ add_executable(activeslam_tests
   slam/rbpf_slam_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_core GTest::gtest_main)
+target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   ACTIVESLAM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +21,30 @@ void push_frame(std::deque<Frame>& stack, Frame frame, int depth) {
   stack.pop_back();
 }
 
+// An odd degree-13 polynomial for atan on [0, 1] (least-squares fit; observation_test checks
+// the error bound), several times cheaper than std::atan2. pool() trusts it only away from
+// sector edges, where an error this small cannot change the sector. Without branches, so that
+// pool()'s loop vectorises (and the octant, a coin toss per point, mispredicts nothing).
+// NaN at (0, 0).
+inline double atan2_poly(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double t = std::min(ax, ay) / std::max(ax, ay), s = t * t;
+  double a = t * (0.9999961115619088 +
+                  s * (-0.3331736807163941 +
+                       s * (0.1980781563002169 +
+                            s * (-0.13233342169402157 +
+                                 s * (0.07962367186755026 +
+                                      s * (-0.033604219136939756 + s * 0.006811792604804866))))));
+  a += static_cast<double>(ay > ax) * (kPi / 2 - 2 * a);
+  a += static_cast<double>(x < 0) * (kPi - 2 * a);
+  return std::copysign(a, y);
+}
+
 }  // namespace
+
+double detail::approx_atan2(double y, double x) {
+  return x == 0 && y == 0 ? std::atan2(y, x) : atan2_poly(y, x);
+}
 
 ObservationBuilder::ObservationBuilder(const ObservationParams& p) : p_(p) {
   if (p.sectors < 1 || p.stack < 1 || !(p.clip_range_m > 0) || !(p.goal_distance_max_m > 0))
@@ -53,16 +77,58 @@ void ObservationBuilder::reset() {
 }
 
 std::vector<float> ObservationBuilder::pool(const std::vector<Vec2>& points_F,
-                                            const Pose2& X_FR) const {
-  std::vector<float> out(static_cast<size_t>(p_.sectors), 1.0f);
+                                            const Pose2& X_FR) {
+  // The same sectors and values as min over points of hypot / clip_range_m, with the sector
+  // of each point from atan2 (the former code, kept in tests/policy/reference_observation.hpp,
+  // which observation_test holds this to, float for float): the nearest point of each sector
+  // is found on squared distances, and std::atan2 runs only for points within kEdge_rad of a
+  // sector's edge. Squared distances order two points differently from hypot only when their
+  // distances agree to within a double's rounding.
+  constexpr double kEdge_rad = 1e-5;  // 40x atan2_poly's error
   const Pose2 X_RF = X_FR.inverse();
   const double width = 2 * kPi / p_.sectors;
-  for (const Vec2& q_F : points_F) {
-    const Vec2 q = X_RF.transform(q_F);
-    const double r = std::hypot(q.x, q.y);
-    if (r >= p_.clip_range_m) continue;
-    const int k = std::clamp(static_cast<int>((std::atan2(q.y, q.x) + kPi) / width), 0, p_.sectors - 1);
-    out[static_cast<size_t>(k)] = std::min(out[static_cast<size_t>(k)], static_cast<float>(r / p_.clip_range_m));
+  const double per_width = 1.0 / width, edge = kEdge_rad * per_width;
+  const double clip2 = p_.clip_range_m * p_.clip_range_m;
+  const double c = std::cos(X_RF.yaw), s = std::sin(X_RF.yaw);
+  // First every point's position, squared distance and sector coordinate, in a loop without
+  // branches: the polynomial's latency overlaps across points.
+  const size_t m = points_F.size();
+  scratch_.resize(4 * m);
+  double* const qx = scratch_.data();
+  double* const qy = qx + m;
+  double* const d2 = qy + m;
+  double* const f = d2 + m;
+  for (size_t j = 0; j < m; ++j) {
+    const Vec2& q_F = points_F[j];
+    qx[j] = X_RF.x + c * q_F.x - s * q_F.y;  // X_RF.transform
+    qy[j] = X_RF.y + s * q_F.x + c * q_F.y;
+    d2[j] = qx[j] * qx[j] + qy[j] * qy[j];
+    f[j] = (atan2_poly(qy[j], qx[j]) + kPi) * per_width;
+  }
+  const size_t n = static_cast<size_t>(p_.sectors);
+  best_d2_.assign(n, std::numeric_limits<double>::infinity());
+  best_.assign(n, 0);
+  for (size_t j = 0; j < m; ++j) {
+    if (d2[j] >= clip2) continue;
+    // Near an edge, out of range or NaN (a point at the robot's origin): std::atan2 decides.
+    int k = -1;
+    if (f[j] >= 0 && f[j] < p_.sectors) {
+      k = static_cast<int>(f[j]);
+      const double frac = f[j] - k;
+      if (frac < edge || frac > 1 - edge) k = -1;
+    }
+    if (k < 0) k = static_cast<int>((std::atan2(qy[j], qx[j]) + kPi) / width);
+    const size_t i = static_cast<size_t>(std::clamp(k, 0, p_.sectors - 1));
+    if (d2[j] < best_d2_[i]) {
+      best_d2_[i] = d2[j];
+      best_[i] = j;
+    }
+  }
+  std::vector<float> out(n, 1.0f);
+  for (size_t i = 0; i < n; ++i) {
+    if (best_d2_[i] == std::numeric_limits<double>::infinity()) continue;
+    const double r = std::hypot(qx[best_[i]], qy[best_[i]]);
+    if (r < p_.clip_range_m) out[i] = static_cast<float>(r / p_.clip_range_m);
   }
   return out;
 }
@@ -97,12 +163,24 @@ const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& sca
     std::vector<Vec2> pts;
     pts.reserve(scan.ranges_m.size());
     const Pose2 X_FL = X_F * X_RL;
-    for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double c = std::cos(X_FL.yaw), s = std::sin(X_FL.yaw);  // X_FL.transform, hoisted
+    const size_t n = scan.ranges_m.size();
+    if (beam_dirs_.size() != n || beam_angle_min_rad_ != scan.angle_min_rad ||
+        beam_increment_rad_ != scan.angle_increment_rad) {
+      beam_dirs_.resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
+        beam_dirs_[i] = {std::cos(a), std::sin(a)};
+      }
+      beam_angle_min_rad_ = scan.angle_min_rad;
+      beam_increment_rad_ = scan.angle_increment_rad;
+    }
+    for (size_t i = 0; i < n; ++i) {
       double r = scan.ranges_m[i];
       if (std::isnan(r) || r >= p_.clip_range_m) continue;  // +inf: nothing within range
       if (r < 0) r = 1e-3;
-      const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
-      pts.push_back(X_FL.transform(Vec2{r * std::cos(a), r * std::sin(a)}));
+      const Vec2 q_L{r * beam_dirs_[i].x, r * beam_dirs_[i].y};
+      pts.push_back({X_FL.x + c * q_L.x - s * q_L.y, X_FL.y + s * q_L.x + c * q_L.y});
     }
     push_frame(points_F_, std::move(pts), depth);
   } else {

@@ -9,6 +9,7 @@
 #include "activeslam/slam/rbpf_slam.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
+#include "policy/reference_observation.hpp"
 
 using namespace activeslam;
 
@@ -129,6 +130,29 @@ void BM_PolicyForward(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_PolicyForward)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The shipped goal network's observation alone (5 motion-compensated frames of 72 sectors
+// from a 360-beam scan, the robot turning on the spot so every frame is re-pooled):
+// BM_ObservationPush/1 is ObservationBuilder, /0 the former per-point atan2 and hypot
+// (tests/policy/reference_observation.hpp), the baseline.
+void BM_ObservationPush(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(360);
+  sim::Simulator sim(w, 1);
+  const policy::ObservationParams p = policy::QPolicy(ACTIVESLAM_MODELS_DIR "/d3qn_goal.onnx").card().observation;
+  policy::ObservationBuilder b(p);
+  policy::reference::MotionCompensatedObservation ref(p);
+  const bool builder = state.range(0) != 0;
+  Pose2 X_WR = w.robot.start;
+  for (auto _ : state) {
+    X_WR.yaw = wrap_angle(X_WR.yaw + 0.01);
+    if (builder)
+      benchmark::DoNotOptimize(b.push(sim.scan(), w.lidar.X_RL, X_WR, w.goal.position, &X_WR).data());
+    else
+      benchmark::DoNotOptimize(ref.push(sim.scan(), w.lidar.X_RL, X_WR, w.goal.position, &X_WR).data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ObservationPush)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One camera frame (RGB and true depth, 160x128) on four_static from the start pose;
 // BM_CameraFrame/1 adds the pseudo-scan from its depth.

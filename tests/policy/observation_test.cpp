@@ -3,7 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "activeslam/common/rng.hpp"
 #include "activeslam/policy/observation.hpp"
+#include "policy/reference_observation.hpp"
 
 namespace activeslam::policy {
 namespace {
@@ -106,6 +108,65 @@ TEST(Observation, MotionCompensationHoldsStaticObstaclesStillAcrossFrames) {
   const auto oz = comp.push(scan_of(c), {}, {0, 0, 0}, {});
   EXPECT_NEAR(oz[0], 0.0f, 1e-3);
   EXPECT_FLOAT_EQ(oz[3], 1.0f);
+}
+
+TEST(Observation, ApproxAtan2IsWithinItsBoundEverywhere) {
+  double worst = 0;
+  for (int i = 0; i <= 400000; ++i) {
+    const double a = -kPi + 2 * kPi * i / 400000.0;
+    for (const double r : {1e-3, 0.7, 3.0}) {
+      const double y = r * std::sin(a), x = r * std::cos(a);
+      worst = std::max(worst, std::abs(detail::approx_atan2(y, x) - std::atan2(y, x)));
+    }
+  }
+  EXPECT_LT(worst, 2.5e-7);
+  EXPECT_EQ(detail::approx_atan2(0.0, 0.0), std::atan2(0.0, 0.0));
+  EXPECT_EQ(detail::approx_atan2(-0.0, -1.0), std::atan2(-0.0, -1.0));  // -pi, not +pi
+  EXPECT_EQ(detail::approx_atan2(0.0, -1.0), std::atan2(0.0, -1.0));
+}
+
+// The cheaper pooling (squared distances, atan2 only at sector edges) gives the very floats
+// the former per-point atan2 and hypot gave: the shipped networks were trained on those.
+TEST(Observation, MotionCompensatedPoolingMatchesThePerPointAtan2AndHypotExactly) {
+  ObservationParams p;  // d3qn_goal's layout
+  p.sectors = 72;
+  p.stack = 5;
+  p.frame_offsets = {0, 1, 2, 4, 8};
+  p.clip_range_m = 3.5;
+  p.motion_compensated = true;
+  Rng rng(7);
+  size_t compared = 0;
+  for (int episode = 0; episode < 40; ++episode) {
+    ObservationBuilder b(p);
+    reference::MotionCompensatedObservation ref(p);
+    // Half the episodes on 72-beam scans from poses on the sector grid: beams then land on
+    // sector edges, where the exact atan2 must decide.
+    const bool on_edges = episode % 2 == 0;
+    Pose2 X_WR{rng.uniform(0, 6), rng.uniform(0, 6), on_edges ? 0.0 : rng.uniform(-kPi, kPi)};
+    Pose2 X_OR{rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-kPi, kPi)};
+    const Vec2 goal{rng.uniform(0, 6), rng.uniform(0, 6)};
+    const Pose2 X_RL{on_edges ? 0.0 : -0.05, 0, on_edges ? 0.0 : 0.01};
+    for (int step = 0; step < 30; ++step) {
+      std::vector<float> r(on_edges ? 72 : 360);
+      for (auto& v : r) {
+        const double u = rng.uniform();
+        v = u < 0.03 ? std::numeric_limits<float>::quiet_NaN()
+            : u < 0.05 ? -kInf
+            : u < 0.15 ? kInf
+                       : static_cast<float>(rng.uniform(0.12, 5.0));
+      }
+      const auto got = b.push(scan_of(r), X_RL, X_WR, goal, &X_OR);
+      const auto want = ref.push(scan_of(r), X_RL, X_WR, goal, &X_OR);
+      ASSERT_EQ(got, want) << "episode " << episode << " step " << step;
+      compared += got.size();
+      // Moves on the sector grid keep the edge cases on edges.
+      const double dyaw = on_edges ? 2 * kPi / 72 * rng.uniform_int(-1, 1) : rng.uniform(-0.1, 0.1);
+      const double step_m = on_edges ? 0.0 : rng.uniform(0, 0.08);
+      X_WR = X_WR * Pose2{step_m, 0, dyaw};
+      X_OR = X_OR * Pose2{step_m, 0, dyaw};
+    }
+  }
+  EXPECT_EQ(compared, 40u * 30u * (72u * 5u + 2u));
 }
 
 TEST(Observation, FrameOffsetsPickFramesThatManyStepsBack) {

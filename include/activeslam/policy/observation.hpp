@@ -61,8 +61,18 @@ class ObservationBuilder {
   /// in the fixed frame.
   std::deque<std::vector<float>> frames_;
   std::deque<std::vector<Vec2>> points_F_;
-  std::vector<float> pool(const std::vector<Vec2>& points_F, const Pose2& X_FR) const;
+  std::vector<float> pool(const std::vector<Vec2>& points_F, const Pose2& X_FR);
+  std::vector<double> scratch_, best_d2_;  // pool()'s, kept to spare allocations
+  std::vector<size_t> best_;
+  // Each beam's (cos, sin), for the scan geometry they were computed for.
+  std::vector<Vec2> beam_dirs_;
+  double beam_angle_min_rad_ = 0, beam_increment_rad_ = 0;
   std::vector<float> obs_;
 };
+
+namespace detail {
+/// atan2(y, x) to within 2.5e-7 rad: the motion-compensated pooling's sector lookup.
+double approx_atan2(double y, double x);
+}  // namespace detail
 
 }  // namespace activeslam::policy
