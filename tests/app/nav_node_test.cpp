@@ -143,41 +143,56 @@ TEST(PlannerNode, SteersOnThePoseMessagesItReceives) {
   EXPECT_EQ(planner.ticks(), 2u);
 }
 
-TEST(PlannerNode, ALateRepeatOfOlderOdometryDoesNotChangeTheDecision) {
-  // Over UDP a re-published older ODOM can arrive after the newer one. The motion-compensated
-  // frames must still use the step's own odometry (the odometry frame differs from the map
-  // frame here, so a frame moved with the pose instead reads differently).
-  auto run = [](bool late_repeats) {
-    bus::Bus b(bus::kInProcessUrl);
-    NavParams p;
-    p.planner.mode = "d3qn";  // d3qn_goal: motion-compensated frames
-    PlannerNode planner(b, p);
-    std::vector<std::vector<float>> q;
-    planner.on_command = [&](const activeslam::velocity_command_t&, const nav::Decision& d) {
+// Step k of a drive with an obstacle close behind on the right. The odometry frame is not
+// the map frame, so frames moved with the pose instead of the step's odometry read differently.
+constexpr std::int64_t kStep_us = 200000;
+sensors::LaserScan step_scan(int k) {
+  sensors::LaserScan s = open_scan(k * kStep_us);
+  s.ranges_m.assign(360, 1.5f + 0.1f * static_cast<float>(k % 3));
+  s.angle_increment_rad = 2 * kPi / 360;
+  for (int i = 0; i < 60; ++i) s.ranges_m[static_cast<size_t>(i)] = 0.6f;
+  return s;
+}
+sensors::OdometryReading step_odom(int k) {
+  sensors::OdometryReading o;
+  o.utime = k * kStep_us;
+  o.X_OR = {3.0 + 0.08 * k, -2.0, 1.0 + 0.1 * k};
+  return o;
+}
+activeslam::pose_estimate_t step_pose(int k) {
+  return bus::make_pose(k * kStep_us, {0.08 * k, 0, 0.25 * k}, {}, 0, 0);
+}
+
+// A PlannerNode on d3qn_goal (motion-compensated frames), keeping each decision's Q-values.
+struct D3qnRig {
+  bus::Bus b{bus::kInProcessUrl};
+  PlannerNode planner{b, [] {
+                        NavParams p;
+                        p.planner.mode = "d3qn";
+                        return p;
+                      }()};
+  std::vector<std::vector<float>> q;
+  D3qnRig() {
+    planner.on_command = [this](const activeslam::velocity_command_t&, const nav::Decision& d) {
       q.push_back(d.q_values);
     };
     b.publish(ch::kGoal, goal_at(4, 1));
+  }
+};
+
+TEST(PlannerNode, ALateRepeatOfOlderOdometryDoesNotChangeTheDecision) {
+  // Over UDP a re-published older ODOM can arrive after the newer one. The motion-compensated
+  // frames must still use the step's own odometry.
+  auto run = [](bool late_repeats) {
+    D3qnRig rig;
     for (int k = 0; k < 8; ++k) {
-      const std::int64_t t = k * 200000;
-      sensors::LaserScan s = open_scan(t);
-      s.ranges_m.assign(360, 1.5f + 0.1f * static_cast<float>(k % 3));
-      s.angle_increment_rad = 2 * kPi / 360;
-      for (int i = 0; i < 60; ++i) s.ranges_m[static_cast<size_t>(i)] = 0.6f;
-      b.publish(ch::kScan, bus::to_lcm(s, 0.2));
-      sensors::OdometryReading o;
-      o.utime = t;
-      o.X_OR = {3.0 + 0.08 * k, -2.0, 1.0 + 0.1 * k};
-      b.publish(ch::kOdom, bus::to_lcm(o));
-      if (late_repeats && k > 0) {
-        sensors::OdometryReading old = o;
-        old.utime = t - 200000;
-        old.X_OR = {3.0 + 0.08 * (k - 1), -2.0, 1.0 + 0.1 * (k - 1)};
-        b.publish(ch::kOdom, bus::to_lcm(old));
-      }
-      b.publish(ch::kPose, bus::make_pose(t, {0.08 * k, 0, 0.25 * k}, {}, 0, 0));
-      b.handle_pending();
+      rig.b.publish(ch::kScan, bus::to_lcm(step_scan(k), 0.2));
+      rig.b.publish(ch::kOdom, bus::to_lcm(step_odom(k)));
+      if (late_repeats && k > 0) rig.b.publish(ch::kOdom, bus::to_lcm(step_odom(k - 1)));
+      rig.b.publish(ch::kPose, step_pose(k));
+      rig.b.handle_pending();
     }
-    return q;
+    return rig.q;
   };
   const auto in_order = run(false);
   const auto with_repeats = run(true);
@@ -193,35 +208,18 @@ TEST(PlannerNode, WaitsForTheStepsOdometryWhateverOrderItsMessagesComeIn) {
   // SCAN, then ODOM). The decisions must be those of the in-process order.
   enum class Order { kScanOdomPose, kPoseScanOdom, kScanPoseOdom };
   auto run = [](Order order) {
-    bus::Bus b(bus::kInProcessUrl);
-    NavParams p;
-    p.planner.mode = "d3qn";  // d3qn_goal: motion-compensated frames
-    PlannerNode planner(b, p);
-    std::vector<std::vector<float>> q;
-    planner.on_command = [&](const activeslam::velocity_command_t&, const nav::Decision& d) {
-      q.push_back(d.q_values);
-    };
-    b.publish(ch::kGoal, goal_at(4, 1));
+    D3qnRig rig;
     for (int k = 0; k < 6; ++k) {
-      const std::int64_t t = k * 200000;
-      sensors::LaserScan s = open_scan(t);
-      s.ranges_m.assign(360, 1.5f + 0.1f * static_cast<float>(k % 3));
-      s.angle_increment_rad = 2 * kPi / 360;
-      for (int i = 0; i < 60; ++i) s.ranges_m[static_cast<size_t>(i)] = 0.6f;
-      sensors::OdometryReading o;
-      o.utime = t;
-      // The odometry frame is not the map frame: a frame moved with the pose reads differently.
-      o.X_OR = {3.0 + 0.08 * k, -2.0, 1.0 + 0.1 * k};
-      auto scan = [&] { b.publish(ch::kScan, bus::to_lcm(s, 0.2)); };
-      auto odom = [&] { b.publish(ch::kOdom, bus::to_lcm(o)); };
-      auto pose = [&] { b.publish(ch::kPose, bus::make_pose(t, {0.08 * k, 0, 0.25 * k}, {}, 0, 0)); };
+      auto scan = [&] { rig.b.publish(ch::kScan, bus::to_lcm(step_scan(k), 0.2)); };
+      auto odom = [&] { rig.b.publish(ch::kOdom, bus::to_lcm(step_odom(k))); };
+      auto pose = [&] { rig.b.publish(ch::kPose, step_pose(k)); };
       if (order == Order::kScanOdomPose) { scan(); odom(); pose(); }
       if (order == Order::kPoseScanOdom) { pose(); scan(); odom(); }
       if (order == Order::kScanPoseOdom) { scan(); pose(); odom(); }
-      b.handle_pending();
+      rig.b.handle_pending();
     }
-    EXPECT_EQ(planner.ticks(), 6u);
-    return q;
+    EXPECT_EQ(rig.planner.ticks(), 6u);
+    return rig.q;
   };
   const auto ref = run(Order::kScanOdomPose);
   ASSERT_EQ(ref.size(), 6u);
