@@ -71,7 +71,8 @@ class ObservationBuilder {
 };
 
 namespace detail {
-/// atan2(y, x) to within 2.5e-7 rad: the motion-compensated pooling's sector lookup.
+/// atan2(y, x) to within 2.5e-7 rad, by the polynomial the motion-compensated pooling uses
+/// for its sector lookup (exposed for observation_test, which checks the bound).
 double approx_atan2(double y, double x);
 }  // namespace detail
 
