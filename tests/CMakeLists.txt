@@ -105,7 +105,7 @@ if(ACTIVESLAM_BUILD_PYTHON)
 endif()
 
 # The shipped models: parity with PyTorch through the command line, and bad model arguments.
-foreach(m d3qn_goal d3qn_paper d3qn_camera)
+foreach(m d3qn_goal d3qn_paper d3qn_avoid d3qn_camera)
   add_test(NAME policy.parity.${m} COMMAND activeslam_policy_eval --model ${PROJECT_SOURCE_DIR}/models/${m}.onnx --parity)
   set_tests_properties(policy.parity.${m} PROPERTIES PASS_REGULAR_EXPRESSION "within 1e-4")
 endforeach()

@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # Reproduces the shipped models: trains, exports to ONNX, evaluates in C++ (OpenCV DNN, 200
 # held-out random worlds) and writes the evaluation into each model card.
-#   bash tools/make_models.sh [goal|paper|camera|fcrn ...]      (default: all four)
+#   bash tools/make_models.sh [goal|paper|avoid|camera|fcrn ...]      (default: all five)
 # d3qn_goal: two networks trained side by side (one per core, about 45 min) and shipped as one,
 # the mean of their Q-values: tools/train_dqn.py's defaults (72 motion-compensated sectors,
 # worlds with 1-2 people, 2.4M steps) with 5 stacked frames, the weights' moving average, and
 # replay of failed worlds, 30% of the episodes in one and 50% in the other.
 # d3qn_paper: the same observation on the paper reward with gamma 0.995 (a collision's loss
-# of the rest of the episode weighs more), worlds with 0-2 people, 1.5M steps, validated on
-# 128 worlds every 150k steps (its episodes run to 500 steps).
+# of the rest of the episode weighs more), worlds with 0-2 people, frames 0, 1, 2, 4 and 8
+# steps back, a 0.10 m collision margin in training, the moving average, replay of failed
+# worlds (50%), 3M steps (about 50 min on its own), validated on 128 worlds every 150k steps
+# (its episodes run to 500 steps).
+# d3qn_avoid: the hybrid mode's avoidance network, the earlier d3qn_paper: 3 frames, 1.5M
+# steps, none of the above but gamma 0.995 (the hybrid's rollout check was tuned with it).
 # d3qn_camera: the goal recipe on the camera's pseudo-scan of the true depth (camera mode).
 # fcrn_depth: tools/train_fcrn.py's defaults (12,000 rendered frames, 5 epochs).
 # Each ships the network that scored best on the validation worlds (best.pt), which are
@@ -16,7 +20,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=.venv/bin/python
-for which in "${@:-goal paper camera fcrn}"; do
+for which in "${@:-goal paper avoid camera fcrn}"; do
   for r in $which; do
     if [ "$r" = fcrn ]; then
       # The depth network of camera mode: train (or reuse runs/fcrn_s1), export, check.
@@ -29,11 +33,16 @@ for which in "${@:-goal paper camera fcrn}"; do
     case $r in
       goal) runs=("runs/goal_st5_plr3_ema_s1|--replay-failures 0.3" "runs/goal_st5_plr5_ema_s1|--replay-failures 0.5")
             args=(--reward goal --stack 5 --ema-decay 0.9995) ;;
-      paper) runs=("runs/d3qn_paper_s1|")
+      paper) runs=("runs/paper_fo5_m10_plr5_long_ema_s1|")
+             args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 3000000 --eps-fraction 0.12
+                   --validation-episodes 128 --validate-steps 150000 --stack 5
+                   --frame-offsets 0,1,2,4,8 --collision-margin-m 0.1 --ema-decay 0.9995
+                   --replay-failures 0.5) ;;
+      avoid) runs=("runs/d3qn_paper_s1|")
              args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 1500000 --eps-fraction 0.24
                    --validation-episodes 128 --validate-steps 150000) ;;
       camera) runs=("runs/d3qn_camera_s1|"); args=(--reward goal --sensor camera) ;;
-      *) echo "make_models.sh: unknown model '$r' (goal, paper, camera, fcrn)"; exit 2 ;;
+      *) echo "make_models.sh: unknown model '$r' (goal, paper, avoid, camera, fcrn)"; exit 2 ;;
     esac
     nets=(); pids=()
     mkdir -p runs

@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
         {"model", !nav.planner.model.empty() ? nav.planner.model
                   : nav.planner.sensor == "camera" ? "d3qn_camera"
                   : nav.planner.mode == "d3qn" ? "d3qn_goal"
-                  : nav.planner.mode == "hybrid" ? "d3qn_paper" : ""},
+                  : nav.planner.mode == "hybrid" ? nav::kHybridDefaultModel : ""},
         {"outcome", sim::to_string(rec.outcome)},
         {"collided_with", rec.collided_with},
         {"steps", rec.steps},

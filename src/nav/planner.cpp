@@ -242,7 +242,7 @@ std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
   }
   if (p.mode == "classical") return std::make_unique<ClassicalPlanner>();
   if (p.mode == "hybrid")
-    return std::make_unique<HybridPlanner>(p.model.empty() ? "d3qn_paper" : p.model, p.hybrid);
+    return std::make_unique<HybridPlanner>(p.model.empty() ? kHybridDefaultModel : p.model, p.hybrid);
   throw std::invalid_argument("unknown planner mode '" + p.mode +
                               "' (known: d3qn, hybrid, classical, goal_seeker)");
 }

@@ -26,7 +26,7 @@ sim::WorldSpec crossing() {
 sim::Outcome drive(const HybridParams& p, std::string* collided_with) {
   const sim::WorldSpec w = crossing();
   sim::Simulator sim(w, 3);
-  HybridPlanner planner("d3qn_paper", p);
+  HybridPlanner planner(kHybridDefaultModel, p);
   while (!sim.last_result().done()) {
     // Ground truth for the pose and no map: what is under test is following, not SLAM.
     const Decision d = planner.decide({sim.scan(), w.lidar.X_RL, sim.ground_truth().X_WR, w.goal.position});
@@ -48,10 +48,10 @@ TEST(HybridPlanner, RolloutCheckLetsACrossingPersonPass) {
 TEST(HybridPlanner, RefusesBadParams) {
   HybridParams p;
   p.safety_margin_m = -0.1;
-  EXPECT_THROW(HybridPlanner("d3qn_paper", p), std::invalid_argument);
+  EXPECT_THROW(HybridPlanner(kHybridDefaultModel, p), std::invalid_argument);
   p = {};
   p.clear_distance_m = p.avoid_distance_m / 2;
-  EXPECT_THROW(HybridPlanner("d3qn_paper", p), std::invalid_argument);
+  EXPECT_THROW(HybridPlanner(kHybridDefaultModel, p), std::invalid_argument);
 }
 
 // Camera mode pairs only with a camera-trained network in the d3qn mode, and the other way

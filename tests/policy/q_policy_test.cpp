@@ -23,7 +23,7 @@ using activeslam::testing::spit;
 // Every shipped model against PyTorch's Q-values for the same inputs (written at export).
 TEST(QPolicy, OpenCvReproducesPyTorchsQValuesForEveryShippedModel) {
   int models = 0;
-  for (const char* required : {"d3qn_goal", "d3qn_paper"})
+  for (const char* required : {"d3qn_goal", "d3qn_paper", "d3qn_avoid"})
     EXPECT_TRUE(fs::exists(kModels / (std::string(required) + ".yaml"))) << required;
   for (const auto& e : fs::directory_iterator(kModels)) {
     if (e.path().extension() != ".yaml") continue;

@@ -62,7 +62,7 @@ struct NavOptions {
         ->capture_default_str();
     cli.add_option("--model", params.planner.model,
                    "network: models/NAME.onnx, its card, or NAME (default d3qn_goal for d3qn, "
-                   "d3qn_paper for hybrid)");
+                   "d3qn_avoid for hybrid)");
     cli.add_option("--sensor", params.planner.sensor,
                    "what the planner's obstacles come from: lidar, or camera (depth predicted "
                    "from RGB by the FCRN, its pseudo-scan fed to a camera-trained D3QN; d3qn "

@@ -22,7 +22,7 @@ struct RobotConfig {
   Pose2 X_MR_start;                  ///< the robot's pose at start, defining the map frame
   nav::SafetyParams safety;          ///< limits and stop distance
   std::string mode = "d3qn";         ///< planner: d3qn | hybrid | classical | goal_seeker
-  std::string model;                 ///< network (default d3qn_goal / d3qn_paper)
+  std::string model;                 ///< network (default d3qn_goal / d3qn_avoid)
   std::string slam_config;           ///< FastSLAM settings file (docs/slam.yaml), or defaults
   std::uint64_t seed = 1;            ///< the particle filter's
   int particles = 0;                 ///< over slam_config's (0: the file's, or 30)

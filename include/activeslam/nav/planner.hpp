@@ -138,13 +138,17 @@ class HybridPlanner : public Planner {
   bool avoiding_ = false;
 };
 
+/// The hybrid mode's avoidance network: the paper-reward D3QN its rollout check was tuned
+/// with (the earlier d3qn_paper; the later one drops the hybrid's dynamic world to 94%).
+constexpr const char* kHybridDefaultModel = "d3qn_avoid";
+
 struct PlannerParams {
   std::string mode = "goal_seeker";  ///< d3qn | hybrid | classical | goal_seeker
   /// lidar, or camera: the d3qn mode on a camera-trained network (default d3qn_camera),
   /// fed the pseudo-scan of the predicted depth (SLAM keeps the lidar).
   std::string sensor = "lidar";
   std::string model;          ///< d3qn: the goal network (default d3qn_goal); hybrid: the
-                              ///< avoidance network (default d3qn_paper)
+                              ///< avoidance network (default kHybridDefaultModel)
   GoalSeekerParams seeker;
   HybridParams hybrid;
 };
