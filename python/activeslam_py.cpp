@@ -159,9 +159,7 @@ class VecEnv {
   }
   // The last observation of environment i's most recent finished episode.
   py::array_t<float> final_observation(int i) const {
-    if (i < 0 || i >= size())
-      throw std::out_of_range("environment index " + std::to_string(i) + " is not in [0, " +
-                              std::to_string(size()) + ")");
+    check_index(i);
     if (final_[static_cast<size_t>(i)].empty())
       throw std::logic_error("environment " + std::to_string(i) + " has not finished an episode");
     return to_array(final_[static_cast<size_t>(i)]);
@@ -171,9 +169,20 @@ class VecEnv {
     (void)final_observation(i);  // the same index and "finished" checks
     return final_seed_[static_cast<size_t>(i)];
   }
+  // The world seed of environment i's current episode: how a trainer knows which of its
+  // queued worlds a reset took.
+  std::uint64_t seed(int i) const {
+    check_index(i);
+    return seed_[static_cast<size_t>(i)];
+  }
   int size() const { return static_cast<int>(envs_.size()); }
 
  private:
+  void check_index(int i) const {
+    if (i < 0 || i >= size())
+      throw std::out_of_range("environment index " + std::to_string(i) + " is not in [0, " +
+                              std::to_string(size()) + ")");
+  }
   std::vector<float> reset_one(size_t i) {
     if (!queued_.empty()) {
       seed_[i] = queued_.front();
@@ -247,6 +256,7 @@ PYBIND11_MODULE(activeslam_py, m) {
       .def("final_observation", &VecEnv::final_observation, py::arg("index"))
       .def("final_seed", &VecEnv::final_seed, py::arg("index"),
            "the world seed of environment index's most recent finished episode")
+      .def("seed", &VecEnv::seed, py::arg("index"), "the world seed of environment index's current episode")
       .def("queue_seeds", &VecEnv::queue_seeds, py::arg("seeds"),
            "world seeds for the next resets to take, in order, before fresh ones")
       .def_property_readonly("queued", &VecEnv::queued)

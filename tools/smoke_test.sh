@@ -10,16 +10,16 @@ trap 'rm -rf "$T"' EXIT
 export ACTIVESLAM_BUILD_DIR="$BUILD"
 for algo in dqn ddqn d3qn; do
   # ddqn with prioritised replay, so that both replay buffers run; dqn with spaced-out frames;
-  # d3qn with the weights' moving average and replay of failed worlds; dqn also with a longer
+  # d3qn with the weights' moving average and replay of failed worlds, rewound; dqn also with a longer
   # lidar clip
   extra=(); [ $algo = ddqn ] && extra=(--prioritized); [ $algo = dqn ] && extra=(--frame-offsets 0,1,3 --clip-range-m 6)
-  [ $algo = d3qn ] && extra=(--ema-decay 0.99 --replay-failures 0.5)
+  [ $algo = d3qn ] && extra=(--ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10)
   "$PY" "$ROOT/tools/train_dqn.py" --algo $algo "${extra[@]}" --total-steps 3000 --learning-starts 500 \
       --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
       --out "$T/$algo" --no-progress
 done
 # Resume: a longer budget continues from the checkpoint instead of starting over.
-"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --ema-decay 0.99 --replay-failures 0.5 --total-steps 4000 --learning-starts 500 \
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10 --total-steps 4000 --learning-starts 500 \
     --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
     --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
 grep -q "resumed .* at step 3000" "$T/resume.log"

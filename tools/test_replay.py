@@ -118,6 +118,41 @@ def test_failed_worlds_are_replayed_until_a_success_or_replay_max():
     assert list(pool) == [22]
 
 
+def test_a_rewound_replay_brings_back_the_moment_before_the_failure():
+    rng = np.random.default_rng(3)
+    s = t.Settings(reward="paper", replay_failures=1.0, replay_rewind_max=5)
+    lengths = {len(t.rewind_prefix(s, list(range(10)), rng)) for _ in range(200)}
+    assert lengths == {5, 6, 7, 8}, lengths  # the last 2..5 actions dropped
+    assert t.rewind_prefix(s, [4, 7, 1], rng) in ([4], []) and t.rewind_prefix(s, [4], rng) == []
+    # A failed episode in a seeded world, then a replay of it from a queued seed: the world's
+    # people walk as before, so re-driving the prefix gives the same observation.
+    env = t.activeslam_py.VecEnv(1, world="", reward="paper", seed=900, with_goal=False)
+    seen, acts = [env.reset()[0]], []
+    while True:
+        a = int(rng.integers(0, t.activeslam_py.num_actions)) if len(acts) % 7 == 0 else 2
+        obs, _, term, trunc, out = env.step([a])
+        acts.append(a)
+        if term[0] or trunc[0]:
+            break
+        seen.append(obs[0])
+    assert out[0] == "collision" and len(acts) > 10, (out, len(acts))
+    prefix = t.rewind_prefix(s, acts, rng)
+    again = t.activeslam_py.VecEnv(1, world="", reward="paper", seed=5000, with_goal=False)
+    again.queue_seeds([env.final_seed(0)])
+    obs = again.reset()
+    assert again.seed(0) == env.final_seed(0) == 900
+    for a in prefix:
+        obs, _, term, trunc, _ = again.step([a])
+        assert not (term[0] or trunc[0])
+    assert np.array_equal(obs[0], seen[len(prefix)])
+    assert not np.array_equal(obs[0], seen[len(prefix) - 1])
+    try:
+        again.seed(1)
+        raise AssertionError("an environment index out of range")
+    except IndexError as e:
+        assert "not in [0, 1)" in str(e)
+
+
 if __name__ == "__main__":
     from testing import run_tests
     run_tests(globals())

@@ -105,6 +105,10 @@ class Settings:
                                     # replay, Jiang 2021; 0: off, every episode a fresh world)
     replay_pool: int = 2000         # failed worlds kept for replay, the newest
     replay_max: int = 3             # a world leaves the pool after this many replays, or a success
+    replay_rewind_max: int = 0      # > 0: a replay re-drives its world's failed episode up to
+                                    # 2..this steps (drawn uniformly) before the failure, and the
+                                    # agent takes over there (a backward curriculum, Salimans &
+                                    # Chen 2018); 0: the agent drives from the world's start
     prioritized: bool = False       # proportional prioritised replay (Schaul 2016)
     per_alpha: float = 0.6          # priority = |TD error|^alpha
     per_beta_start: float = 0.4     # importance weights (N P)^-beta, beta rising linearly to 1
@@ -133,6 +137,9 @@ def parse_settings(argv=None) -> Settings:
         p.error(f"--replay-failures must be in [0, 1], got {s.replay_failures}")
     if s.replay_pool < 1 or s.replay_max < 1:
         p.error(f"--replay-pool and --replay-max must be at least 1, got {s.replay_pool} and {s.replay_max}")
+    if s.replay_rewind_max != 0 and (s.replay_rewind_max < 2 or s.replay_failures == 0):
+        p.error(f"--replay-rewind-max must be 0, or at least 2 with --replay-failures > 0, got "
+                f"{s.replay_rewind_max} (replay failures {s.replay_failures})")
     if s.frame_offsets:
         try:
             s.stack = len(offsets_of(s))
@@ -416,6 +423,17 @@ def replay_failed_world(s: Settings, pool: "collections.OrderedDict[int, int]", 
             envs.queue_seeds([k])
 
 
+def rewind_prefix(s: Settings, failed_actions, rng: np.random.Generator) -> list:
+    """The actions a rewound replay re-drives before the agent takes over: the failed
+    episode's, less its last 2..replay_rewind_max (the world and its people are seeded, so the
+    same actions bring back the same moment)."""
+    n = len(failed_actions)
+    if n < 2:
+        return []
+    back = int(rng.integers(2, min(s.replay_rewind_max, n) + 1))
+    return [int(a) for a in failed_actions[:n - back]]
+
+
 def make_network(s: Settings, n_obs: int) -> QNetwork:
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn")
 
@@ -445,6 +463,12 @@ def train(s: Settings) -> str:
     # Worlds of failed episodes (world seed -> replays queued so far), oldest first.
     pool: collections.OrderedDict[int, int] = collections.OrderedDict()
     pending: set[int] = set()  # pool worlds queued or being replayed
+    # Rewound replays: each pool world's last failed episode's actions, and per environment
+    # the actions still to re-drive before the agent takes over.
+    failed_actions: dict[int, np.ndarray] = {}
+    forced = [collections.deque() for _ in range(s.num_envs)]
+    ep_actions = [[] for _ in range(s.num_envs)]
+    rewound = 0  # replays that started from a rewound moment
     ckpt_path = os.path.join(s.out, "checkpoint.pt")
     if s.resume and os.path.exists(ckpt_path):
         ck = torch.load(ckpt_path, weights_only=False)
@@ -455,6 +479,7 @@ def train(s: Settings) -> str:
         step, updates, episodes, last_target = ck["step"], ck["updates"], ck["episodes"], ck["last_target"]
         best = ck.get("best", best)
         pool = collections.OrderedDict((int(k), int(v)) for k, v in ck.get("replay_pool", []))
+        failed_actions = {int(k): np.asarray(v, np.int8) for k, v in ck.get("replay_actions", [])}
         rng.bit_generator.state = ck["rng"]
         torch.set_rng_state(ck["torch_rng"])
         # Episodes in flight at the checkpoint are not saved: the vector restarts on fresh
@@ -489,6 +514,10 @@ def train(s: Settings) -> str:
             greedy = q(torch.from_numpy(obs)).argmax(dim=1).numpy()
         explore = rng.random(s.num_envs) < eps
         actions = np.where(explore, rng.integers(0, activeslam_py.num_actions, s.num_envs), greedy)
+        for i in range(s.num_envs):
+            if forced[i]:
+                actions[i] = forced[i].popleft()
+            ep_actions[i].append(int(actions[i]))
         next_obs, rewards, term, trunc, outcome = envs.step(actions.tolist())
         # next_obs of a finished episode is the next episode's first: store the final one.
         final = next_obs.copy()
@@ -507,6 +536,17 @@ def train(s: Settings) -> str:
             ep_reward[i], ep_len[i] = 0.0, 0
             if s.replay_failures > 0:
                 replay_failed_world(s, pool, pending, envs, rng, world_seed, outcome[i])
+            if s.replay_rewind_max > 0:
+                if world_seed in pool:  # it failed (a success retires it)
+                    failed_actions[world_seed] = np.asarray(ep_actions[i], np.int8)
+                for k in [k for k in failed_actions if k not in pool]:
+                    del failed_actions[k]
+                # The reset already happened: which world did it take?
+                new_seed = envs.seed(int(i))
+                if new_seed in failed_actions:
+                    forced[i] = collections.deque(rewind_prefix(s, failed_actions[new_seed], rng))
+                    rewound += 1
+            ep_actions[i] = []
         obs = next_obs
         step += s.num_envs
         bar.update(s.num_envs)
@@ -556,6 +596,8 @@ def train(s: Settings) -> str:
                             refresh=False)
             if s.replay_failures > 0:
                 tb.add_scalar("train/replay_pool", len(pool), step)
+            if s.replay_rewind_max > 0:
+                tb.add_scalar("train/rewound_replays", rewound, step)
         if s.validation_episodes > 0 and (step % s.validate_steps < s.num_envs or step >= s.total_steps):
             for name, net in [("online", q)] + ([("ema", q_ema)] if q_ema is not None else []):
                 v = validate(s, net)
@@ -578,6 +620,7 @@ def train(s: Settings) -> str:
                             last_target=last_target, rng=rng.bit_generator.state,
                             torch_rng=torch.get_rng_state(), settings=dataclasses.asdict(s),
                             best=best, replay_pool=list(pool.items()),
+                            replay_actions=[(k, v.tolist()) for k, v in failed_actions.items()],
                             **({"q_ema": q_ema.state_dict()} if q_ema is not None else {})),
                        ckpt_path + ".tmp")
             os.replace(ckpt_path + ".tmp", ckpt_path)  # a kill mid-write keeps the last one
