@@ -112,6 +112,9 @@ class Settings:
     prioritized: bool = False       # proportional prioritised replay (Schaul 2016)
     per_alpha: float = 0.6          # priority = |TD error|^alpha
     per_beta_start: float = 0.4     # importance weights (N P)^-beta, beta rising linearly to 1
+    keep_validated: bool = False    # also keep every validated network as
+                                    # validated/<online|ema>_<step>.pt (best.pt's format), to be
+                                    # re-scored on more worlds than training validates on
     out: str = ""                   # run folder; default runs/<algo>_<reward>_s<seed>
     resume: bool = False
     torch_threads: int = 1
@@ -607,12 +610,17 @@ def train(s: Settings) -> str:
                 # validation.csv: the online network's; validation_ema.csv: the average's
                 with open(os.path.join(s.out, tag + ".csv"), "a") as f:
                     f.write(f"{step},{v['goal']:.4f},{v['collision']:.4f},{v['score']:.4f}\n")
+                scored = dict(score=v["score"], step=step, goal=v["goal"], collision=v["collision"],
+                              network=name)
+                snapshot = dict(q=net.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs,
+                                step=step, episodes=episodes, wall_s=time.time() - t0,
+                                validation=scored)
+                if s.keep_validated:
+                    os.makedirs(os.path.join(s.out, "validated"), exist_ok=True)
+                    torch.save(snapshot, os.path.join(s.out, "validated", f"{name}_{step}.pt"))
                 if v["score"] > best["score"]:
-                    best = dict(score=v["score"], step=step, goal=v["goal"], collision=v["collision"],
-                                network=name)
-                    torch.save(dict(q=net.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs,
-                                    step=step, episodes=episodes, wall_s=time.time() - t0,
-                                    validation=best), os.path.join(s.out, "best.pt"))
+                    best = scored
+                    torch.save(snapshot, os.path.join(s.out, "best.pt"))
         if step % s.checkpoint_steps < s.num_envs or step >= s.total_steps:
             loss_f.flush(); ep_f.flush()
             torch.save(dict(q=q.state_dict(), q_target=q_target.state_dict(), opt=opt.state_dict(),
