@@ -40,6 +40,32 @@ inline double atan2_poly(double y, double x) {
   return std::copysign(a, y);
 }
 
+// pool()'s first pass: every point in the robot frame, its squared distance and its sector
+// coordinate. Cloned for AVX2 (4 doubles a lane instead of SSE2's 2, chosen at load time on
+// the machine that runs it). No FMA in either clone: the positions must round exactly as the
+// reference's plain multiply-adds do, since std::atan2 decides the points on sector edges
+// from them.
+__attribute__((target_clones("avx2", "default")))
+// The sector (as a double) where the polynomial decides it, -1 where std::atan2 must: within
+// `edge` of a sector's edge, out of range or NaN (a point at the robot's origin).
+__attribute__((target_clones("avx2", "default")))
+void project_points(const Vec2* points_F, size_t m, double tx, double ty, double c, double s,
+                    double per_width, double edge, double sectors, double* qx, double* qy,
+                    double* d2, double* k) {
+  for (size_t j = 0; j < m; ++j) {
+    const Vec2& q_F = points_F[j];
+    qx[j] = tx + c * q_F.x - s * q_F.y;  // X_RF.transform
+    qy[j] = ty + s * q_F.x + c * q_F.y;
+    d2[j] = qx[j] * qx[j] + qy[j] * qy[j];
+    const double f = (atan2_poly(qy[j], qx[j]) + kPi) * per_width;
+    const bool in = f >= 0 && f < sectors;  // false for NaN
+    const double g = in ? f : 0.5;
+    const double kf = std::floor(g);  // g >= 0: the int cast's value
+    const double frac = g - kf;
+    k[j] = in && frac >= edge && frac <= 1 - edge ? kf : -1.0;
+  }
+}
+
 }  // namespace
 
 double detail::approx_atan2(double y, double x) {
@@ -90,33 +116,22 @@ std::vector<float> ObservationBuilder::pool(const std::vector<Vec2>& points_F,
   const double per_width = 1.0 / width, edge = kEdge_rad * per_width;
   const double clip2 = p_.clip_range_m * p_.clip_range_m;
   const double c = std::cos(X_RF.yaw), s = std::sin(X_RF.yaw);
-  // First every point's position, squared distance and sector coordinate, in a loop without
-  // branches: the polynomial's latency overlaps across points.
+  // First every point's position, squared distance and sector, in a loop without branches:
+  // the polynomial's latency overlaps across points.
   const size_t m = points_F.size();
   scratch_.resize(4 * m);
   double* const qx = scratch_.data();
   double* const qy = qx + m;
   double* const d2 = qy + m;
-  double* const f = d2 + m;
-  for (size_t j = 0; j < m; ++j) {
-    const Vec2& q_F = points_F[j];
-    qx[j] = X_RF.x + c * q_F.x - s * q_F.y;  // X_RF.transform
-    qy[j] = X_RF.y + s * q_F.x + c * q_F.y;
-    d2[j] = qx[j] * qx[j] + qy[j] * qy[j];
-    f[j] = (atan2_poly(qy[j], qx[j]) + kPi) * per_width;
-  }
+  double* const kd = d2 + m;
+  project_points(points_F.data(), m, X_RF.x, X_RF.y, c, s, per_width, edge, p_.sectors, qx, qy,
+                 d2, kd);
   const size_t n = static_cast<size_t>(p_.sectors);
   best_d2_.assign(n, std::numeric_limits<double>::infinity());
   best_.assign(n, 0);
   for (size_t j = 0; j < m; ++j) {
     if (d2[j] >= clip2) continue;
-    // Near an edge, out of range or NaN (a point at the robot's origin): std::atan2 decides.
-    int k = -1;
-    if (f[j] >= 0 && f[j] < p_.sectors) {
-      k = static_cast<int>(f[j]);
-      const double frac = f[j] - k;
-      if (frac < edge || frac > 1 - edge) k = -1;
-    }
+    int k = static_cast<int>(kd[j]);
     if (k < 0) k = static_cast<int>((std::atan2(qy[j], qx[j]) + kPi) / width);
     const size_t i = static_cast<size_t>(std::clamp(k, 0, p_.sectors - 1));
     if (d2[j] < best_d2_[i]) {
