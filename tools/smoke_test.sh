@@ -36,12 +36,14 @@ mkdir "$T/models"
 grep -q "frame_offsets: \[0, 1, 3\]" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 6.0" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
-# An ensemble: a second d3qn (seed 2) beside the first, one network of the mean Q-values.
-"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --total-steps 1500 --learning-starts 500 \
+# An ensemble: a second d3qn (seed 2, learning quantiles) beside the first, one network of the
+# mean Q-values.
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --quantiles 8 --total-steps 1500 --learning-starts 500 \
     --num-envs 8 --validation-episodes 0 --out "$T/d3qn_s2" --no-progress
 "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --name smoke_ens --out-dir "$T/models"
 grep -q "ensemble: 2" "$T/models/smoke_ens.yaml"
 grep -q "member_2:" "$T/models/smoke_ens.yaml"
+grep -q '\\"quantiles\\": 8' "$T/models/smoke_ens.yaml"
 # Networks of different observations cannot share one input: refused by name.
 if "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/dqn/q.pt" --name smoke_bad --out-dir "$T/models" \
     2> "$T/bad.err"; then echo "an ensemble of different observations was exported"; exit 1; fi

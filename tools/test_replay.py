@@ -1,5 +1,6 @@
-"""Tests of train_dqn.py's replay machinery: the sum tree, prioritised replay and n-step
-returns (run by ctest as python.replay)."""
+"""Tests of train_dqn.py's replay machinery: the sum tree, prioritised replay, n-step
+returns, replay of failed worlds, and the quantile (--quantiles) learner (run by ctest as
+python.replay)."""
 import sys
 
 import numpy as np
@@ -151,6 +152,59 @@ def test_a_rewound_replay_brings_back_the_moment_before_the_failure():
         raise AssertionError("an environment index out of range")
     except IndexError as e:
         assert "not in [0, 1)" in str(e)
+
+
+def test_quantile_loss_learns_the_targets_quantiles():
+    import torch
+    torch.manual_seed(0)
+    n = 8
+    z = torch.zeros(1, n, requires_grad=True)
+    opt = torch.optim.Adam([z], lr=0.5)
+    for _ in range(3000):
+        target = torch.rand(1, 64) * 100.0  # uniform on [0, 100]: quantile tau is 100 tau
+        loss = t.quantile_huber_loss(z, target)
+        opt.zero_grad(); loss.backward(); opt.step()
+    tau = (np.arange(n) + 0.5) / n
+    got = z.detach().numpy()[0]
+    assert np.all(np.diff(got) > 0), got
+    assert np.max(np.abs(got - 100.0 * tau)) < 4.0, got
+
+
+def test_quantile_networks_act_on_the_mean_and_fold_exactly():
+    import torch
+    import export_onnx
+    torch.manual_seed(1)
+    x = torch.randn(32, 20)
+    for dueling in (True, False):
+        q = t.QNetwork(20, 10, 16, 8, dueling, quantiles=5)
+        z = q.quantile_values(x)
+        assert z.shape == (32, 10, 5)
+        assert torch.allclose(q(x), z.mean(dim=2))
+        assert torch.allclose(export_onnx.fold(q)(x), q(x), atol=1e-5)
+    # Without quantiles the network is the papers' D3QN: Q = V + A - mean(A).
+    q = t.QNetwork(20, 10, 16, 8, True)
+    h = q.body(x)
+    a = q.advantage(h)
+    assert torch.allclose(q(x), q.value(h) + a - a.mean(dim=1, keepdim=True))
+
+
+def test_quantile_targets_take_the_online_networks_action_for_double_q():
+    import dataclasses
+    import torch
+    torch.manual_seed(2)
+    s = dataclasses.replace(t.Settings(), algo="d3qn", quantiles=4)
+    online, target = t.QNetwork(6, 10, 8, 4, True, 4), t.QNetwork(6, 10, 8, 4, True, 4)
+    nxt = torch.randn(5, 6)
+    rew, disc = torch.tensor([1.0, 0, 0, 2, 0]), torch.tensor([0.9, 0.9, 0, 0.9, 0.5])
+    got = t.td_target(s, online, target, nxt, rew, disc)
+    a = online(nxt).argmax(dim=1)
+    want = rew[:, None] + disc[:, None] * target.quantile_values(nxt)[torch.arange(5), a]
+    assert got.shape == (5, 4) and torch.allclose(got, want)
+    assert torch.allclose(got[2], torch.zeros(4))  # a termination: the reward alone
+    s = dataclasses.replace(s, algo="dqn")
+    a = target(nxt).argmax(dim=1)
+    want = rew[:, None] + disc[:, None] * target.quantile_values(nxt)[torch.arange(5), a]
+    assert torch.allclose(t.td_target(s, online, target, nxt, rew, disc), want)
 
 
 if __name__ == "__main__":

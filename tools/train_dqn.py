@@ -81,6 +81,10 @@ class Settings:
     learning_rate: float = 5e-4
     gamma: float = 0.99
     n_step: int = 3                 # n-step returns (1: the papers' one-step target)
+    quantiles: int = 0              # > 0: learn this many quantiles of the return per action
+                                    # (QR-DQN's quantile Huber loss, Dabney 2018) and act on their
+                                    # mean, so the exported network is still 10 Q-values (0: off,
+                                    # the expected return as the papers learn it)
     reward_scale: float = 0.1       # the learner sees reward * this (logs show the reward);
                                     # 0.1 keeps the -10 of a collision inside Huber's quadratic part
     learning_starts: int = 5_000    # env steps of random play before the first update
@@ -143,6 +147,10 @@ def parse_settings(argv=None) -> Settings:
     if s.replay_rewind_max != 0 and (s.replay_rewind_max < 2 or s.replay_failures == 0):
         p.error(f"--replay-rewind-max must be 0, or at least 2 with --replay-failures > 0, got "
                 f"{s.replay_rewind_max} (replay failures {s.replay_failures})")
+    if s.quantiles < 0 or s.quantiles > 256 or (s.quantiles > 0 and s.prioritized):
+        p.error(f"--quantiles must be 0 (off) or 1..256, and not with --prioritized (its "
+                f"priorities are scalar TD errors), got {s.quantiles}"
+                f"{' with --prioritized' if s.prioritized else ''}")
     if s.frame_offsets:
         try:
             s.stack = len(offsets_of(s))
@@ -181,27 +189,35 @@ def seed_all(seed: int) -> np.random.Generator:
 
 
 class QNetwork(nn.Module):
-    """A 2-layer MLP; with `dueling`, a value and an advantage stream on top (Wang 2016)."""
+    """A 2-layer MLP; with `dueling`, a value and an advantage stream on top (Wang 2016).
+    With `quantiles` N > 0 every output is N quantiles of the return (output a * N + j is
+    action a's quantile j) and forward() gives their mean, the Q-value."""
 
-    def __init__(self, n_obs: int, n_actions: int, hidden: int, stream_hidden: int, dueling: bool):
+    def __init__(self, n_obs: int, n_actions: int, hidden: int, stream_hidden: int, dueling: bool,
+                 quantiles: int = 0):
         super().__init__()
-        self.dueling = dueling
+        self.dueling, self.n_actions, self.n_quantiles = dueling, n_actions, max(1, quantiles)
+        k = self.n_quantiles
         self.body = nn.Sequential(nn.Linear(n_obs, hidden), nn.ReLU(),
                                   nn.Linear(hidden, hidden), nn.ReLU())
         if dueling:
             self.value = nn.Sequential(nn.Linear(hidden, stream_hidden), nn.ReLU(),
-                                       nn.Linear(stream_hidden, 1))
+                                       nn.Linear(stream_hidden, k))
             self.advantage = nn.Sequential(nn.Linear(hidden, stream_hidden), nn.ReLU(),
-                                           nn.Linear(stream_hidden, n_actions))
+                                           nn.Linear(stream_hidden, n_actions * k))
         else:
-            self.head = nn.Linear(hidden, n_actions)
+            self.head = nn.Linear(hidden, n_actions * k)
 
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
+    def quantile_values(self, x: torch.Tensor) -> torch.Tensor:
+        """[batch, actions, quantiles]; the dueling aggregation per quantile."""
         h = self.body(x)
         if not self.dueling:
-            return self.head(h)
-        a = self.advantage(h)
-        return self.value(h) + a - a.mean(dim=1, keepdim=True)
+            return self.head(h).view(-1, self.n_actions, self.n_quantiles)
+        a = self.advantage(h).view(-1, self.n_actions, self.n_quantiles)
+        return self.value(h).unsqueeze(1) + a - a.mean(dim=1, keepdim=True)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.quantile_values(x).mean(dim=2)
 
 
 class ReplayBuffer:
@@ -343,14 +359,28 @@ def epsilon(s: Settings, step: int) -> float:
 
 
 def td_target(s: Settings, q, q_target, next_obs, rewards, discounts):
+    """[batch], or [batch, quantiles] with s.quantiles: the target's quantiles of the chosen
+    next action."""
     with torch.no_grad():
-        q_next_target = q_target(next_obs)
+        z_next = q_target.quantile_values(next_obs)
         if s.algo == "dqn":
-            best = q_next_target.max(dim=1).values
+            a_star = z_next.mean(dim=2).argmax(dim=1)
         else:  # double Q: the online network picks, the target network values
-            a_star = q(next_obs).argmax(dim=1, keepdim=True)
-            best = q_next_target.gather(1, a_star).squeeze(1)
-        return rewards + discounts * best
+            a_star = q(next_obs).argmax(dim=1)
+        best = z_next[torch.arange(len(a_star)), a_star]  # [batch, quantiles]
+        target = rewards.unsqueeze(1) + discounts.unsqueeze(1) * best
+        return target if s.quantiles > 0 else target.squeeze(1)
+
+
+def quantile_huber_loss(z: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """QR-DQN's loss (Dabney 2018, kappa 1) between the predicted quantiles z [batch, N] at
+    the midpoints tau_i = (2i + 1) / 2N and the target's samples [batch, N]."""
+    n = z.shape[1]
+    tau = (torch.arange(n, dtype=z.dtype) + 0.5) / n
+    u = target.unsqueeze(1) - z.unsqueeze(2)  # [batch, predicted i, target j]
+    huber = F.smooth_l1_loss(z.unsqueeze(2).expand_as(u), target.unsqueeze(1).expand_as(u),
+                             reduction="none")
+    return ((tau.view(1, n, 1) - (u.detach() < 0).to(z.dtype)).abs() * huber).sum(1).mean(1).mean()
 
 
 def reward_params(s: Settings, training: bool = True) -> dict:
@@ -438,7 +468,8 @@ def rewind_prefix(s: Settings, failed_actions, rng: np.random.Generator) -> list
 
 
 def make_network(s: Settings, n_obs: int) -> QNetwork:
-    return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn")
+    return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn",
+                    s.quantiles)
 
 
 def train(s: Settings) -> str:
@@ -566,12 +597,16 @@ def train(s: Settings) -> str:
                 else:
                     b_obs, b_next, b_act, b_rew, b_done = buf.sample(rng, s.batch_size)
                 target = td_target(s, q, q_target, b_next, b_rew, b_done)
-                q_sa = q(b_obs).gather(1, b_act.unsqueeze(1)).squeeze(1)
-                if s.prioritized:
-                    loss = (w * F.smooth_l1_loss(q_sa, target, reduction="none")).mean()
-                    buf.update(idx, (q_sa - target).detach().abs().numpy())
+                if s.quantiles > 0:
+                    z_sa = q.quantile_values(b_obs)[torch.arange(len(b_act)), b_act]
+                    loss, q_sa = quantile_huber_loss(z_sa, target), z_sa.mean(dim=1)
                 else:
-                    loss = F.smooth_l1_loss(q_sa, target)
+                    q_sa = q(b_obs).gather(1, b_act.unsqueeze(1)).squeeze(1)
+                    if s.prioritized:
+                        loss = (w * F.smooth_l1_loss(q_sa, target, reduction="none")).mean()
+                        buf.update(idx, (q_sa - target).detach().abs().numpy())
+                    else:
+                        loss = F.smooth_l1_loss(q_sa, target)
                 opt.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(q.parameters(), s.max_grad_norm)
