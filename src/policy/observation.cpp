@@ -102,8 +102,8 @@ void ObservationBuilder::reset() {
   points_F_.clear();
 }
 
-std::vector<float> ObservationBuilder::pool(const std::vector<Vec2>& points_F,
-                                            const Pose2& X_FR) {
+void ObservationBuilder::pool(const std::vector<Vec2>& points_F, const Pose2& X_FR,
+                              float* out) {
   // The same sectors and values as min over points of hypot / clip_range_m, with the sector
   // of each point from atan2 (the former code, kept in tests/policy/reference_observation.hpp,
   // which observation_test holds this to, float for float): the nearest point of each sector
@@ -139,13 +139,12 @@ std::vector<float> ObservationBuilder::pool(const std::vector<Vec2>& points_F,
       best_[i] = j;
     }
   }
-  std::vector<float> out(n, 1.0f);
   for (size_t i = 0; i < n; ++i) {
+    out[i] = 1.0f;
     if (best_d2_[i] == std::numeric_limits<double>::infinity()) continue;
     const double r = std::hypot(qx[best_[i]], qy[best_[i]]);
     if (r < p_.clip_range_m) out[i] = static_cast<float>(r / p_.clip_range_m);
   }
-  return out;
 }
 
 std::vector<float> ObservationBuilder::sectors(const sensors::LaserScan& scan,
@@ -201,17 +200,21 @@ const std::vector<float>& ObservationBuilder::push(const sensors::LaserScan& sca
   } else {
     push_frame(frames_, sectors(scan, X_RL), depth);
   }
-  obs_.clear();
+  obs_.resize(static_cast<size_t>(size()));
+  float* slot = obs_.data();
   for (int k : offsets_) {
     const size_t i = static_cast<size_t>(k);
     // Compensated frames are pooled from the newest pose, only those the observation takes.
-    const std::vector<float> fr = p_.motion_compensated ? pool(points_F_[i], X_F) : frames_[i];
-    obs_.insert(obs_.end(), fr.begin(), fr.end());
+    if (p_.motion_compensated)
+      pool(points_F_[i], X_F, slot);
+    else
+      std::copy(frames_[i].begin(), frames_[i].end(), slot);
+    slot += p_.sectors;
   }
   if (p_.with_goal) {
     const Vec2 g = X_WR.inverse().transform(goal_W);
-    obs_.push_back(static_cast<float>(std::min(1.0, std::hypot(g.x, g.y) / p_.goal_distance_max_m)));
-    obs_.push_back(static_cast<float>(std::atan2(g.y, g.x) / kPi));
+    slot[0] = static_cast<float>(std::min(1.0, std::hypot(g.x, g.y) / p_.goal_distance_max_m));
+    slot[1] = static_cast<float>(std::atan2(g.y, g.x) / kPi);
   }
   return obs_;
 }

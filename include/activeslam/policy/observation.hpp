@@ -61,7 +61,8 @@ class ObservationBuilder {
   /// in the fixed frame.
   std::deque<std::vector<float>> frames_;
   std::deque<std::vector<Vec2>> points_F_;
-  std::vector<float> pool(const std::vector<Vec2>& points_F, const Pose2& X_FR);
+  // One frame's sectors, written to out[0 .. sectors).
+  void pool(const std::vector<Vec2>& points_F, const Pose2& X_FR, float* out);
   std::vector<double> scratch_, best_d2_;  // pool()'s, kept to spare allocations
   std::vector<size_t> best_;
   // Each beam's (cos, sin), for the scan geometry they were computed for.
