@@ -10,16 +10,16 @@ trap 'rm -rf "$T"' EXIT
 export ACTIVESLAM_BUILD_DIR="$BUILD"
 for algo in dqn ddqn d3qn; do
   # ddqn with prioritised replay, so that both replay buffers run; dqn with spaced-out frames;
-  # d3qn with the weights' moving average and replay of failed worlds, rewound; dqn also with a longer
-  # lidar clip
+  # d3qn with the weights' moving average and replay of failed worlds, rewound, keeping every
+  # validated network; dqn also with a longer lidar clip
   extra=(); [ $algo = ddqn ] && extra=(--prioritized); [ $algo = dqn ] && extra=(--frame-offsets 0,1,3 --clip-range-m 6)
-  [ $algo = d3qn ] && extra=(--ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10)
+  [ $algo = d3qn ] && extra=(--ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10 --keep-validated)
   "$PY" "$ROOT/tools/train_dqn.py" --algo $algo "${extra[@]}" --total-steps 3000 --learning-starts 500 \
       --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
       --out "$T/$algo" --no-progress
 done
 # Resume: a longer budget continues from the checkpoint instead of starting over.
-"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10 --total-steps 4000 --learning-starts 500 \
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10 --keep-validated --total-steps 4000 --learning-starts 500 \
     --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
     --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
 grep -q "resumed .* at step 3000" "$T/resume.log"
@@ -44,6 +44,12 @@ grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
 grep -q "ensemble: 2" "$T/models/smoke_ens.yaml"
 grep -q "member_2:" "$T/models/smoke_ens.yaml"
 grep -q '\\"quantiles\\": 8' "$T/models/smoke_ens.yaml"
+# Re-scoring on more validation worlds: the kept snapshots one by one, and the ensemble.
+test -e "$T/d3qn/validated/online_3000.pt" -a -e "$T/d3qn/validated/ema_4000.pt"
+"$PY" "$ROOT/tools/validate.py" "$T/d3qn/validated/"*.pt --each --episodes 4 --csv "$T/rescore.csv" | tee "$T/rescore.log"
+grep -q "best first (4 worlds" "$T/rescore.log"
+test "$(tail -n +2 "$T/rescore.csv" | wc -l)" -eq 4
+"$PY" "$ROOT/tools/validate.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --episodes 4 | grep -q "q.pt + .*score"
 # Networks of different observations cannot share one input: refused by name.
 if "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/dqn/q.pt" --name smoke_bad --out-dir "$T/models" \
     2> "$T/bad.err"; then echo "an ensemble of different observations was exported"; exit 1; fi

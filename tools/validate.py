@@ -1,0 +1,118 @@
+"""Score trained networks on more validation worlds than training validates on.
+
+Training validates on 128-200 worlds, too few to tell candidates a point apart (the standard
+error of a 94% survival rate on 128 worlds is 2 points). This scores checkpoints (best.pt,
+q.pt or the snapshots of `train_dqn.py --keep-validated`) greedily on the same validation
+worlds (seeds from 2^61, 0-1 people; never the test worlds of activeslam_policy_eval):
+
+    .venv/bin/python tools/validate.py runs/X/validated/*.pt --each --episodes 512
+    .venv/bin/python tools/validate.py runs/A/best.pt runs/B/best.pt --episodes 256
+
+With --each every checkpoint is scored alone and the table is sorted best first; without it
+the checkpoints are one ensemble, the mean of their Q-values (as `export_onnx.py A B`
+exports it). Each member reads its own frames from the union of the members' frame offsets.
+"""
+import argparse
+import dataclasses
+import os
+import sys
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from train_dqn import (VALIDATION_SEED_BASE, make_envs, make_network, offsets_of,  # noqa: E402
+                       settings_of)
+
+
+@dataclasses.dataclass
+class Member:
+    path: str
+    settings: object
+    q: torch.nn.Module
+    offsets: list
+
+
+def load(path: str) -> Member:
+    if os.path.isdir(path):
+        path = os.path.join(path, "best.pt")
+    try:
+        ck = torch.load(path, weights_only=False)
+        s = settings_of(ck)
+        q = make_network(s, ck["n_obs"])
+        q.load_state_dict(ck["q"])
+    except (OSError, KeyError, RuntimeError) as e:
+        raise SystemExit(f"validate.py: {path}: not a train_dqn.py checkpoint ({e})")
+    q.eval()
+    return Member(path, s, q, offsets_of(s) or list(range(s.stack)))
+
+
+def score(members: list, episodes: int, seed_base: int, people_max: int) -> dict:
+    """The mean-Q policy of the members on `episodes` validation worlds."""
+    s0 = members[0].settings
+    for m in members[1:]:
+        for k in ("reward", "sectors", "motion_compensated", "sensor", "clip_range_m"):
+            if getattr(m.settings, k) != getattr(s0, k):
+                raise SystemExit(f"validate.py: {m.path}: {k} is {getattr(m.settings, k)!r}, "
+                                 f"{members[0].path}'s {getattr(s0, k)!r}: not one observation")
+    union = sorted({o for m in members for o in m.offsets})
+    su = dataclasses.replace(s0, stack=len(union),
+                             frame_offsets=",".join(map(str, union))
+                             if union != list(range(len(union))) else "")
+    envs = make_envs(su, episodes, seed_base, dict(people_min=0, people_max=people_max),
+                     training=False)
+    n_goal = 2 if s0.reward == "goal" else 0
+    cols = [torch.tensor([union.index(o) * s0.sectors + k for o in m.offsets
+                          for k in range(s0.sectors)] +
+                         [len(union) * s0.sectors + k for k in range(n_goal)]) for m in members]
+    obs = envs.reset()
+    done = np.zeros(episodes, bool)
+    outcomes = [""] * episodes
+    while not done.all():
+        with torch.no_grad():
+            x = torch.from_numpy(obs)
+            q = torch.stack([m.q(x[:, c]) for m, c in zip(members, cols)]).mean(0)
+        obs, _, term, trunc, out = envs.step(q.argmax(1).numpy().tolist())
+        for i in np.flatnonzero((term | trunc) & ~done):
+            done[i], outcomes[i] = True, out[i]
+    goal = sum(o == "goal" for o in outcomes) / episodes
+    collision = sum(o == "collision" for o in outcomes) / episodes
+    failed = [i for i, o in enumerate(outcomes)
+              if (o != "goal" if s0.reward == "goal" else o == "collision")]
+    return dict(goal=goal, collision=collision,
+                score=goal if s0.reward == "goal" else 1.0 - collision, failed=failed)
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("checkpoints", nargs="+", help="train_dqn.py checkpoints or run folders")
+    p.add_argument("--episodes", type=int, default=256, help="validation worlds")
+    p.add_argument("--seed-base", type=int, default=VALIDATION_SEED_BASE,
+                   help="first world seed (default 2^61, the validation worlds)")
+    p.add_argument("--people-max", type=int, default=1, help="people per world, 0..this")
+    p.add_argument("--each", action="store_true", help="score each checkpoint alone")
+    p.add_argument("--csv", default="", help="also write the table here")
+    a = p.parse_args(argv)
+    if a.episodes < 1 or a.people_max < 0:
+        p.error(f"--episodes must be >= 1 and --people-max >= 0, got {a.episodes} and {a.people_max}")
+    members = [load(c) for c in a.checkpoints]
+    groups = [[m] for m in members] if a.each else [members]
+    rows = []
+    for g in groups:
+        r = score(g, a.episodes, a.seed_base, a.people_max)
+        rows.append((" + ".join(m.path for m in g), r))
+        print(f"{rows[-1][0]}: score {r['score']:.4f}  goal {r['goal']:.4f}  "
+              f"collision {r['collision']:.4f}  failed worlds {r['failed']}", flush=True)
+    if len(rows) > 1:
+        print(f"\nbest first ({a.episodes} worlds from {a.seed_base}):")
+        for name, r in sorted(rows, key=lambda t: -t[1]["score"]):
+            print(f"  {r['score']:.4f}  {name}")
+    if a.csv:
+        with open(a.csv, "w") as f:
+            f.write("checkpoint,episodes,goal,collision,score\n")
+            for name, r in rows:
+                f.write(f"{name},{a.episodes},{r['goal']:.4f},{r['collision']:.4f},{r['score']:.4f}\n")
+
+
+if __name__ == "__main__":
+    main()
