@@ -154,6 +154,29 @@ def test_a_rewound_replay_brings_back_the_moment_before_the_failure():
         assert "not in [0, 1)" in str(e)
 
 
+def test_a_checkpointed_buffer_comes_back_the_same_and_old_checkpoints_still_load():
+    import io
+    import torch
+    rng = np.random.default_rng(3)
+    buf = t.ReplayBuffer(50, 6)
+    for _ in range(7):  # 70 transitions into 50 slots: wrapped
+        k = 10
+        buf.add(rng.random((k, 6), np.float32), rng.random((k, 6), np.float32),
+                rng.integers(0, 10, k), rng.random(k, np.float32), rng.random(k, np.float32))
+    st = buf.state()
+    assert all(isinstance(st[k], torch.Tensor) for k in ("obs", "next_obs", "actions"))
+    f = io.BytesIO()
+    torch.save(dict(buffer=st), f)
+    f.seek(0)
+    for loaded in (torch.load(f, weights_only=False)["buffer"],
+                   {k: (v.numpy() if isinstance(v, torch.Tensor) else v) for k, v in st.items()}):
+        again = t.ReplayBuffer(50, 6)
+        again.load(loaded)
+        assert (again.pos, again.full) == (buf.pos, buf.full) == (20, True)
+        for k in ("obs", "next_obs", "actions", "rewards", "dones"):
+            assert np.array_equal(getattr(again, k), getattr(buf, k)), k
+
+
 def test_quantile_loss_learns_the_targets_quantiles():
     import torch
     torch.manual_seed(0)

@@ -250,14 +250,17 @@ class ReplayBuffer:
                 torch.from_numpy(self.dones[idx]))
 
     def state(self):
+        # As tensors sharing the arrays' memory: torch.save writes those as they are, where
+        # pickling numpy arrays took 5x their size on top (a 1M buffer's checkpoint OOMed).
         n = len(self)
-        return dict(obs=self.obs[:n], next_obs=self.next_obs[:n], actions=self.actions[:n],
-                    rewards=self.rewards[:n], dones=self.dones[:n], pos=self.pos, full=self.full)
+        t = {k: torch.from_numpy(getattr(self, k)[:n])
+             for k in ("obs", "next_obs", "actions", "rewards", "dones")}
+        return dict(t, pos=self.pos, full=self.full)
 
     def load(self, st):
         n = len(st["actions"])
         for k in ("obs", "next_obs", "actions", "rewards", "dones"):
-            getattr(self, k)[:n] = st[k]
+            getattr(self, k)[:n] = np.asarray(st[k])  # tensors, or arrays from older runs
         self.pos, self.full = int(st["pos"]), bool(st["full"])
 
 
