@@ -46,14 +46,15 @@ def fnv1a64(data: bytes) -> int:
     return h
 
 
-def mean_of_quantiles(last: nn.Linear, k: int) -> nn.Linear:
+def mean_of_quantiles(last: nn.Linear, k: int, first: int) -> nn.Linear:
     """A last layer of k quantiles per output (row a * k + j is output a's quantile j) as
-    the layer of their means: exact, since the mean is linear."""
+    the layer of the means of each output's first (lowest) `first`: exact, since the mean is
+    linear."""
     rows = last.out_features // k
     out = nn.Linear(last.in_features, rows)
     with torch.no_grad():
-        out.weight.copy_(last.weight.view(rows, k, -1).mean(dim=1))
-        out.bias.copy_(last.bias.view(rows, k).mean(dim=1))
+        out.weight.copy_(last.weight.view(rows, k, -1)[:, :first].mean(dim=1))
+        out.bias.copy_(last.bias.view(rows, k)[:, :first].mean(dim=1))
     return out
 
 
@@ -62,12 +63,13 @@ def fold(q: nn.Module) -> nn.Sequential:
     quantiles (train_dqn.py --quantiles) averaged into one Q-value per action."""
     layers = [m for m in q.body]
     k = getattr(q, "n_quantiles", 1)
+    first = getattr(q, "n_act_quantiles", k)
     if not q.dueling:
-        return nn.Sequential(*layers, mean_of_quantiles(q.head, k) if k > 1 else q.head)
+        return nn.Sequential(*layers, mean_of_quantiles(q.head, k, first) if k > 1 else q.head)
     v1, v2 = q.value[0], q.value[2]
     a1, a2 = q.advantage[0], q.advantage[2]
     if k > 1:
-        v2, a2 = mean_of_quantiles(v2, k), mean_of_quantiles(a2, k)
+        v2, a2 = mean_of_quantiles(v2, k, first), mean_of_quantiles(a2, k, first)
     n_actions = a2.out_features
     hidden = nn.Linear(v1.in_features, v1.out_features + a1.out_features)
     out = nn.Linear(hidden.out_features, n_actions)

@@ -36,9 +36,9 @@ mkdir "$T/models"
 grep -q "frame_offsets: \[0, 1, 3\]" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 6.0" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
-# An ensemble: a second d3qn (seed 2, learning quantiles) beside the first, one network of the
-# mean Q-values.
-"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --quantiles 8 --total-steps 1500 --learning-starts 500 \
+# An ensemble: a second d3qn (seed 2, learning quantiles, acting on the lower half) beside the
+# first, one network of the mean Q-values.
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --quantiles 8 --act-quantiles 4 --total-steps 1500 --learning-starts 500 \
     --num-envs 8 --validation-episodes 0 --out "$T/d3qn_s2" --no-progress
 "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --name smoke_ens --out-dir "$T/models"
 grep -q "ensemble: 2" "$T/models/smoke_ens.yaml"

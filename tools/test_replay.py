@@ -204,6 +204,10 @@ def test_quantile_networks_act_on_the_mean_and_fold_exactly():
         assert z.shape == (32, 10, 5)
         assert torch.allclose(q(x), z.mean(dim=2))
         assert torch.allclose(export_onnx.fold(q)(x), q(x), atol=1e-5)
+        # Risk-averse: the mean of the lowest 2 of the 5, folded as exactly.
+        q = t.QNetwork(20, 10, 16, 8, dueling, quantiles=5, act_quantiles=2)
+        assert torch.allclose(q(x), q.quantile_values(x)[:, :, :2].mean(dim=2))
+        assert torch.allclose(export_onnx.fold(q)(x), q(x), atol=1e-5)
     # Without quantiles the network is the papers' D3QN: Q = V + A - mean(A).
     q = t.QNetwork(20, 10, 16, 8, True)
     h = q.body(x)

@@ -85,6 +85,9 @@ class Settings:
                                     # (QR-DQN's quantile Huber loss, Dabney 2018) and act on their
                                     # mean, so the exported network is still 10 Q-values (0: off,
                                     # the expected return as the papers learn it)
+    act_quantiles: int = 0          # with quantiles: act (and pick the double-Q target's action)
+                                    # on the mean of the lowest this many, a risk-averse choice
+                                    # (CVaR at act_quantiles / quantiles; 0: all of them)
     reward_scale: float = 0.1       # the learner sees reward * this (logs show the reward);
                                     # 0.1 keeps the -10 of a collision inside Huber's quadratic part
     learning_starts: int = 5_000    # env steps of random play before the first update
@@ -151,6 +154,8 @@ def parse_settings(argv=None) -> Settings:
         p.error(f"--quantiles must be 0 (off) or 1..256, and not with --prioritized (its "
                 f"priorities are scalar TD errors), got {s.quantiles}"
                 f"{' with --prioritized' if s.prioritized else ''}")
+    if s.act_quantiles < 0 or s.act_quantiles > s.quantiles:
+        p.error(f"--act-quantiles must be 0 (all) or 1..--quantiles ({s.quantiles}), got {s.act_quantiles}")
     if s.frame_offsets:
         try:
             s.stack = len(offsets_of(s))
@@ -191,12 +196,14 @@ def seed_all(seed: int) -> np.random.Generator:
 class QNetwork(nn.Module):
     """A 2-layer MLP; with `dueling`, a value and an advantage stream on top (Wang 2016).
     With `quantiles` N > 0 every output is N quantiles of the return (output a * N + j is
-    action a's quantile j) and forward() gives their mean, the Q-value."""
+    action a's quantile j, lowest first) and forward() gives the mean of the lowest
+    `act_quantiles` of them (0: all), the value the policy acts on."""
 
     def __init__(self, n_obs: int, n_actions: int, hidden: int, stream_hidden: int, dueling: bool,
-                 quantiles: int = 0):
+                 quantiles: int = 0, act_quantiles: int = 0):
         super().__init__()
         self.dueling, self.n_actions, self.n_quantiles = dueling, n_actions, max(1, quantiles)
+        self.n_act_quantiles = act_quantiles or self.n_quantiles
         k = self.n_quantiles
         self.body = nn.Sequential(nn.Linear(n_obs, hidden), nn.ReLU(),
                                   nn.Linear(hidden, hidden), nn.ReLU())
@@ -216,8 +223,12 @@ class QNetwork(nn.Module):
         a = self.advantage(h).view(-1, self.n_actions, self.n_quantiles)
         return self.value(h).unsqueeze(1) + a - a.mean(dim=1, keepdim=True)
 
+    def acting_value(self, z: torch.Tensor) -> torch.Tensor:
+        """[batch, actions] from quantile_values()."""
+        return z[:, :, :self.n_act_quantiles].mean(dim=2)
+
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return self.quantile_values(x).mean(dim=2)
+        return self.acting_value(self.quantile_values(x))
 
 
 class ReplayBuffer:
@@ -367,7 +378,7 @@ def td_target(s: Settings, q, q_target, next_obs, rewards, discounts):
     with torch.no_grad():
         z_next = q_target.quantile_values(next_obs)
         if s.algo == "dqn":
-            a_star = z_next.mean(dim=2).argmax(dim=1)
+            a_star = q_target.acting_value(z_next).argmax(dim=1)
         else:  # double Q: the online network picks, the target network values
             a_star = q(next_obs).argmax(dim=1)
         best = z_next[torch.arange(len(a_star)), a_star]  # [batch, quantiles]
@@ -472,7 +483,7 @@ def rewind_prefix(s: Settings, failed_actions, rng: np.random.Generator) -> list
 
 def make_network(s: Settings, n_obs: int) -> QNetwork:
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn",
-                    s.quantiles)
+                    s.quantiles, s.act_quantiles)
 
 
 def train(s: Settings) -> str:
