@@ -40,14 +40,13 @@ inline double atan2_poly(double y, double x) {
   return std::copysign(a, y);
 }
 
-// pool()'s first pass: every point in the robot frame, its squared distance and its sector
-// coordinate. Cloned for AVX2 (4 doubles a lane instead of SSE2's 2, chosen at load time on
-// the machine that runs it). No FMA in either clone: the positions must round exactly as the
+// pool()'s first pass: every point in the robot frame, its squared distance, and its sector
+// (as a double) where the polynomial decides it, -1 where std::atan2 must: within `edge` of a
+// sector's edge, out of range or NaN (a point at the robot's origin). Cloned for AVX2 (4
+// doubles per vector instead of SSE2's 2; the clone is chosen when the program loads, on the
+// machine that runs it). No FMA in either clone: the positions must round exactly as the
 // reference's plain multiply-adds do, since std::atan2 decides the points on sector edges
 // from them.
-__attribute__((target_clones("avx2", "default")))
-// The sector (as a double) where the polynomial decides it, -1 where std::atan2 must: within
-// `edge` of a sector's edge, out of range or NaN (a point at the robot's origin).
 __attribute__((target_clones("avx2", "default")))
 void project_points(const Vec2* points_F, size_t m, double tx, double ty, double c, double s,
                     double per_width, double edge, double sectors, double* qx, double* qy,
