@@ -50,6 +50,9 @@ test -e "$T/d3qn/validated/online_3000.pt" -a -e "$T/d3qn/validated/ema_4000.pt"
 grep -q "best first (4 worlds" "$T/rescore.log"
 test "$(tail -n +2 "$T/rescore.csv" | wc -l)" -eq 4
 "$PY" "$ROOT/tools/validate.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --episodes 4 | grep -q "q.pt + .*score"
+echo garbage > "$T/bad.pt"
+if "$PY" "$ROOT/tools/validate.py" "$T/bad.pt" 2> "$T/bad_ck.err"; then echo "a corrupt checkpoint was scored"; exit 1; fi
+grep -q "bad.pt: cannot read it as a train_dqn.py checkpoint" "$T/bad_ck.err"
 # Networks of different observations cannot share one input: refused by name.
 if "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/dqn/q.pt" --name smoke_bad --out-dir "$T/models" \
     2> "$T/bad.err"; then echo "an ensemble of different observations was exported"; exit 1; fi

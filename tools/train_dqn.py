@@ -83,8 +83,8 @@ class Settings:
     n_step: int = 3                 # n-step returns (1: the papers' one-step target)
     quantiles: int = 0              # > 0: learn this many quantiles of the return per action
                                     # (QR-DQN's quantile Huber loss, Dabney 2018) and act on their
-                                    # mean, so the exported network is still 10 Q-values (0: off,
-                                    # the expected return as the papers learn it)
+                                    # mean (or act_quantiles'), so the exported network is still 10
+                                    # Q-values (0: off, the expected return as the papers learn it)
     act_quantiles: int = 0          # with quantiles: act (and pick the double-Q target's action)
                                     # on the mean of the lowest this many, a risk-averse choice
                                     # (CVaR at act_quantiles / quantiles; 0: all of them)

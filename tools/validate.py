@@ -41,8 +41,9 @@ def load(path: str) -> Member:
         s = settings_of(ck)
         q = make_network(s, ck["n_obs"])
         q.load_state_dict(ck["q"])
-    except (OSError, KeyError, RuntimeError) as e:
-        raise SystemExit(f"validate.py: {path}: not a train_dqn.py checkpoint ({e})")
+    except Exception as e:  # any unreadable file: name it, no traceback
+        raise SystemExit(f"validate.py: {path}: cannot read it as a train_dqn.py checkpoint "
+                         f"({type(e).__name__}: {e})")
     q.eval()
     return Member(path, s, q, offsets_of(s) or list(range(s.stack)))
 
