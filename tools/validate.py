@@ -51,6 +51,8 @@ def load(path: str) -> Member:
 def score(members: list, episodes: int, seed_base: int, people_max: int) -> dict:
     """The mean-Q policy of the members on `episodes` validation worlds."""
     s0 = members[0].settings
+    # export_onnx.py's _SAME_OBSERVATION less algo, stack and frame_offsets: here each member
+    # reads its own frames from the union, so members of different histories can be scored.
     for m in members[1:]:
         for k in ("reward", "sectors", "motion_compensated", "sensor", "clip_range_m"):
             if getattr(m.settings, k) != getattr(s0, k):
