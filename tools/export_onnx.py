@@ -12,7 +12,9 @@ Why the network is rewritten before export: OpenCV 4.6 throws in forward() on th
 aggregation as torch exports it (an [N,1] + [N,10] broadcast), and returns NaN for opset 18.
 Q = V + A - mean(A) is linear in the streams' last hidden layers, so it folds exactly into one
 linear layer over the two streams' concatenated hidden units: the exported graph is a plain
-MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False).
+MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False). A convolutional body
+(train_dqn.py --conv-channels) is unrolled the same way: each circular convolution is a linear
+map, so it is exactly one Gemm (torch's Conv1d export did not load in OpenCV 4.6).
 
 Several checkpoints of one observation layout export as one network whose Q-values are the
 mean of theirs (an ensemble): the members' folded networks as branches on one input, their
@@ -60,8 +62,9 @@ def mean_of_quantiles(last: nn.Linear, k: int, first: int) -> nn.Linear:
 
 def fold(q: nn.Module) -> nn.Sequential:
     """An equivalent plain MLP: dueling streams merged, the aggregation in the last layer;
-    quantiles (train_dqn.py --quantiles) averaged into one Q-value per action."""
-    layers = [m for m in q.body]
+    quantiles (train_dqn.py --quantiles) averaged into one Q-value per action; a
+    convolutional body (--conv-channels) unrolled into linear layers."""
+    layers = q.body.unrolled() if hasattr(q.body, "unrolled") else list(q.body)
     k = getattr(q, "n_quantiles", 1)
     first = getattr(q, "n_act_quantiles", k)
     if not q.dueling:
@@ -237,6 +240,8 @@ def write_card(path: str, name: str, members: list[tuple[Settings, dict]], n_obs
         for i, (si, cki) in enumerate(members, 1):
             lines += [f"  member_{i}:"] + training_lines(si, cki, "    ")
     graph = "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer"
+    if any(si.conv_channels > 0 for si, _ in members):
+        graph += "; the circular convolutions unrolled into Gemm"
     if len(members) > 1:
         graph = (f"Gemm, Relu, Concat: the {len(members)} folded networks as branches on one input, "
                  "their last hidden layers concatenated into one last layer that takes the mean")

@@ -36,14 +36,15 @@ mkdir "$T/models"
 grep -q "frame_offsets: \[0, 1, 3\]" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 6.0" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
-# An ensemble: a second d3qn (seed 2, learning quantiles, acting on the lower half) beside the
-# first, one network of the mean Q-values.
-"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --quantiles 8 --act-quantiles 4 --total-steps 1500 --learning-starts 500 \
+# An ensemble: a second d3qn (seed 2, convolutional, learning quantiles, acting on the lower
+# half) beside the first, one network of the mean Q-values.
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --conv-channels 4 --quantiles 8 --act-quantiles 4 --total-steps 1500 --learning-starts 500 \
     --num-envs 8 --validation-episodes 0 --out "$T/d3qn_s2" --no-progress
 "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --name smoke_ens --out-dir "$T/models"
 grep -q "ensemble: 2" "$T/models/smoke_ens.yaml"
 grep -q "member_2:" "$T/models/smoke_ens.yaml"
 grep -q '\\"quantiles\\": 8' "$T/models/smoke_ens.yaml"
+grep -q '\\"conv_channels\\": 4' "$T/models/smoke_ens.yaml"
 # Re-scoring on more validation worlds: the kept snapshots one by one, and the ensemble.
 test -e "$T/d3qn/validated/online_3000.pt" -a -e "$T/d3qn/validated/ema_4000.pt"
 "$PY" "$ROOT/tools/validate.py" "$T/d3qn/validated/"*.pt --each --episodes 4 --csv "$T/rescore.csv" | tee "$T/rescore.log"

@@ -215,6 +215,29 @@ def test_quantile_networks_act_on_the_mean_and_fold_exactly():
     assert torch.allclose(q(x), q.value(h) + a - a.mean(dim=1, keepdim=True))
 
 
+def test_conv_body_wraps_round_the_robot_and_unrolls_into_linear_layers_exactly():
+    import torch
+    import export_onnx
+    torch.manual_seed(3)
+    sectors, frames = 12, 3
+    for extra in (0, 2):  # the paper's observation, and the goal's two extra inputs
+        q = t.QNetwork(sectors * frames + extra, 10, 16, 8, True,
+                       conv=(sectors, frames, extra, 4))
+        x = torch.rand(40, sectors * frames + extra)
+        x[:, sectors * frames:] = 2 * x[:, sectors * frames:] - 1  # a bearing may be negative
+        flat = export_onnx.fold(q)
+        assert all(isinstance(m, (torch.nn.Linear, torch.nn.ReLU)) for m in flat)
+        assert torch.allclose(flat(x), q(x), atol=1e-5)
+    # Sector 0 neighbours the last one: turning the scan by two sectors turns the
+    # (stride-2) features by one, with nothing lost at the seam.
+    scan = torch.rand(5, frames, sectors)
+    a = q.body.convs(scan.reshape(5, -1)).view(5, 4, sectors // 2)
+    b = q.body.convs(torch.roll(scan, 2, dims=2).reshape(5, -1)).view(5, 4, sectors // 2)
+    assert torch.allclose(torch.roll(a, 1, dims=2), b, atol=1e-6)
+    c = q.body.convs(torch.roll(scan, 1, dims=2).reshape(5, -1)).view(5, 4, sectors // 2)
+    assert not torch.allclose(a, c, atol=1e-3)  # the check can fail: an odd turn is no shift
+
+
 def test_quantile_targets_take_the_online_networks_action_for_double_q():
     import dataclasses
     import torch

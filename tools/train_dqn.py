@@ -75,6 +75,11 @@ class Settings:
     sensor: str = "lidar"           # lidar | camera (the pseudo-scan of the camera's true depth,
                                     # 57 deg ahead; deployed on the FCRN's predicted depth)
     hidden: int = 256               # width of the two shared hidden layers
+    conv_channels: int = 0          # > 0: the shared layers start with two circular convolutions
+                                    # along the sectors (the stacked frames as channels, 5 sectors
+                                    # wide, the second with stride 2) of this many channels each, so
+                                    # a pattern (a person crossing) reads the same in every
+                                    # direction; exported unrolled into plain Gemm (0: the MLP)
     stream_hidden: int = 128        # width of each dueling stream's hidden layer
     buffer_size: int = 300_000
     batch_size: int = 128
@@ -156,6 +161,10 @@ def parse_settings(argv=None) -> Settings:
                 f"{' with --prioritized' if s.prioritized else ''}")
     if s.act_quantiles < 0 or s.act_quantiles > s.quantiles:
         p.error(f"--act-quantiles must be 0 (all) or 1..--quantiles ({s.quantiles}), got {s.act_quantiles}")
+    if s.conv_channels < 0 or (s.conv_channels > 0 and (s.sensor != "lidar" or s.sectors % 2)):
+        p.error(f"--conv-channels must be 0 (the MLP) or positive with the lidar (its sectors wrap "
+                f"round the robot) and an even number of sectors, got {s.conv_channels} with "
+                f"--sensor {s.sensor} and {s.sectors} sectors")
     if s.frame_offsets:
         try:
             s.stack = len(offsets_of(s))
@@ -193,20 +202,97 @@ def seed_all(seed: int) -> np.random.Generator:
     return np.random.default_rng(seed)
 
 
+CONV_KERNEL = 5  # sectors each convolution of ConvBody sees (25 deg at 72 sectors)
+
+
+def circular_pad(x: torch.Tensor, k: int) -> torch.Tensor:
+    """The sectors wrap round the robot: pad the last axis with the other end's k // 2."""
+    p = k // 2
+    return torch.cat([x[..., -p:], x, x[..., :p]], dim=-1)
+
+
+class ConvBody(nn.Module):
+    """The shared layers with a convolutional front (--conv-channels): two circular
+    convolutions along the sectors, the frames as input channels, then the MLP's two linear
+    layers on their output and the observation's extra inputs (the goal)."""
+
+    def __init__(self, sectors: int, frames: int, extra: int, channels: int, hidden: int):
+        super().__init__()
+        if sectors % 2:
+            raise SystemExit(f"--conv-channels needs an even number of sectors, not {sectors}")
+        self.sectors, self.frames, self.extra = sectors, frames, extra
+        self.conv1 = nn.Conv1d(frames, channels, CONV_KERNEL)
+        self.conv2 = nn.Conv1d(channels, channels, CONV_KERNEL, stride=2)
+        self.fc1 = nn.Linear(channels * sectors // 2 + extra, hidden)
+        self.fc2 = nn.Linear(hidden, hidden)
+
+    def convs(self, scan: torch.Tensor) -> torch.Tensor:
+        """[batch, frames * sectors] -> [batch, channels * sectors / 2], after the ReLUs."""
+        h = F.relu(self.conv1(circular_pad(scan.view(-1, self.frames, self.sectors), CONV_KERNEL)))
+        return F.relu(self.conv2(circular_pad(h, CONV_KERNEL))).flatten(1)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        n = self.frames * self.sectors
+        h = torch.cat([self.convs(x[:, :n]), x[:, n:]], dim=1)
+        return F.relu(self.fc2(F.relu(self.fc1(h))))
+
+    def unrolled(self) -> list[nn.Module]:
+        """The same function as Linear and ReLU layers, for the export: each convolution is
+        linear, so it is exactly the matrix of its responses to the unit inputs. The extra
+        inputs may be negative, so they cross the convolutions' ReLUs as relu(e) and relu(-e)
+        and fc1 takes them back as the difference."""
+        e = self.extra
+
+        def dense(conv: nn.Conv1d, channels: int, stride: int, carry: torch.Tensor) -> nn.Linear:
+            """conv over `channels` x sectors inputs, then the extras: rows `carry` @ them."""
+            n_in = channels * self.sectors
+            f = lambda s: F.conv1d(circular_pad(s.view(-1, channels, self.sectors), CONV_KERNEL),
+                                   conv.weight, conv.bias, stride=stride).flatten(1)
+            zero = f(torch.zeros(1, n_in))[0]
+            w = (f(torch.eye(n_in)) - zero).T
+            lin = nn.Linear(n_in + carry.shape[1], w.shape[0] + carry.shape[0])
+            lin.weight.zero_()
+            lin.weight[:w.shape[0], :n_in] = w
+            lin.weight[w.shape[0]:, n_in:] = carry
+            lin.bias.zero_()
+            lin.bias[:w.shape[0]] = zero
+            return lin
+
+        with torch.no_grad():
+            eye = torch.eye(e)
+            l1 = dense(self.conv1, self.frames, 1, torch.cat([eye, -eye]))  # e -> +e, -e
+            l2 = dense(self.conv2, self.conv1.out_channels, 2, torch.eye(2 * e))  # both >= 0
+            m2 = l2.out_features - 2 * e
+            fc1 = nn.Linear(l2.out_features, self.fc1.out_features)
+            fc1.weight.copy_(torch.cat([self.fc1.weight, -self.fc1.weight[:, m2:]], dim=1))
+            fc1.bias.copy_(self.fc1.bias)
+            fc2 = nn.Linear(self.fc2.in_features, self.fc2.out_features)
+            fc2.load_state_dict(self.fc2.state_dict())
+        return [l1, nn.ReLU(), l2, nn.ReLU(), fc1, nn.ReLU(), fc2, nn.ReLU()]
+
+
 class QNetwork(nn.Module):
-    """A 2-layer MLP; with `dueling`, a value and an advantage stream on top (Wang 2016).
+    """A 2-layer MLP (or ConvBody, with `conv`); with `dueling`, a value and an advantage
+    stream on top (Wang 2016).
     With `quantiles` N > 0 every output is N quantiles of the return (output a * N + j is
     action a's quantile j, lowest first) and forward() gives the mean of the lowest
-    `act_quantiles` of them (0: all), the value the policy acts on."""
+    `act_quantiles` of them (0: all), the value the policy acts on. `conv` is
+    (sectors, frames, extra inputs, channels)."""
 
     def __init__(self, n_obs: int, n_actions: int, hidden: int, stream_hidden: int, dueling: bool,
-                 quantiles: int = 0, act_quantiles: int = 0):
+                 quantiles: int = 0, act_quantiles: int = 0,
+                 conv: tuple[int, int, int, int] | None = None):
         super().__init__()
         self.dueling, self.n_actions, self.n_quantiles = dueling, n_actions, max(1, quantiles)
         self.n_act_quantiles = act_quantiles or self.n_quantiles
         k = self.n_quantiles
-        self.body = nn.Sequential(nn.Linear(n_obs, hidden), nn.ReLU(),
-                                  nn.Linear(hidden, hidden), nn.ReLU())
+        if conv:
+            if conv[0] * conv[1] + conv[2] != n_obs:
+                raise SystemExit(f"a conv body of {conv} does not take {n_obs} inputs")
+            self.body = ConvBody(*conv[:3], channels=conv[3], hidden=hidden)
+        else:
+            self.body = nn.Sequential(nn.Linear(n_obs, hidden), nn.ReLU(),
+                                      nn.Linear(hidden, hidden), nn.ReLU())
         if dueling:
             self.value = nn.Sequential(nn.Linear(hidden, stream_hidden), nn.ReLU(),
                                        nn.Linear(stream_hidden, k))
@@ -482,8 +568,12 @@ def rewind_prefix(s: Settings, failed_actions, rng: np.random.Generator) -> list
 
 
 def make_network(s: Settings, n_obs: int) -> QNetwork:
+    conv = None
+    if s.conv_channels > 0:
+        frames = s.sectors and (n_obs - (2 if s.reward == "goal" else 0)) // s.sectors
+        conv = (s.sectors, frames, n_obs - frames * s.sectors, s.conv_channels)
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn",
-                    s.quantiles, s.act_quantiles)
+                    s.quantiles, s.act_quantiles, conv)
 
 
 def train(s: Settings) -> str:
