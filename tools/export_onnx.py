@@ -12,9 +12,10 @@ Why the network is rewritten before export: OpenCV 4.6 throws in forward() on th
 aggregation as torch exports it (an [N,1] + [N,10] broadcast), and returns NaN for opset 18.
 Q = V + A - mean(A) is linear in the streams' last hidden layers, so it folds exactly into one
 linear layer over the two streams' concatenated hidden units: the exported graph is a plain
-MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False). A convolutional body
-(train_dqn.py --conv-channels) is unrolled the same way: each circular convolution is a linear
-map, so it is exactly one Gemm (torch's Conv1d export did not load in OpenCV 4.6).
+MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False). A convolutional
+front (train_dqn.py --conv-channels) is exported as 2-D convolutions of 1 x 5 kernels over a
+1-row image, each input padded round with Slice and Concat (torch's Conv1d export did not load in OpenCV 4.6; unrolled into
+Gemm it was exact but 190 us a forward pass).
 
 Several checkpoints of one observation layout export as one network whose Q-values are the
 mean of theirs (an ensemble): the members' folded networks as branches on one input, their
@@ -33,7 +34,7 @@ import torch
 import torch.nn as nn
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from train_dqn import (Settings, activeslam_py, make_envs, make_network, offsets_of,  # noqa: E402
+from train_dqn import (ConvBody, Settings, activeslam_py, circular_pad, make_envs, make_network, offsets_of,  # noqa: E402
                        settings_of)
 
 OPSET = 17
@@ -60,11 +61,38 @@ def mean_of_quantiles(last: nn.Linear, k: int, first: int) -> nn.Linear:
     return out
 
 
+class ConvFront(nn.Module):
+    """train_dqn.ConvBody as OpenCV 4.6 runs it: Conv1d as Conv2d over a 1-row image (the same
+    weights, unsqueezed), the circular padding as Slice and Concat."""
+
+    def __init__(self, body: nn.Module):
+        super().__init__()
+        self.sectors, self.frames, self.extra = body.sectors, body.frames, body.extra
+        self.convs = nn.ModuleList()
+        for c in (body.conv1, body.conv2):
+            c2 = nn.Conv2d(c.in_channels, c.out_channels, (1, c.kernel_size[0]), stride=(1, c.stride[0]))
+            with torch.no_grad():
+                c2.weight.copy_(c.weight.unsqueeze(2))
+                c2.bias.copy_(c.bias)
+            self.convs.append(c2)
+        self.fc1, self.fc2 = body.fc1, body.fc2
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        n = self.frames * self.sectors
+        h = x[:, :n].reshape(-1, self.frames, 1, self.sectors)
+        for c in self.convs:
+            h = torch.relu(c(circular_pad(h, c.kernel_size[1])))
+        h = h.flatten(1)
+        if self.extra:
+            h = torch.cat([h, x[:, n:]], dim=1)
+        return torch.relu(self.fc2(torch.relu(self.fc1(h))))
+
+
 def fold(q: nn.Module) -> nn.Sequential:
     """An equivalent plain MLP: dueling streams merged, the aggregation in the last layer;
     quantiles (train_dqn.py --quantiles) averaged into one Q-value per action; a
-    convolutional body (--conv-channels) unrolled into linear layers."""
-    layers = q.body.unrolled() if hasattr(q.body, "unrolled") else list(q.body)
+    convolutional body (--conv-channels) as ConvFront."""
+    layers = [ConvFront(q.body)] if isinstance(q.body, ConvBody) else list(q.body)
     k = getattr(q, "n_quantiles", 1)
     first = getattr(q, "n_act_quantiles", k)
     if not q.dueling:
@@ -240,11 +268,12 @@ def write_card(path: str, name: str, members: list[tuple[Settings, dict]], n_obs
         for i, (si, cki) in enumerate(members, 1):
             lines += [f"  member_{i}:"] + training_lines(si, cki, "    ")
     graph = "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer"
-    if any(si.conv_channels > 0 for si, _ in members):
-        graph += "; the circular convolutions unrolled into Gemm"
     if len(members) > 1:
         graph = (f"Gemm, Relu, Concat: the {len(members)} folded networks as branches on one input, "
                  "their last hidden layers concatenated into one last layer that takes the mean")
+    if any(si.conv_channels > 0 for si, _ in members):
+        graph += ("; a convolutional front (Slice and Concat for the circular padding, Conv of "
+                  "1 x 5 kernels, Relu, Flatten) before the Gemm layers")
     lines += [
         f"  torch: {yaml_value(torch.__version__)}",
         "export:",

@@ -215,7 +215,7 @@ def test_quantile_networks_act_on_the_mean_and_fold_exactly():
     assert torch.allclose(q(x), q.value(h) + a - a.mean(dim=1, keepdim=True))
 
 
-def test_conv_body_wraps_round_the_robot_and_unrolls_into_linear_layers_exactly():
+def test_conv_body_wraps_round_the_robot_and_folds_exactly():
     import torch
     import export_onnx
     torch.manual_seed(3)
@@ -225,8 +225,8 @@ def test_conv_body_wraps_round_the_robot_and_unrolls_into_linear_layers_exactly(
                        conv=(sectors, frames, extra, 4))
         x = torch.rand(40, sectors * frames + extra)
         x[:, sectors * frames:] = 2 * x[:, sectors * frames:] - 1  # a bearing may be negative
-        flat = export_onnx.fold(q)
-        assert all(isinstance(m, (torch.nn.Linear, torch.nn.ReLU)) for m in flat)
+        flat = export_onnx.fold(q)  # 2-D convolutions, the form OpenCV runs
+        assert isinstance(flat[0], export_onnx.ConvFront)
         assert torch.allclose(flat(x), q(x), atol=1e-5)
     # Sector 0 neighbours the last one: turning the scan by two sectors turns the
     # (stride-2) features by one, with nothing lost at the seam.

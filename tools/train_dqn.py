@@ -79,7 +79,7 @@ class Settings:
                                     # along the sectors (the stacked frames as channels, 5 sectors
                                     # wide, the second with stride 2) of this many channels each, so
                                     # a pattern (a person crossing) reads the same in every
-                                    # direction; exported unrolled into plain Gemm (0: the MLP)
+                                    # direction (0: the MLP)
     stream_hidden: int = 128        # width of each dueling stream's hidden layer
     buffer_size: int = 300_000
     batch_size: int = 128
@@ -235,40 +235,6 @@ class ConvBody(nn.Module):
         n = self.frames * self.sectors
         h = torch.cat([self.convs(x[:, :n]), x[:, n:]], dim=1)
         return F.relu(self.fc2(F.relu(self.fc1(h))))
-
-    def unrolled(self) -> list[nn.Module]:
-        """The same function as Linear and ReLU layers, for the export: each convolution is
-        linear, so it is exactly the matrix of its responses to the unit inputs. The extra
-        inputs may be negative, so they cross the convolutions' ReLUs as relu(e) and relu(-e)
-        and fc1 takes them back as the difference."""
-        e = self.extra
-
-        def dense(conv: nn.Conv1d, channels: int, stride: int, carry: torch.Tensor) -> nn.Linear:
-            """conv over `channels` x sectors inputs, then the extras: rows `carry` @ them."""
-            n_in = channels * self.sectors
-            f = lambda s: F.conv1d(circular_pad(s.view(-1, channels, self.sectors), CONV_KERNEL),
-                                   conv.weight, conv.bias, stride=stride).flatten(1)
-            zero = f(torch.zeros(1, n_in))[0]
-            w = (f(torch.eye(n_in)) - zero).T
-            lin = nn.Linear(n_in + carry.shape[1], w.shape[0] + carry.shape[0])
-            lin.weight.zero_()
-            lin.weight[:w.shape[0], :n_in] = w
-            lin.weight[w.shape[0]:, n_in:] = carry
-            lin.bias.zero_()
-            lin.bias[:w.shape[0]] = zero
-            return lin
-
-        with torch.no_grad():
-            eye = torch.eye(e)
-            l1 = dense(self.conv1, self.frames, 1, torch.cat([eye, -eye]))  # e -> +e, -e
-            l2 = dense(self.conv2, self.conv1.out_channels, 2, torch.eye(2 * e))  # both >= 0
-            m2 = l2.out_features - 2 * e
-            fc1 = nn.Linear(l2.out_features, self.fc1.out_features)
-            fc1.weight.copy_(torch.cat([self.fc1.weight, -self.fc1.weight[:, m2:]], dim=1))
-            fc1.bias.copy_(self.fc1.bias)
-            fc2 = nn.Linear(self.fc2.in_features, self.fc2.out_features)
-            fc2.load_state_dict(self.fc2.state_dict())
-        return [l1, nn.ReLU(), l2, nn.ReLU(), fc1, nn.ReLU(), fc2, nn.ReLU()]
 
 
 class QNetwork(nn.Module):
