@@ -131,6 +131,19 @@ void BM_PolicyForward(benchmark::State& state) {
 }
 BENCHMARK(BM_PolicyForward)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// One decision of the shipped paper-reward D3QN (d3qn_paper: no goal inputs, one network),
+// the observation and the forward pass, as BM_PolicyForward/1 for d3qn_goal.
+void BM_PaperPolicyForward(benchmark::State& state) {
+  const sim::WorldSpec w = four_static(360);
+  sim::Simulator sim(w, 1);
+  policy::QPolicy q(ACTIVESLAM_MODELS_DIR "/d3qn_paper.onnx");
+  policy::ObservationBuilder b(q.card().observation);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(q.act(b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position)));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PaperPolicyForward)->Unit(benchmark::kMicrosecond);
+
 // The shipped goal network's observation alone (5 motion-compensated frames of 72 sectors
 // from a 360-beam scan, the robot turning on the spot so every frame is re-pooled):
 // BM_ObservationPush/1 is ObservationBuilder, /0 the former per-point atan2 and hypot
