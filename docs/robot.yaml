@@ -19,7 +19,7 @@ safety:
 planner:
   mode: d3qn               # d3qn | hybrid | classical | goal_seeker
   model: d3qn_goal         # models/NAME.onnx, its card, a path, or a NAME; empty: the mode's
-                           # default (d3qn_goal for d3qn, d3qn_paper for hybrid)
+                           # default (d3qn_goal for d3qn, d3qn_avoid for hybrid)
 slam:
   config: ""               # FastSLAM settings (docs/slam.yaml lists every key); empty: defaults
                            # (30 particles)

@@ -9,8 +9,8 @@
 # d3qn_paper: the same observation on the paper reward with gamma 0.995 (a collision's loss
 # of the rest of the episode weighs more), worlds with 1-2 people, frames 0, 1, 2, 4 and 8
 # steps back, a 0.10 m collision margin in training, the moving average, replay of failed
-# worlds (50%), 2.1M steps (33 min on its own), validated on 128 worlds every 150k steps
-# (its episodes run to 500 steps).
+# worlds (50%), a convolutional front (16 channels), 2.1M steps (38 min beside another run),
+# validated on 128 worlds every 150k steps (its episodes run to 500 steps); seed 2.
 # d3qn_avoid: the hybrid mode's avoidance network, the earlier d3qn_paper: 3 frames, 1.5M
 # steps, none of the above but gamma 0.995 (the hybrid's rollout check was tuned with it).
 # d3qn_camera: the goal recipe on the camera's pseudo-scan of the true depth (camera mode).
@@ -33,11 +33,11 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
     case $r in
       goal) runs=("runs/goal_st5_plr3_ema_s1|--replay-failures 0.3" "runs/goal_st5_plr5_ema_s1|--replay-failures 0.5")
             args=(--reward goal --stack 5 --ema-decay 0.9995) ;;
-      paper) runs=("runs/paper_fo5_m10_plr5_pm1_ema_s1|")
+      paper) runs=("runs/paper_conv16_pm1_s2|--seed 2")
              args=(--reward paper --gamma 0.995 --people-min 1 --total-steps 2100000 --eps-fraction 0.17
                    --validation-episodes 128 --validate-steps 150000 --stack 5
                    --frame-offsets 0,1,2,4,8 --collision-margin-m 0.1 --ema-decay 0.9995
-                   --replay-failures 0.5) ;;
+                   --replay-failures 0.5 --conv-channels 16) ;;
       avoid) runs=("runs/d3qn_paper_s1|")
              args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 1500000 --eps-fraction 0.24
                    --validation-episodes 128 --validate-steps 150000) ;;
