@@ -14,8 +14,8 @@ Q = V + A - mean(A) is linear in the streams' last hidden layers, so it folds ex
 linear layer over the two streams' concatenated hidden units: the exported graph is a plain
 MLP of Gemm and Relu, opset 17, the TorchScript exporter (dynamo=False). A convolutional
 front (train_dqn.py --conv-channels) is exported as 2-D convolutions of 1 x 5 kernels over a
-1-row image, each input padded round with Slice and Concat (torch's Conv1d export did not load in OpenCV 4.6; unrolled into
-Gemm it was exact but 190 us a forward pass).
+1-row image, each input padded round with Slice and Concat (torch's Conv1d export did not
+load in OpenCV 4.6; unrolled into Gemm it was exact but 190 us a forward pass).
 
 Several checkpoints of one observation layout export as one network whose Q-values are the
 mean of theirs (an ensemble): the members' folded networks as branches on one input, their

@@ -535,9 +535,8 @@ def rewind_prefix(s: Settings, failed_actions, rng: np.random.Generator) -> list
 
 def make_network(s: Settings, n_obs: int) -> QNetwork:
     conv = None
-    if s.conv_channels > 0:
-        frames = s.sectors and (n_obs - (2 if s.reward == "goal" else 0)) // s.sectors
-        conv = (s.sectors, frames, n_obs - frames * s.sectors, s.conv_channels)
+    if s.conv_channels > 0:  # the extra inputs after the frames: the goal's
+        conv = (s.sectors, s.stack, n_obs - s.stack * s.sectors, s.conv_channels)
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn",
                     s.quantiles, s.act_quantiles, conv)
 
