@@ -182,12 +182,40 @@ def yaml_value(v) -> str:
     return str(v)
 
 
+def distillation_lines(ck: dict, indent: str) -> list[str]:
+    """A tools/distill.py student: how it was distilled, and from which networks."""
+    dist, v = ck["distillation"], ck["validation"]
+    d = dist["settings"]
+    text = (f"distilled (tools/distill.py) from the mean Q-values of {len(dist['teachers'])} "
+            f"networks: {d['rounds']} rounds of {d['steps_per_round']} states (round 0 driven by "
+            f"the teachers, then by the student), {d['epochs']} epochs after each; the best round "
+            f"on {dist['validation_episodes']} validation worlds from seed 2^61: round "
+            f"{v['round']}, score {v['score']:.3f}")
+    lines = [f"{indent}selected: {yaml_value(text)}",
+             f"{indent}distillation: {yaml_value(json.dumps(d))}",
+             f"{indent}teachers:"]
+    for path in dist["teachers"]:
+        t = torch.load(path, weights_only=False)
+        lines += [f"{indent}  - file: {yaml_value(path)}"] + training_lines(
+            settings_of(t), t, indent + "    ")
+    return lines
+
+
 def training_lines(s: Settings, ck: dict, indent: str) -> list[str]:
+    if "distillation" in ck:
+        return [f"{indent}steps: {ck['step']}  # states the student was distilled on",
+                f"{indent}episodes: {ck['episodes']}",
+                f"{indent}seed: {ck['distillation']['settings']['seed']}",
+                f"{indent}wall_time_s: {ck.get('wall_s', 0.0):.0f}  # distillation time",
+                f"{indent}world_seeds: "
+                f"{yaml_value('2^60 + seed * 10^9 + round * 10^8 + k, k = 0, 1, ...')}",
+                *distillation_lines(ck, indent)]
     selected = []
     if "validation" in ck:
         v = ck["validation"]
-        text = (f"the best of the validation runs every {s.validate_steps} steps: step "
-                f"{v['step']}, score {v['score']:.3f} on {s.validation_episodes} worlds from seed 2^61")
+        text = (f"validated every {s.validate_steps} steps on {s.validation_episodes} worlds from "
+                f"seed 2^61 (best.pt: the best of them); this network: step {v['step']}, score "
+                f"{v['score']:.3f}")
         if v.get("network") == "ema":
             text += f", the weights' moving average (decay {s.ema_decay})"
         selected = [f"{indent}selected: {yaml_value(text)}"]

@@ -54,12 +54,23 @@ test "$(tail -n +2 "$T/rescore.csv" | wc -l)" -eq 4
 echo garbage > "$T/bad.pt"
 if "$PY" "$ROOT/tools/validate.py" "$T/bad.pt" 2> "$T/bad_ck.err"; then echo "a corrupt checkpoint was scored"; exit 1; fi
 grep -q "bad.pt: cannot read it as a train_dqn.py checkpoint" "$T/bad_ck.err"
+# Distillation: two d3qn networks of one shape into one student, exported and checked below.
+"$PY" "$ROOT/tools/distill.py" --teachers "$T/d3qn/q.pt,$T/d3qn/validated/online_3000.pt" --rounds 2 \
+    --steps-per-round 800 --num-envs 8 --validation-episodes 4 --log-every-updates 2 --out "$T/distilled" --no-progress
+test "$(tail -n +2 "$T/distilled/rounds.csv" | wc -l)" -eq 2
+test "$(tail -n +2 "$T/distilled/losses.csv" | wc -l)" -gt 2
+test -e "$T/distilled/validated/round_1.pt"
+"$PY" "$ROOT/tools/export_onnx.py" "$T/distilled/best.pt" --name smoke_distilled --out-dir "$T/models"
+grep -q "distilled (tools/distill.py) from the mean Q-values of 2 networks" "$T/models/smoke_distilled.yaml"
+if "$PY" "$ROOT/tools/distill.py" --teachers "$T/d3qn/q.pt,$T/d3qn_s2/q.pt" --out "$T/bad_distilled" \
+    --no-progress 2> "$T/bad_distill.err"; then echo "teachers of two shapes were distilled"; exit 1; fi
+grep -q "d3qn_s2/q.pt: conv_channels is 4" "$T/bad_distill.err"
 # Networks of different observations cannot share one input: refused by name.
 if "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/dqn/q.pt" --name smoke_bad --out-dir "$T/models" \
     2> "$T/bad.err"; then echo "an ensemble of different observations was exported"; exit 1; fi
 grep -q "algo is 'dqn'" "$T/bad.err"
 test ! -e "$T/models/smoke_bad.onnx"
-for m in smoke_d3qn smoke_dqn smoke_ens; do
+for m in smoke_d3qn smoke_dqn smoke_ens smoke_distilled; do
   # OpenCV DNN against PyTorch's Q-values on the exported reference inputs, then episodes.
   "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --parity | tee "$T/$m.parity"
   grep -q "within 1e-4" "$T/$m.parity"

@@ -1,0 +1,75 @@
+"""Tests of distill.py: the loss, that a student learns an ensemble's greedy choices, and that
+teachers of another observation or shape are refused (run by ctest as python.distill)."""
+import dataclasses
+import os
+import sys
+import tempfile
+
+import torch
+
+sys.path.insert(0, __file__.rsplit("/", 1)[0])
+import distill as d  # noqa: E402
+import train_dqn as t  # noqa: E402
+
+
+def small(**kw) -> t.Settings:
+    return dataclasses.replace(t.Settings(reward="paper", sectors=8, stack=2, hidden=32,
+                                          stream_hidden=16), **kw)
+
+
+def test_the_loss_vanishes_only_for_the_teachers_q_values():
+    q = torch.randn(64, 10)
+    ds = d.Settings(temperature=0.05, q_weight=1.0)
+    loss, kl, mse = d.distill_loss(q.clone(), q, ds)
+    assert float(loss) < 1e-6, float(loss)
+    # A constant shift keeps the order of the actions (KL 0) but not the values (MSE).
+    _, kl, mse = d.distill_loss(q + 0.1, q, ds)
+    assert float(kl) < 1e-5 and abs(float(mse) - 0.01) < 1e-6, (float(kl), float(mse))
+    # Another order of the actions: the KL term sees it.
+    _, kl, _ = d.distill_loss(q[:, torch.randperm(10)], q, ds)
+    assert float(kl) > 0.1, float(kl)
+
+
+def test_a_student_learns_the_ensembles_greedy_choices():
+    torch.manual_seed(0)
+    s = small(conv_channels=4)
+    n_obs = s.sectors * s.stack
+    teachers = [t.make_network(s, n_obs).eval() for _ in range(3)]
+    student = t.make_network(s, n_obs)
+    student.load_state_dict(teachers[0].state_dict())  # as distill.py starts
+    x, x_held = torch.rand(4096, n_obs), torch.rand(1024, n_obs)
+    with torch.no_grad():
+        q_t = torch.stack([m(x) for m in teachers]).mean(0)
+        q_held = torch.stack([m(x_held) for m in teachers]).mean(0)
+        before = float((student(x_held).argmax(1) == q_held.argmax(1)).float().mean())
+    ds = d.Settings(temperature=0.01)
+    opt = torch.optim.Adam(student.parameters(), lr=3e-3)
+    for step in range(600):
+        idx = torch.randint(0, len(x), (128,))
+        loss, _, _ = d.distill_loss(student(x[idx]), q_t[idx], ds)
+        opt.zero_grad(); loss.backward(); opt.step()
+    with torch.no_grad():
+        after = float((student(x_held).argmax(1) == q_held.argmax(1)).float().mean())
+    assert after > 0.85 and after > before + 0.2, (before, after)
+
+
+def test_teachers_of_another_shape_are_refused_by_name():
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = []
+        for i, s in enumerate([small(), small(conv_channels=4)]):
+            n_obs = s.sectors * s.stack
+            paths.append(os.path.join(tmp, f"t{i}.pt"))
+            torch.save(dict(q=t.make_network(s, n_obs).state_dict(), settings=dataclasses.asdict(s),
+                            n_obs=n_obs, step=0, episodes=0), paths[-1])
+        d.load_teachers(paths[:1])  # one alone is fine
+        try:
+            d.load_teachers(paths)
+        except SystemExit as e:
+            assert "t1.pt: conv_channels is 4" in str(e), str(e)
+        else:
+            raise AssertionError("teachers of two shapes were accepted")
+
+
+if __name__ == "__main__":
+    from testing import run_tests
+    run_tests(globals())
