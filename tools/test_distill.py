@@ -34,23 +34,36 @@ def test_a_student_learns_the_ensembles_greedy_choices():
     torch.manual_seed(0)
     s = small(conv_channels=4)
     n_obs = s.sectors * s.stack
-    teachers = [t.make_network(s, n_obs).eval() for _ in range(3)]
+    # Teachers whose greedy action depends on the input (a freshly initialised network picks
+    # nearly the same action everywhere): each first fitted to its own linear map of it.
+    teachers = []
+    for _ in range(3):
+        m, w = t.make_network(s, n_obs), torch.randn(n_obs, 10)
+        opt = torch.optim.Adam(m.parameters(), lr=3e-3)
+        for _ in range(300):
+            xb = torch.randn(128, n_obs)
+            loss = torch.nn.functional.mse_loss(m(xb), xb @ w)
+            opt.zero_grad(); loss.backward(); opt.step()
+        teachers.append(m.eval())
     student = t.make_network(s, n_obs)
     student.load_state_dict(teachers[0].state_dict())  # as distill.py starts
-    x, x_held = torch.rand(4096, n_obs), torch.rand(1024, n_obs)
+    x, x_held = torch.randn(4096, n_obs), torch.randn(1024, n_obs)
     with torch.no_grad():
         q_t = torch.stack([m(x) for m in teachers]).mean(0)
         q_held = torch.stack([m(x_held) for m in teachers]).mean(0)
         before = float((student(x_held).argmax(1) == q_held.argmax(1)).float().mean())
+    assert len(q_held.argmax(1).unique()) >= 5, "the ensemble's choice hardly depends on the input"
+
     ds = d.Settings(temperature=0.01)
     opt = torch.optim.Adam(student.parameters(), lr=3e-3)
-    for step in range(600):
+    for step in range(1000):
         idx = torch.randint(0, len(x), (128,))
         loss, _, _ = d.distill_loss(student(x[idx]), q_t[idx], ds)
         opt.zero_grad(); loss.backward(); opt.step()
     with torch.no_grad():
         after = float((student(x_held).argmax(1) == q_held.argmax(1)).float().mean())
-    assert after > 0.85 and after > before + 0.2, (before, after)
+    print(f"agreement with the ensemble's greedy action: {before:.3f} -> {after:.3f}")
+    assert after > 0.6 and after > before + 0.25, (before, after)
 
 
 def test_teachers_of_another_shape_are_refused_by_name():
