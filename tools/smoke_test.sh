@@ -51,6 +51,11 @@ test -e "$T/d3qn/validated/online_3000.pt" -a -e "$T/d3qn/validated/ema_4000.pt"
 grep -q "best first (4 worlds" "$T/rescore.log"
 test "$(tail -n +2 "$T/rescore.csv" | wc -l)" -eq 4
 "$PY" "$ROOT/tools/validate.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --episodes 4 | grep -q "q.pt + .*score"
+# --cpp scores through activeslam_policy_eval: the same worlds, the same line to the episode.
+"$PY" "$ROOT/tools/validate.py" "$T/d3qn/q.pt" --episodes 6 > "$T/py_score.log"
+"$PY" "$ROOT/tools/validate.py" "$T/d3qn/q.pt" --episodes 6 --cpp > "$T/cpp_score.log"
+grep -q "score .* failed worlds" "$T/cpp_score.log"
+diff "$T/py_score.log" "$T/cpp_score.log"
 echo garbage > "$T/bad.pt"
 if "$PY" "$ROOT/tools/validate.py" "$T/bad.pt" 2> "$T/bad_ck.err"; then echo "a corrupt checkpoint was scored"; exit 1; fi
 grep -q "bad.pt: cannot read it as a train_dqn.py checkpoint" "$T/bad_ck.err"

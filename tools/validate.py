@@ -11,17 +11,25 @@ worlds (seeds from 2^61, 0-1 people; never the test worlds of activeslam_policy_
 With --each every checkpoint is scored alone and the table is sorted best first; without it
 the checkpoints are one ensemble, the mean of their Q-values (as `export_onnx.py A B`
 exports it). Each member reads its own frames from the union of the members' frame offsets.
+
+With --cpp each network (or ensemble) is exported to a temporary folder and scored by
+build/activeslam_policy_eval instead, OpenCV DNN in C++ on both cores: the same worlds and,
+to the episode, the same score, about 6x faster. An ensemble's members must then share one
+observation, as export_onnx.py requires.
 """
 import argparse
 import dataclasses
+import json
 import os
+import subprocess
 import sys
+import tempfile
 
 import numpy as np
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from train_dqn import (VALIDATION_SEED_BASE, make_envs, make_network, offsets_of,  # noqa: E402
+from train_dqn import (_BUILD, VALIDATION_SEED_BASE, make_envs, make_network, offsets_of,  # noqa: E402
                        settings_of)
 
 
@@ -86,6 +94,29 @@ def score(members: list, episodes: int, seed_base: int, people_max: int) -> dict
                 score=goal if s0.reward == "goal" else 1.0 - collision, failed=failed)
 
 
+def score_cpp(members: list, episodes: int, seed_base: int, people_max: int) -> dict:
+    """score()'s figures from the C++ evaluator on the exported network (--cpp)."""
+    tools = os.path.dirname(os.path.abspath(__file__))
+    with tempfile.TemporaryDirectory() as tmp:
+        steps = [[sys.executable, os.path.join(tools, "export_onnx.py"), *[m.path for m in members],
+                  "--name", "validate", "--out-dir", tmp],
+                 [os.path.join(_BUILD, "activeslam_policy_eval"), "--model", os.path.join(tmp, "validate.onnx"),
+                  "--episodes", str(episodes), "--seed-base", str(seed_base), "--people-max",
+                  str(people_max), "--quiet", "--out", os.path.join(tmp, "eval.json")]]
+        for cmd in steps:
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            if r.returncode != 0:
+                raise SystemExit(f"validate.py --cpp: {os.path.basename(cmd[1] if cmd[0] == sys.executable else cmd[0])} "
+                                 f"failed ({r.returncode}): {(r.stderr or r.stdout).strip()[-600:]}")
+        with open(os.path.join(tmp, "eval.json")) as f:
+            e = json.load(f)
+    goal_reward = members[0].settings.reward == "goal"
+    failed = [i for i, ep in enumerate(e["per_episode"])
+              if (ep["outcome"] != "goal" if goal_reward else ep["outcome"] == "collision")]
+    return dict(goal=e["success_rate"], collision=e["collision_rate"],
+                score=e["success_rate"] if goal_reward else 1.0 - e["collision_rate"], failed=failed)
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("checkpoints", nargs="+", help="train_dqn.py checkpoints or run folders")
@@ -95,6 +126,8 @@ def main(argv=None) -> None:
     p.add_argument("--people-max", type=int, default=1, help="people per world, 0..this")
     p.add_argument("--each", action="store_true", help="score each checkpoint alone")
     p.add_argument("--csv", default="", help="also write the table here")
+    p.add_argument("--cpp", action="store_true",
+                   help="score through build/activeslam_policy_eval (the exported network, 6x faster)")
     a = p.parse_args(argv)
     if a.episodes < 1 or a.people_max < 0:
         p.error(f"--episodes must be >= 1 and --people-max >= 0, got {a.episodes} and {a.people_max}")
@@ -102,7 +135,7 @@ def main(argv=None) -> None:
     groups = [[m] for m in members] if a.each else [members]
     rows = []
     for g in groups:
-        r = score(g, a.episodes, a.seed_base, a.people_max)
+        r = (score_cpp if a.cpp else score)(g, a.episodes, a.seed_base, a.people_max)
         rows.append((" + ".join(m.path for m in g), r))
         print(f"{rows[-1][0]}: score {r['score']:.4f}  goal {r['goal']:.4f}  "
               f"collision {r['collision']:.4f}  failed worlds {r['failed']}", flush=True)
