@@ -27,7 +27,6 @@ nor test (2^62) worlds. Episodes end on contact (no training margin).
 """
 from __future__ import annotations
 
-import argparse
 import csv
 import dataclasses
 import json
@@ -42,7 +41,7 @@ import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from train_dqn import (activeslam_py, make_envs, make_network, random_world, seed_all,  # noqa: E402
-                       validate)
+                       settings_parser, validate)
 from validate import load  # noqa: E402
 
 DISTILL_SEED_BASE = 2**60
@@ -74,13 +73,7 @@ class Settings:
 
 
 def parse_settings(argv=None) -> Settings:
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    for f in dataclasses.fields(Settings):
-        flag = "--" + f.name.replace("_", "-")
-        if isinstance(f.default, bool):
-            p.add_argument(flag, action=argparse.BooleanOptionalAction, default=f.default)
-        else:
-            p.add_argument(flag, type=type(f.default), default=f.default)
+    p = settings_parser(Settings, __doc__.split("\n")[0])
     d = Settings(**vars(p.parse_args(argv)))
     if not d.teachers:
         p.error("--teachers: name at least one train_dqn.py checkpoint (comma-separated)")

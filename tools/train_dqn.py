@@ -133,14 +133,20 @@ class Settings:
     progress: bool = True
 
 
-def parse_settings(argv=None) -> Settings:
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    for f in dataclasses.fields(Settings):
+def settings_parser(cls, description: str) -> argparse.ArgumentParser:
+    """A flag per field of the settings dataclass `cls` (--total-steps for total_steps)."""
+    p = argparse.ArgumentParser(description=description)
+    for f in dataclasses.fields(cls):
         flag = "--" + f.name.replace("_", "-")
         if f.type == "bool" or isinstance(f.default, bool):
             p.add_argument(flag, action=argparse.BooleanOptionalAction, default=f.default)
         else:
             p.add_argument(flag, type=type(f.default), default=f.default)
+    return p
+
+
+def parse_settings(argv=None) -> Settings:
+    p = settings_parser(Settings, __doc__.split("\n")[0])
     s = Settings(**vars(p.parse_args(argv)))
     if s.algo not in ("dqn", "ddqn", "d3qn"):
         p.error(f"--algo must be dqn, ddqn or d3qn, got '{s.algo}'")
