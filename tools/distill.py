@@ -89,7 +89,7 @@ def parse_settings(argv=None) -> Settings:
 
 
 def load_teachers(paths: list[str]):
-    members = [load(p) for p in paths]
+    members = [load(p, "distill.py") for p in paths]
     s0 = members[0].settings
     for m in members[1:]:
         for k in _SAME:

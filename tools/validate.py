@@ -41,7 +41,8 @@ class Member:
     offsets: list
 
 
-def load(path: str) -> Member:
+def load(path: str, tool: str = "validate.py") -> Member:
+    """A checkpoint as a network; `tool` names the caller in the error for an unreadable one."""
     if os.path.isdir(path):
         path = os.path.join(path, "best.pt")
     try:
@@ -50,7 +51,7 @@ def load(path: str) -> Member:
         q = make_network(s, ck["n_obs"])
         q.load_state_dict(ck["q"])
     except Exception as e:  # any unreadable file: name it, no traceback
-        raise SystemExit(f"validate.py: {path}: cannot read it as a train_dqn.py checkpoint "
+        raise SystemExit(f"{tool}: {path}: cannot read it as a train_dqn.py checkpoint "
                          f"({type(e).__name__}: {e})")
     q.eval()
     return Member(path, s, q, offsets_of(s) or list(range(s.stack)))
