@@ -3,7 +3,7 @@
 format: activeslam-policy-1
 name: d3qn_paper
 onnx: d3qn_paper.onnx
-onnx_fnv1a64: "0x5fcfc25313a58486"
+onnx_fnv1a64: "0x374466e9f877be2a"
 algo: d3qn
 reward: paper
 reward_params:  # see README, Rewards
@@ -35,13 +35,13 @@ actions:  # [v_mps, omega_radps], index = network output
   - [0.2, -0.5235987755982988]
 outputs: 10
 training:
-  steps: 500000  # states the student was distilled on
-  episodes: 1076
+  steps: 1000000  # states the student was distilled on
+  episodes: 2123
   seed: 1
-  wall_time_s: 232  # distillation time
+  wall_time_s: 684  # distillation time
   world_seeds: "2^60 + seed * 10^9 + round * 10^8 + k, k = 0, 1, ..."
-  selected: "distilled (tools/distill.py) from the mean Q-values of 3 networks: 4 rounds of 250000 states (round 0 driven by the teachers, then by the student), 2 epochs after each; the best round on 256 validation worlds from seed 2^61: round 1, score 0.965"
-  distillation: "{\"teachers\": \"runs/paper_conv16_pm1_s2/validated/online_2100000.pt,runs/paper_conv16_pm1_s3/validated/online_2100000.pt,runs/paper_conv16_pm1_s4/validated/ema_2100000.pt\", \"seed\": 1, \"rounds\": 4, \"steps_per_round\": 250000, \"num_envs\": 16, \"epsilon\": 0.03, \"epochs\": 2, \"batch_size\": 256, \"learning_rate\": 0.0002, \"lr_final_fraction\": 0.25, \"temperature\": 0.01, \"q_weight\": 1.0, \"validation_episodes\": 256, \"log_every_updates\": 100, \"out\": \"runs/distill_paper_a\", \"torch_threads\": 1, \"progress\": false}"
+  selected: "distilled (tools/distill.py) from the mean Q-values of 5 networks: 4 rounds of 250000 states (round 0 driven by the teachers, then by the student), 2 epochs after each; the best round on 256 validation worlds from seed 2^61: round 3, score 0.980"
+  distillation: "{\"teachers\": \"runs/paper_conv16_pm1_s2/validated/online_2100000.pt,runs/paper_conv16_pm1_s3/validated/online_2100000.pt,runs/paper_conv16_pm1_s4/validated/ema_2100000.pt,runs/paper_conv16_pm1_s5/validated/ema_2100000.pt,runs/paper_conv16_pm1_s6/validated/ema_2100000.pt\", \"seed\": 1, \"rounds\": 4, \"steps_per_round\": 250000, \"num_envs\": 16, \"epsilon\": 0.03, \"epochs\": 2, \"batch_size\": 256, \"learning_rate\": 0.0002, \"lr_final_fraction\": 0.25, \"temperature\": 0.01, \"q_weight\": 1.0, \"validation_episodes\": 256, \"log_every_updates\": 100, \"out\": \"runs/distill_paper_5t\", \"torch_threads\": 1, \"progress\": false}"
   teachers:
     - file: "runs/paper_conv16_pm1_s2/validated/online_2100000.pt"
       steps: 2100000
@@ -67,12 +67,28 @@ training:
       selected: "validated every 150000 steps on 128 worlds from seed 2^61 (best.pt: the best of them); this network: step 2100000, score 0.930, the weights' moving average (decay 0.9995)"
       world_seeds: "4 * 10^9 + k, k = 0, 1, ..."
       settings: "{\"algo\": \"d3qn\", \"reward\": \"paper\", \"seed\": 4, \"total_steps\": 2100000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.1, \"person_margin_m\": 0.0, \"people_min\": 1, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"init_from\": \"\", \"sectors\": 72, \"stack\": 5, \"frame_offsets\": \"0,1,2,4,8\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"lidar\", \"hidden\": 256, \"conv_channels\": 16, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.995, \"n_step\": 3, \"quantiles\": 0, \"act_quantiles\": 0, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.17, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 150000, \"validation_episodes\": 128, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.9995, \"replay_failures\": 0.5, \"replay_pool\": 2000, \"replay_max\": 3, \"replay_rewind_max\": 0, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"keep_validated\": true, \"torch_threads\": 1}"
+    - file: "runs/paper_conv16_pm1_s5/validated/ema_2100000.pt"
+      steps: 2100000
+      episodes: 8587
+      seed: 5
+      wall_time_s: 2997  # training time up to this network
+      selected: "validated every 150000 steps on 128 worlds from seed 2^61 (best.pt: the best of them); this network: step 2100000, score 0.930, the weights' moving average (decay 0.9995)"
+      world_seeds: "5 * 10^9 + k, k = 0, 1, ..."
+      settings: "{\"algo\": \"d3qn\", \"reward\": \"paper\", \"seed\": 5, \"total_steps\": 2100000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.1, \"person_margin_m\": 0.0, \"people_min\": 1, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"init_from\": \"\", \"sectors\": 72, \"stack\": 5, \"frame_offsets\": \"0,1,2,4,8\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"lidar\", \"hidden\": 256, \"conv_channels\": 16, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.995, \"n_step\": 3, \"quantiles\": 0, \"act_quantiles\": 0, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.17, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 150000, \"validation_episodes\": 128, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.9995, \"replay_failures\": 0.5, \"replay_pool\": 2000, \"replay_max\": 3, \"replay_rewind_max\": 0, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"keep_validated\": true, \"torch_threads\": 1}"
+    - file: "runs/paper_conv16_pm1_s6/validated/ema_2100000.pt"
+      steps: 2100000
+      episodes: 8611
+      seed: 6
+      wall_time_s: 3062  # training time up to this network
+      selected: "validated every 150000 steps on 128 worlds from seed 2^61 (best.pt: the best of them); this network: step 2100000, score 0.898, the weights' moving average (decay 0.9995)"
+      world_seeds: "6 * 10^9 + k, k = 0, 1, ..."
+      settings: "{\"algo\": \"d3qn\", \"reward\": \"paper\", \"seed\": 6, \"total_steps\": 2100000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.1, \"person_margin_m\": 0.0, \"people_min\": 1, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"init_from\": \"\", \"sectors\": 72, \"stack\": 5, \"frame_offsets\": \"0,1,2,4,8\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"lidar\", \"hidden\": 256, \"conv_channels\": 16, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.995, \"n_step\": 3, \"quantiles\": 0, \"act_quantiles\": 0, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.17, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 150000, \"validation_episodes\": 128, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.9995, \"replay_failures\": 0.5, \"replay_pool\": 2000, \"replay_max\": 3, \"replay_rewind_max\": 0, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"keep_validated\": true, \"torch_threads\": 1}"
   torch: "2.15.0+cu132"
 export:
   opset: 17
   exporter: "torch.onnx.export, dynamo=False"
   graph: "plain MLP (Gemm, Relu); the dueling aggregation folded into the last layer; a convolutional front (Slice and Concat for the circular padding, Conv of 1 x 5 kernels, Relu, Flatten) before the Gemm layers"
-  max_abs_diff_folded_vs_trained: 4.77e-07
+  max_abs_diff_folded_vs_trained: 1.19e-06
 evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   episodes: 200
   seed_base: 4611686018427387904
@@ -80,7 +96,7 @@ evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   collision_rate: 0.055
   timeout_rate: 0.945
   survival_rate: 0.945
-  mean_steps: 483.35
-  mean_min_clearance_m: 0.12358211316168308
+  mean_steps: 483.44
+  mean_min_clearance_m: 0.12607038140296936
   worlds: "{\"people_max\": 1, \"people_min\": 0, \"static_max\": 7, \"static_min\": 2}"
   command: "build/activeslam_policy_eval --model models/d3qn_paper.onnx --episodes 200"

@@ -6,16 +6,17 @@
 # the mean of their Q-values: tools/train_dqn.py's defaults (72 motion-compensated sectors,
 # worlds with 1-2 people, 2.4M steps) with 5 stacked frames, the weights' moving average, and
 # replay of failed worlds, 30% of the episodes in one and 50% in the other.
-# d3qn_paper: one network distilled (tools/distill.py, 10 min) from the mean Q-values of three
-# trained the same way, seeds 2, 3 and 4 (about an hour, all three at once on two cores): the
+# d3qn_paper: one network distilled (tools/distill.py, 11 min) from the mean Q-values of five
+# trained the same way, seeds 2 to 6 (38-50 min each two side by side; all five at once on two
+# cores, about two hours): the
 # same observation on the paper reward with gamma 0.995 (a collision's loss of the rest of the
 # episode weighs more), worlds with 1-2 people, frames 0, 1, 2, 4 and 8 steps back, a 0.10 m
 # collision margin in training, the moving average, replay of failed worlds (50%), a
 # convolutional front (16 channels), 2.1M steps, validated on 128 worlds every 150k steps (its
 # episodes run to 500 steps), every validated network kept. The teachers are the final
-# (2.1M-step) networks, online for seeds 2 and 3, the moving average for seed 4: of the
-# snapshots scored on 512 more validation worlds (2^61 + 1000 on), each run's best. The
-# ensemble itself is as good as the student but 6x slower in OpenCV (157 us a forward pass).
+# (2.1M-step) networks, online for seeds 2 and 3, the moving average for 4, 5 and 6: of the
+# snapshots scored on 512 more validation worlds (2^61 + 1000 on), each run's best. An
+# ensemble is as good as its student but slower in OpenCV (157 us a forward pass for three).
 # d3qn_avoid: the hybrid mode's avoidance network, the earlier d3qn_paper: 3 frames, 1.5M
 # steps, none of the above but gamma 0.995 (the hybrid's rollout check was tuned with it).
 # d3qn_camera: the goal recipe on the camera's pseudo-scan of the true depth (camera mode).
@@ -40,15 +41,17 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
       goal) runs=("runs/goal_st5_plr3_ema_s1|--replay-failures 0.3" "runs/goal_st5_plr5_ema_s1|--replay-failures 0.5")
             args=(--reward goal --stack 5 --ema-decay 0.9995) ;;
       paper) runs=("runs/paper_conv16_pm1_s2|--seed 2" "runs/paper_conv16_pm1_s3|--seed 3"
-                   "runs/paper_conv16_pm1_s4|--seed 4")
+                   "runs/paper_conv16_pm1_s4|--seed 4" "runs/paper_conv16_pm1_s5|--seed 5"
+                   "runs/paper_conv16_pm1_s6|--seed 6")
              args=(--reward paper --gamma 0.995 --people-min 1 --total-steps 2100000 --eps-fraction 0.17
                    --validation-episodes 128 --validate-steps 150000 --stack 5
                    --frame-offsets 0,1,2,4,8 --collision-margin-m 0.1 --ema-decay 0.9995
                    --replay-failures 0.5 --conv-channels 16 --keep-validated)
              v=validated
              teachers=runs/paper_conv16_pm1_s2/$v/online_2100000.pt,runs/paper_conv16_pm1_s3/$v/online_2100000.pt
-             teachers+=,runs/paper_conv16_pm1_s4/$v/ema_2100000.pt
-             student=runs/distill_paper_a ;;
+             teachers+=,runs/paper_conv16_pm1_s4/$v/ema_2100000.pt,runs/paper_conv16_pm1_s5/$v/ema_2100000.pt
+             teachers+=,runs/paper_conv16_pm1_s6/$v/ema_2100000.pt
+             student=runs/distill_paper_5t ;;
       avoid) runs=("runs/d3qn_paper_s1|")
              args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 1500000 --eps-fraction 0.24
                    --validation-episodes 128 --validate-steps 150000) ;;
