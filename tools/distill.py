@@ -2,7 +2,7 @@
 
 The mean-Q ensemble of several networks of one recipe avoids collisions more often than any
 of its members (three convolutional paper-reward D3QNs: 96.0% survival on 4,096 validation
-worlds against 93.8-93.9% each), but OpenCV runs it member after member, and the members'
+worlds against 92.4-93.9% each), but OpenCV runs it member after member, and the members'
 weights no longer fit the core's cache: 157 us a forward pass against one member's 25 us.
 Policy distillation (Rusu et al. 2016) trains one student network to give the ensemble's
 Q-values; DAgger (Ross et al. 2011) collects its data where the student drives, so the
@@ -19,7 +19,8 @@ policy depends on, the order of the actions), plus the squared error of the Q-va
 student's outputs stay Q-values). The student starts from the first teacher's weights. After
 each round it is validated greedily on validation worlds (seeds from 2^61, as train_dqn.py
 validates) and the best round is kept as best.pt, in train_dqn.py's checkpoint format with
-the teachers named, for tools/export_onnx.py and tools/validate.py.
+the teachers named and described (their settings, steps and validation, not their weights:
+the card lists them without the files), for tools/export_onnx.py and tools/validate.py.
 
 Worlds: the teachers' training distribution (their people_min .. people_max people), seeds
 2^60 + seed * 10^9 + round * 10^8 + k: neither training (seed * 10^9 + k), validation (2^61)
@@ -146,6 +147,10 @@ def distill(d: Settings) -> str:
     student = make_network(s, n_obs)
     student.load_state_dict(teachers[0].q.state_dict())
     opt = torch.optim.Adam(student.parameters(), lr=d.learning_rate)
+    # What the card says of each teacher: its checkpoint less the weights.
+    about = [{k: v for k, v in torch.load(p, weights_only=False).items()
+              if k in ("settings", "n_obs", "step", "episodes", "wall_s", "validation")}
+             for p in (m.path for m in teachers)]
     os.makedirs(os.path.join(d.out, "validated"), exist_ok=True)
     with open(os.path.join(d.out, "settings.json"), "w") as f:
         json.dump(dict(distillation=dataclasses.asdict(d), student=dataclasses.asdict(s)), f, indent=2)
@@ -208,7 +213,8 @@ def distill(d: Settings) -> str:
                       network="distilled", round=rnd)
         snapshot = dict(q=student.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs,
                         step=steps, episodes=episodes, wall_s=time.time() - t0, validation=scored,
-                        distillation=dict(teachers=paths, settings=dataclasses.asdict(d),
+                        distillation=dict(teachers=paths, teachers_about=about,
+                                          settings=dataclasses.asdict(d),
                                           round=rnd, samples=len(x_all), updates=updates,
                                           validation_episodes=d.validation_episodes))
         torch.save(snapshot, os.path.join(d.out, "validated", f"round_{rnd}.pt"))

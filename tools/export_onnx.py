@@ -194,8 +194,15 @@ def distillation_lines(ck: dict, indent: str) -> list[str]:
     lines = [f"{indent}selected: {yaml_value(text)}",
              f"{indent}distillation: {yaml_value(json.dumps(d))}",
              f"{indent}teachers:"]
-    for path in dist["teachers"]:
-        t = torch.load(path, weights_only=False)
+    for i, path in enumerate(dist["teachers"]):
+        if "teachers_about" in dist:
+            t = dist["teachers_about"][i]
+        else:  # distilled before the student carried it: read the teacher's own file
+            try:
+                t = torch.load(path, weights_only=False)
+            except Exception as e:
+                raise SystemExit(f"export_onnx.py: the student's teacher {path}: cannot read it for "
+                                 f"the card ({type(e).__name__}: {e})")
         lines += [f"{indent}  - file: {yaml_value(path)}"] + training_lines(
             settings_of(t), t, indent + "    ")
     return lines
@@ -361,6 +368,9 @@ def main() -> None:
     if not max_diff < 1e-5:
         raise SystemExit(f"folding changed the Q-values by {max_diff}: a bug in fold()")
 
+    # A card that cannot be written (a student's unreadable teacher) fails before the network is.
+    for si, cki in members:
+        training_lines(si, cki, "")
     os.makedirs(a.out_dir, exist_ok=True)
     onnx_file = a.name + ".onnx"
     onnx_path = os.path.join(a.out_dir, onnx_file)

@@ -67,6 +67,11 @@ test "$(tail -n +2 "$T/distilled/losses.csv" | wc -l)" -gt 2
 test -e "$T/distilled/validated/round_1.pt"
 "$PY" "$ROOT/tools/export_onnx.py" "$T/distilled/best.pt" --name smoke_distilled --out-dir "$T/models"
 grep -q "distilled (tools/distill.py) from the mean Q-values of 2 networks" "$T/models/smoke_distilled.yaml"
+# The student carries what the card says of its teachers: it exports without their files.
+mv "$T/d3qn/validated/online_3000.pt" "$T/online_3000.pt"
+"$PY" "$ROOT/tools/export_onnx.py" "$T/distilled/best.pt" --name smoke_distilled --out-dir "$T/models"
+grep -q "online_3000.pt" "$T/models/smoke_distilled.yaml"
+mv "$T/online_3000.pt" "$T/d3qn/validated/online_3000.pt"
 if "$PY" "$ROOT/tools/distill.py" --teachers "$T/d3qn/q.pt,$T/d3qn_s2/q.pt" --out "$T/bad_distilled" \
     --no-progress 2> "$T/bad_distill.err"; then echo "teachers of two shapes were distilled"; exit 1; fi
 grep -q "d3qn_s2/q.pt: conv_channels is 4" "$T/bad_distill.err"
