@@ -57,6 +57,17 @@ def load(path: str, tool: str = "validate.py") -> Member:
     return Member(path, s, q, offsets_of(s) or list(range(s.stack)))
 
 
+def summary(outcomes: list, reward: str) -> dict:
+    """The rates of the episodes' outcomes, the score (goals, or survival for the paper
+    reward) and the failed episodes' indices."""
+    n = len(outcomes)
+    goal = sum(o == "goal" for o in outcomes) / n
+    collision = sum(o == "collision" for o in outcomes) / n
+    failed = [i for i, o in enumerate(outcomes) if (o != "goal" if reward == "goal" else o == "collision")]
+    return dict(goal=goal, collision=collision, score=goal if reward == "goal" else 1.0 - collision,
+                failed=failed)
+
+
 def score(members: list, episodes: int, seed_base: int, people_max: int) -> dict:
     """The mean-Q policy of the members on `episodes` validation worlds."""
     s0 = members[0].settings
@@ -87,35 +98,27 @@ def score(members: list, episodes: int, seed_base: int, people_max: int) -> dict
         obs, _, term, trunc, out = envs.step(q.argmax(1).numpy().tolist())
         for i in np.flatnonzero((term | trunc) & ~done):
             done[i], outcomes[i] = True, out[i]
-    goal = sum(o == "goal" for o in outcomes) / episodes
-    collision = sum(o == "collision" for o in outcomes) / episodes
-    failed = [i for i, o in enumerate(outcomes)
-              if (o != "goal" if s0.reward == "goal" else o == "collision")]
-    return dict(goal=goal, collision=collision,
-                score=goal if s0.reward == "goal" else 1.0 - collision, failed=failed)
+    return summary(outcomes, s0.reward)
 
 
 def score_cpp(members: list, episodes: int, seed_base: int, people_max: int) -> dict:
     """score()'s figures from the C++ evaluator on the exported network (--cpp)."""
     tools = os.path.dirname(os.path.abspath(__file__))
     with tempfile.TemporaryDirectory() as tmp:
-        steps = [[sys.executable, os.path.join(tools, "export_onnx.py"), *[m.path for m in members],
-                  "--name", "validate", "--out-dir", tmp],
-                 [os.path.join(_BUILD, "activeslam_policy_eval"), "--model", os.path.join(tmp, "validate.onnx"),
-                  "--episodes", str(episodes), "--seed-base", str(seed_base), "--people-max",
-                  str(people_max), "--quiet", "--out", os.path.join(tmp, "eval.json")]]
-        for cmd in steps:
+        steps = [("export_onnx.py", [sys.executable, os.path.join(tools, "export_onnx.py"),
+                                     *[m.path for m in members], "--name", "validate", "--out-dir", tmp]),
+                 ("activeslam_policy_eval",
+                  [os.path.join(_BUILD, "activeslam_policy_eval"), "--model", os.path.join(tmp, "validate.onnx"),
+                   "--episodes", str(episodes), "--seed-base", str(seed_base), "--people-max",
+                   str(people_max), "--quiet", "--out", os.path.join(tmp, "eval.json")])]
+        for name, cmd in steps:
             r = subprocess.run(cmd, capture_output=True, text=True)
             if r.returncode != 0:
-                raise SystemExit(f"validate.py --cpp: {os.path.basename(cmd[1] if cmd[0] == sys.executable else cmd[0])} "
-                                 f"failed ({r.returncode}): {(r.stderr or r.stdout).strip()[-600:]}")
+                raise SystemExit(f"validate.py --cpp: {name} failed ({r.returncode}): "
+                                 f"{(r.stderr or r.stdout).strip()[-600:]}")
         with open(os.path.join(tmp, "eval.json")) as f:
             e = json.load(f)
-    goal_reward = members[0].settings.reward == "goal"
-    failed = [i for i, ep in enumerate(e["per_episode"])
-              if (ep["outcome"] != "goal" if goal_reward else ep["outcome"] == "collision")]
-    return dict(goal=e["success_rate"], collision=e["collision_rate"],
-                score=e["success_rate"] if goal_reward else 1.0 - e["collision_rate"], failed=failed)
+    return summary([ep["outcome"] for ep in e["per_episode"]], members[0].settings.reward)
 
 
 def main(argv=None) -> None:
