@@ -143,14 +143,10 @@ def distill(d: Settings) -> str:
     paths = d.teachers.split(",")
     teachers = load_teachers(paths)
     s = teachers[0].settings
-    n_obs = s.sectors * s.stack + (2 if s.reward == "goal" else 0)
+    n_obs = teachers[0].about["n_obs"]
     student = make_network(s, n_obs)
     student.load_state_dict(teachers[0].q.state_dict())
     opt = torch.optim.Adam(student.parameters(), lr=d.learning_rate)
-    # What the card says of each teacher: its checkpoint less the weights.
-    about = [{k: v for k, v in torch.load(p, weights_only=False).items()
-              if k in ("settings", "n_obs", "step", "episodes", "wall_s", "validation")}
-             for p in (m.path for m in teachers)]
     os.makedirs(os.path.join(d.out, "validated"), exist_ok=True)
     with open(os.path.join(d.out, "settings.json"), "w") as f:
         json.dump(dict(distillation=dataclasses.asdict(d), student=dataclasses.asdict(s)), f, indent=2)
@@ -213,7 +209,7 @@ def distill(d: Settings) -> str:
                       network="distilled", round=rnd)
         snapshot = dict(q=student.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs,
                         step=steps, episodes=episodes, wall_s=time.time() - t0, validation=scored,
-                        distillation=dict(teachers=paths, teachers_about=about,
+                        distillation=dict(teachers=paths, teachers_about=[m.about for m in teachers],
                                           settings=dataclasses.asdict(d),
                                           round=rnd, samples=len(x_all), updates=updates,
                                           validation_episodes=d.validation_episodes))

@@ -39,6 +39,7 @@ class Member:
     settings: object
     q: torch.nn.Module
     offsets: list
+    about: dict  # the checkpoint less its weights: settings, n_obs, step, episodes, validation
 
 
 def load(path: str, tool: str = "validate.py") -> Member:
@@ -54,7 +55,9 @@ def load(path: str, tool: str = "validate.py") -> Member:
         raise SystemExit(f"{tool}: {path}: cannot read it as a train_dqn.py checkpoint "
                          f"({type(e).__name__}: {e})")
     q.eval()
-    return Member(path, s, q, offsets_of(s) or list(range(s.stack)))
+    about = {k: v for k, v in ck.items() if k in ("settings", "n_obs", "step", "episodes", "wall_s",
+                                                  "validation")}
+    return Member(path, s, q, offsets_of(s) or list(range(s.stack)), about)
 
 
 def summary(outcomes: list, reward: str) -> dict:
