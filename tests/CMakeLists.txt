@@ -102,6 +102,9 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.distill COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_distill.py)
   set_tests_properties(python.distill PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
+  add_test(NAME python.import COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_import.py)
+  set_tests_properties(python.import PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    FAIL_REGULAR_EXPRESSION "FAIL ")
   # Train (dqn, ddqn, d3qn), resume, export and run in C++: the learning pipeline, small.
   add_test(NAME python.train_smoke COMMAND ${PROJECT_SOURCE_DIR}/tools/smoke_test.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(python.train_smoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "smoke test passed")

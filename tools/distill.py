@@ -55,6 +55,9 @@ _SAME = ("algo", "reward", "sectors", "stack", "frame_offsets", "motion_compensa
 @dataclass
 class Settings:
     teachers: str = ""              # comma-separated train_dqn.py checkpoints (best.pt, q.pt, ...)
+    teacher_weights: str = ""       # comma-separated weights of the teachers' Q-values in their
+                                    # mean, e.g. 5,1,1 for a student of five beside two more
+                                    # networks (empty: all 1)
     seed: int = 1
     rounds: int = 4                 # data collections; round 0 drives with the teachers
     steps_per_round: int = 250_000  # environment steps collected per round, summed over the vector
@@ -84,9 +87,23 @@ def parse_settings(argv=None) -> Settings:
     if not 0.0 <= d.epsilon <= 1.0 or not d.temperature > 0.0 or d.q_weight < 0.0:
         p.error(f"--epsilon must be in [0, 1], --temperature > 0 and --q-weight >= 0, got "
                 f"{d.epsilon}, {d.temperature} and {d.q_weight}")
+    if d.teacher_weights:
+        try:
+            w = [float(v) for v in d.teacher_weights.split(",")]
+        except ValueError:
+            p.error(f"--teacher-weights: not comma-separated numbers: {d.teacher_weights!r}")
+        if len(w) != len(d.teachers.split(",")) or min(w) <= 0.0:
+            p.error(f"--teacher-weights: {len(w)} weights for {len(d.teachers.split(','))} teachers, "
+                    f"each > 0, got {d.teacher_weights!r}")
     if not d.out:
         d.out = os.path.join("runs", f"distilled_s{d.seed}")
     return d
+
+
+def weights_of(d: Settings, n: int) -> torch.Tensor:
+    """The teachers' weights in the mean of their Q-values, summing to 1."""
+    w = torch.tensor([float(v) for v in d.teacher_weights.split(",")] if d.teacher_weights else [1.0] * n)
+    return w / w.sum()
 
 
 def load_teachers(paths: list[str]):
@@ -110,7 +127,8 @@ def distill_loss(q_student: torch.Tensor, q_teacher: torch.Tensor, d: Settings):
     return kl + d.q_weight * mse, kl, mse
 
 
-def collect(d: Settings, s, teachers, student, n_obs: int, rnd: int, rng: np.random.Generator, bar):
+def collect(d: Settings, s, teachers, weights, student, n_obs: int, rnd: int,
+            rng: np.random.Generator, bar):
     """One round's states and the teachers' Q-values there; who drives: round 0 the teachers,
     then the student. Returns (observations, teacher Q-values, episodes, collisions)."""
     envs = make_envs(s, d.num_envs, DISTILL_SEED_BASE + d.seed * 10**9 + rnd * 10**8,
@@ -123,7 +141,7 @@ def collect(d: Settings, s, teachers, student, n_obs: int, rnd: int, rng: np.ran
     for t in range(n):
         x = torch.from_numpy(obs)
         with torch.no_grad():
-            q_t = torch.stack([m.q(x) for m in teachers]).mean(0)
+            q_t = torch.einsum("t,tba->ba", weights, torch.stack([m.q(x) for m in teachers]))
             greedy = (q_t if rnd == 0 else student(x)).argmax(1).numpy()
         explore = rng.random(d.num_envs) < d.epsilon
         a = np.where(explore, rng.integers(0, activeslam_py.num_actions, d.num_envs), greedy)
@@ -142,6 +160,7 @@ def distill(d: Settings) -> str:
     rng = seed_all(d.seed)
     paths = d.teachers.split(",")
     teachers = load_teachers(paths)
+    weights = weights_of(d, len(teachers))
     s = teachers[0].settings
     n_obs = teachers[0].about["n_obs"]
     student = make_network(s, n_obs)
@@ -168,7 +187,7 @@ def distill(d: Settings) -> str:
                         for r in range(d.rounds))
     for rnd in range(d.rounds):
         student.eval()
-        x_r, q_r, ep_r, hits = collect(d, s, teachers, student, n_obs, rnd, rng, bar)
+        x_r, q_r, ep_r, hits = collect(d, s, teachers, weights, student, n_obs, rnd, rng, bar)
         xs.append(x_r); qs.append(q_r)
         steps += len(x_r); episodes += ep_r
         x_all = torch.from_numpy(np.concatenate(xs))

@@ -186,7 +186,10 @@ def distillation_lines(ck: dict, indent: str) -> list[str]:
     """A tools/distill.py student: how it was distilled, and from which networks."""
     dist, v = ck["distillation"], ck["validation"]
     d = dist["settings"]
-    text = (f"distilled (tools/distill.py) from the mean Q-values of {len(dist['teachers'])} "
+    mean = "the mean Q-values"
+    if d.get("teacher_weights"):
+        mean = f"the weighted mean Q-values (weights {d['teacher_weights']})"
+    text = (f"distilled (tools/distill.py) from {mean} of {len(dist['teachers'])} "
             f"networks: {d['rounds']} rounds of {d['steps_per_round']} states (round 0 driven by "
             f"the teachers, then by the student), {d['epochs']} epochs after each; the best round "
             f"on {dist['validation_episodes']} validation worlds from seed 2^61: round "
@@ -209,6 +212,14 @@ def distillation_lines(ck: dict, indent: str) -> list[str]:
 
 
 def training_lines(s: Settings, ck: dict, indent: str) -> list[str]:
+    if "imported" in ck:  # tools/import_onnx.py: a shipped network, its card in git
+        im = ck["imported"]
+        where = f"{im['model']}, fnv1a64 {im['onnx_fnv1a64']}"
+        if im.get("commit"):
+            where += f", as committed in {im['commit']}"
+        return [f"{indent}steps: {ck['step']}",
+                f"{indent}imported: {yaml_value(where + ' (rebuilt by tools/import_onnx.py; its card says how it was made)')}",
+                f"{indent}selected: {yaml_value(im['selected'])}"]
     if "distillation" in ck:
         return [f"{indent}steps: {ck['step']}  # states the student was distilled on",
                 f"{indent}episodes: {ck['episodes']}",

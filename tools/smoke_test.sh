@@ -72,6 +72,14 @@ mv "$T/d3qn/validated/online_3000.pt" "$T/online_3000.pt"
 "$PY" "$ROOT/tools/export_onnx.py" "$T/distilled/best.pt" --name smoke_distilled --out-dir "$T/models"
 grep -q "online_3000.pt" "$T/models/smoke_distilled.yaml"
 mv "$T/online_3000.pt" "$T/d3qn/validated/online_3000.pt"
+# A shipped network rebuilt from its ONNX graph and card (tools/import_onnx.py) teaches a
+# student beside another network, weighted.
+"$PY" "$ROOT/tools/import_onnx.py" "$T/models/smoke_distilled.onnx" --out "$T/imported.pt"
+"$PY" "$ROOT/tools/distill.py" --teachers "$T/imported.pt,$T/d3qn/q.pt" --teacher-weights 3,1 --rounds 1 \
+    --steps-per-round 400 --num-envs 8 --validation-episodes 4 --out "$T/distilled_w" --no-progress
+"$PY" "$ROOT/tools/export_onnx.py" "$T/distilled_w/best.pt" --name smoke_distilled_w --out-dir "$T/models"
+grep -q "weighted mean Q-values (weights 3,1) of 2 networks" "$T/models/smoke_distilled_w.yaml"
+grep -q "imported: .*smoke_distilled.onnx, fnv1a64 0x" "$T/models/smoke_distilled_w.yaml"
 if "$PY" "$ROOT/tools/distill.py" --teachers "$T/d3qn/q.pt,$T/d3qn_s2/q.pt" --out "$T/bad_distilled" \
     --no-progress 2> "$T/bad_distill.err"; then echo "teachers of two shapes were distilled"; exit 1; fi
 grep -q "d3qn_s2/q.pt: conv_channels is 4" "$T/bad_distill.err"
@@ -80,7 +88,7 @@ if "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/dqn/q.pt" --name smoke_
     2> "$T/bad.err"; then echo "an ensemble of different observations was exported"; exit 1; fi
 grep -q "algo is 'dqn'" "$T/bad.err"
 test ! -e "$T/models/smoke_bad.onnx"
-for m in smoke_d3qn smoke_dqn smoke_ens smoke_distilled; do
+for m in smoke_d3qn smoke_dqn smoke_ens smoke_distilled smoke_distilled_w; do
   # OpenCV DNN against PyTorch's Q-values on the exported reference inputs, then episodes.
   "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --parity | tee "$T/$m.parity"
   grep -q "within 1e-4" "$T/$m.parity"

@@ -66,6 +66,18 @@ def test_a_student_learns_the_ensembles_greedy_choices():
     assert after > 0.6 and after > before + 0.25, (before, after)
 
 
+def test_teacher_weights_make_a_weighted_mean():
+    w = d.weights_of(d.Settings(teachers="a,b,c", teacher_weights="5,1,2"), 3)
+    assert torch.allclose(w, torch.tensor([5 / 8, 1 / 8, 2 / 8])), w
+    assert torch.allclose(d.weights_of(d.Settings(teachers="a,b"), 2), torch.tensor([0.5, 0.5]))
+    for bad in ("5,1", "1,0,1", "1,x,1"):
+        try:
+            d.parse_settings(["--teachers", "a,b,c", "--teacher-weights", bad])
+        except SystemExit:
+            continue
+        raise AssertionError(f"--teacher-weights {bad} for three teachers was accepted")
+
+
 def test_teachers_of_another_shape_are_refused_by_name():
     with tempfile.TemporaryDirectory() as tmp:
         paths = []

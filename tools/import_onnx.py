@@ -1,0 +1,202 @@
+"""Rebuild a train_dqn.py checkpoint from a shipped policy network (its .onnx and model card).
+
+A shipped network outlives its training run (runs/ is not committed), so this inverts
+tools/export_onnx.py for one network: the weights come from the ONNX graph, the settings
+from the card, and the dueling streams are unfolded again from the folded last layer, so
+that the network can be a teacher of tools/distill.py, a starting point of
+`train_dqn.py --init-from`, or be scored by tools/validate.py:
+
+    .venv/bin/python tools/import_onnx.py models/d3qn_paper.onnx --out runs/shipped_paper.pt
+
+The fold is Q_i = w_v . h_v + (w_a,i - mean_j w_a,j) . h_a + c_i; its inverse puts w_v (the
+same in every row) and the mean of c in the value stream's last layer and the centred rest in
+the advantage stream's, which gives the same Q-values (the advantage stream's mean is then
+zero). The rebuilt network must reproduce the card's parity reference (MODEL.reference.csv,
+PyTorch's Q-values of the trained network) within 1e-4, as OpenCV must, or nothing is written.
+Ensembles (several members on one input) and quantile networks (whose quantiles the export
+averaged away) cannot be rebuilt and are refused.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from train_dqn import ConvBody, activeslam_py, make_network, settings_of  # noqa: E402
+
+PARITY_TOLERANCE = 1e-4  # as the C++ parity test (tests/policy)
+
+
+def fail(path: str, why: str):
+    raise SystemExit(f"import_onnx.py: {path}: {why}")
+
+
+def read_card(card_path: str) -> dict:
+    """What the rebuild needs of a card: the network's settings (a distilled student's are
+    its first teacher's, whose shape it has), its steps and episodes, how it was selected, and
+    its hash. The card is YAML that export_onnx.py writes one key per line (no YAML parser
+    in the tools' requirements)."""
+    try:
+        with open(card_path) as f:
+            text = f.read()
+    except OSError as e:
+        fail(card_path, f"cannot read the model card ({e.strerror})")
+
+    def top(key):  # a key of the training block, indented two spaces
+        m = re.search(rf"^  {key}: (.*?)(\s+#.*)?$", text, re.M)
+        return m.group(1) if m else None
+
+    if top("ensemble") is not None:
+        fail(card_path, f"the network is an ensemble of {top('ensemble')} networks; only one "
+                        "network can be rebuilt")
+    m = re.search(r"^\s+settings: (\".*\")$", text, re.M)
+    h = re.search(r"^onnx_fnv1a64: \"(0x[0-9a-f]+)\"$", text, re.M)
+    if not m or top("steps") is None or not h:
+        fail(card_path, "no training settings, steps or onnx_fnv1a64: not a card of "
+                        "tools/export_onnx.py")
+    try:
+        saved = json.loads(json.loads(m.group(1)))
+        steps, episodes = int(top("steps")), int(top("episodes") or 0)
+    except ValueError as e:
+        fail(card_path, f"unreadable training settings or steps ({e})")
+    selected = top("selected")
+    return dict(settings=saved, steps=steps, episodes=episodes,
+                selected=json.loads(selected) if selected else "", fnv1a64=h.group(1),
+                distilled=top("distillation") is not None)
+
+
+def graph_layers(onnx_path: str):
+    """The Conv and Gemm layers of an exported graph in order, as (kind, weight, bias) with
+    Gemm weights [out, in] and Conv weights [out, in, 1, k]."""
+    import onnx
+    from onnx import numpy_helper
+    try:
+        model = onnx.load(onnx_path)
+    except Exception as e:  # a missing or corrupt file: name it, no traceback
+        fail(onnx_path, f"cannot read it as ONNX ({type(e).__name__}: {e})")
+    init = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
+    layers = []
+    for node in model.graph.node:
+        if node.op_type not in ("Conv", "Gemm"):
+            continue
+        if len(node.input) != 3 or node.input[1] not in init or node.input[2] not in init:
+            fail(onnx_path, f"{node.op_type} node '{node.name}' has no constant weight and bias")
+        w, b = init[node.input[1]], init[node.input[2]]
+        attrs = {a.name: onnx.helper.get_attribute_value(a) for a in node.attribute}
+        if node.op_type == "Gemm":
+            if attrs.get("transA", 0) or attrs.get("alpha", 1.0) != 1.0 or attrs.get("beta", 1.0) != 1.0:
+                fail(onnx_path, f"Gemm node '{node.name}' is not a plain linear layer")
+            if not attrs.get("transB", 0):
+                w = w.T
+        layers.append((node.op_type, np.ascontiguousarray(w), b))
+    return layers
+
+
+def rebuild(onnx_path: str, card: dict) -> tuple[torch.nn.Module, object, int]:
+    s = settings_of(dict(settings=card["settings"]))
+    if s.quantiles > 0:
+        fail(onnx_path, f"a network of {s.quantiles} quantiles: the export kept only their mean")
+    layers = graph_layers(onnx_path)
+    n_obs = layers[0][1].shape[1] if layers[0][0] == "Gemm" else s.sectors * s.stack
+    convs = [(w, b) for k, w, b in layers if k == "Conv"]
+    gemms = [(w, b) for k, w, b in layers if k == "Gemm"]
+    if convs:  # the goal's inputs join after the convolutions
+        n_obs = gemms[0][0].shape[1] - s.conv_channels * s.sectors // 2 + s.sectors * s.stack
+    want_obs = s.sectors * s.stack + (2 if s.reward == "goal" else 0)
+    if n_obs != want_obs:
+        fail(onnx_path, f"{n_obs} inputs, but the card's settings ({s.sectors} sectors x {s.stack} "
+                        f"frames, {s.reward} reward) make {want_obs}: the card does not describe "
+                        "this network")
+    q = make_network(s, n_obs)
+    dueling = s.algo == "d3qn"
+    want_convs = 2 if isinstance(q.body, ConvBody) else 0
+    want_gemms = 2 + (2 if dueling else 1)  # the body's two, the streams' (or the head)
+    if len(convs) != want_convs or len(gemms) != want_gemms:
+        fail(onnx_path, f"{len(convs)} Conv and {len(gemms)} Gemm layers, but the card's settings "
+                        f"make {want_convs} and {want_gemms}: the card does not describe this network")
+    t = lambda a: torch.from_numpy(np.array(a, np.float32))  # noqa: E731
+    state = {}
+    if convs:
+        for name, (w, b) in zip(("body.conv1", "body.conv2"), convs):
+            state[f"{name}.weight"], state[f"{name}.bias"] = t(w[:, :, 0, :]), t(b)
+        body = ("body.fc1", "body.fc2")
+    else:
+        body = ("body.0", "body.2")
+    for name, (w, b) in zip(body, gemms[:2]):
+        state[f"{name}.weight"], state[f"{name}.bias"] = t(w), t(b)
+    if not dueling:
+        state["head.weight"], state["head.bias"] = t(gemms[2][0]), t(gemms[2][1])
+    else:
+        (w_h, b_h), (w_o, b_o) = gemms[2], gemms[3]
+        sh = s.stream_hidden
+        if w_h.shape[0] != 2 * sh or w_o.shape[1] != 2 * sh:
+            fail(onnx_path, f"the streams' hidden layer is {w_h.shape[0]} wide, not 2 x {sh}")
+        w_v = w_o[:, :sh]
+        if np.abs(w_v - w_v[0]).max() > 1e-6:
+            fail(onnx_path, "the last layer's value columns differ between actions: not a folded "
+                            "dueling network")
+        state["value.0.weight"], state["value.0.bias"] = t(w_h[:sh]), t(b_h[:sh])
+        state["advantage.0.weight"], state["advantage.0.bias"] = t(w_h[sh:]), t(b_h[sh:])
+        c = b_o.astype(np.float64)
+        state["value.2.weight"], state["value.2.bias"] = t(w_v[:1]), t([c.mean()])
+        state["advantage.2.weight"], state["advantage.2.bias"] = t(w_o[:, sh:]), t(c - c.mean())
+    try:
+        q.load_state_dict(state)
+    except RuntimeError as e:
+        fail(onnx_path, f"its weights do not fit the card's network ({e})")
+    return q.eval(), s, n_obs
+
+
+def parity(q: torch.nn.Module, ref_path: str, n_obs: int) -> float:
+    try:
+        ref = np.loadtxt(ref_path, delimiter=",", comments="#", dtype=np.float64, ndmin=2)
+    except (OSError, ValueError) as e:
+        fail(ref_path, f"cannot read the parity reference ({e})")
+    if ref.shape[1] != n_obs + activeslam_py.num_actions:
+        fail(ref_path, f"{ref.shape[1]} columns, not {n_obs} inputs + {activeslam_py.num_actions} Q-values")
+    with torch.no_grad():
+        got = q(torch.from_numpy(ref[:, :n_obs].astype(np.float32))).numpy()
+    return float(np.abs(got - ref[:, n_obs:]).max())
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("model", help="models/NAME.onnx; NAME.yaml and NAME.reference.csv beside it")
+    p.add_argument("--out", required=True, help="the checkpoint to write (best.pt's format)")
+    a = p.parse_args()
+    stem = os.path.splitext(a.model)[0]
+    card = read_card(stem + ".yaml")
+    with open(a.model, "rb") as f:
+        from export_onnx import fnv1a64
+        got_hash = f"0x{fnv1a64(f.read()):016x}"
+    if got_hash != card["fnv1a64"]:
+        fail(a.model, f"fnv1a64 {got_hash}, but its card says {card['fnv1a64']}: not the card's network")
+    q, s, n_obs = rebuild(a.model, card)
+    diff = parity(q, stem + ".reference.csv", n_obs)
+    if not diff < PARITY_TOLERANCE:
+        fail(a.model, f"the rebuilt network misses the parity reference by {diff:.3g} "
+                      f"(tolerance {PARITY_TOLERANCE})")
+    # The card of the network as committed, where it says how the network was made.
+    git = subprocess.run(["git", "-C", os.path.dirname(os.path.abspath(a.model)), "log", "-1",
+                          "--format=%h", "--", os.path.basename(a.model)],
+                         capture_output=True, text=True)
+    commit = git.stdout.strip() if git.returncode == 0 else ""
+    ck = dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs, step=card["steps"],
+              episodes=card["episodes"], wall_s=0.0,
+              imported=dict(model=a.model, onnx_fnv1a64=card["fnv1a64"], selected=card["selected"],
+                            distilled=card["distilled"], commit=commit))
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+    torch.save(ck, a.out)
+    print(f"{a.model} -> {a.out}: {n_obs} inputs, parity with {stem}.reference.csv {diff:.2g}")
+
+
+if __name__ == "__main__":
+    main()
