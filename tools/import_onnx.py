@@ -30,6 +30,7 @@ import numpy as np
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from export_onnx import fnv1a64  # noqa: E402
 from train_dqn import ConvBody, activeslam_py, make_network, settings_of  # noqa: E402
 
 PARITY_TOLERANCE = 1e-4  # as the C++ parity test (tests/policy)
@@ -73,14 +74,15 @@ def read_card(card_path: str) -> dict:
                 distilled=top("distillation") is not None)
 
 
-def graph_layers(onnx_path: str):
-    """The Conv and Gemm layers of an exported graph in order, as (kind, weight, bias) with
-    Gemm weights [out, in] and Conv weights [out, in, 1, k]."""
+def graph_layers(onnx_path: str, data: bytes):
+    """The graph's input size and its Conv and Gemm layers in order, as (kind, weight, bias)
+    with Gemm weights [out, in] and Conv weights [out, in, 1, k]."""
     import onnx
     from onnx import numpy_helper
     try:
-        model = onnx.load(onnx_path)
-    except Exception as e:  # a missing or corrupt file: name it, no traceback
+        model = onnx.load_from_string(data)
+        n_obs = model.graph.input[0].type.tensor_type.shape.dim[1].dim_value
+    except Exception as e:  # a corrupt file: name it, no traceback
         fail(onnx_path, f"cannot read it as ONNX ({type(e).__name__}: {e})")
     init = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
     layers = []
@@ -97,19 +99,16 @@ def graph_layers(onnx_path: str):
             if not attrs.get("transB", 0):
                 w = w.T
         layers.append((node.op_type, np.ascontiguousarray(w), b))
-    return layers
+    return n_obs, layers
 
 
-def rebuild(onnx_path: str, card: dict) -> tuple[torch.nn.Module, object, int]:
+def rebuild(onnx_path: str, data: bytes, card: dict) -> tuple[torch.nn.Module, object, int]:
     s = settings_of(dict(settings=card["settings"]))
     if s.quantiles > 0:
         fail(onnx_path, f"a network of {s.quantiles} quantiles: the export kept only their mean")
-    layers = graph_layers(onnx_path)
-    n_obs = layers[0][1].shape[1] if layers[0][0] == "Gemm" else s.sectors * s.stack
+    n_obs, layers = graph_layers(onnx_path, data)
     convs = [(w, b) for k, w, b in layers if k == "Conv"]
     gemms = [(w, b) for k, w, b in layers if k == "Gemm"]
-    if convs:  # the goal's inputs join after the convolutions
-        n_obs = gemms[0][0].shape[1] - s.conv_channels * s.sectors // 2 + s.sectors * s.stack
     want_obs = s.sectors * s.stack + (2 if s.reward == "goal" else 0)
     if n_obs != want_obs:
         fail(onnx_path, f"{n_obs} inputs, but the card's settings ({s.sectors} sectors x {s.stack} "
@@ -174,21 +173,25 @@ def main() -> None:
     a = p.parse_args()
     stem = os.path.splitext(a.model)[0]
     card = read_card(stem + ".yaml")
-    with open(a.model, "rb") as f:
-        from export_onnx import fnv1a64
-        got_hash = f"0x{fnv1a64(f.read()):016x}"
+    try:
+        with open(a.model, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        fail(a.model, f"cannot read the network ({e.strerror})")
+    got_hash = f"0x{fnv1a64(data):016x}"
     if got_hash != card["fnv1a64"]:
         fail(a.model, f"fnv1a64 {got_hash}, but its card says {card['fnv1a64']}: not the card's network")
-    q, s, n_obs = rebuild(a.model, card)
+    q, s, n_obs = rebuild(a.model, data, card)
     diff = parity(q, stem + ".reference.csv", n_obs)
     if not diff < PARITY_TOLERANCE:
         fail(a.model, f"the rebuilt network misses the parity reference by {diff:.3g} "
                       f"(tolerance {PARITY_TOLERANCE})")
-    # The card of the network as committed, where it says how the network was made.
-    git = subprocess.run(["git", "-C", os.path.dirname(os.path.abspath(a.model)), "log", "-1",
-                          "--format=%h", "--", os.path.basename(a.model)],
-                         capture_output=True, text=True)
-    commit = git.stdout.strip() if git.returncode == 0 else ""
+    # The commit whose card says how the network was made: only for the file as committed.
+    git = ["git", "-C", os.path.dirname(os.path.abspath(a.model))]
+    name = os.path.basename(a.model)
+    changed = subprocess.run(git + ["status", "--porcelain", "--", name], capture_output=True, text=True)
+    logged = subprocess.run(git + ["log", "-1", "--format=%h", "--", name], capture_output=True, text=True)
+    commit = logged.stdout.strip() if changed.returncode == 0 and not changed.stdout.strip() else ""
     ck = dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs, step=card["steps"],
               episodes=card["episodes"], wall_s=0.0,
               imported=dict(model=a.model, onnx_fnv1a64=card["fnv1a64"], selected=card["selected"],
