@@ -6,7 +6,8 @@
 # the mean of their Q-values: tools/train_dqn.py's defaults (72 motion-compensated sectors,
 # worlds with 1-2 people, 2.4M steps) with 5 stacked frames, the weights' moving average, and
 # replay of failed worlds, 30% of the episodes in one and 50% in the other.
-# d3qn_paper: one network distilled (tools/distill.py, 11 min) from the mean Q-values of five
+# d3qn_paper: one network distilled (tools/distill.py, 11-25 min each) in two steps from seven
+# networks; first from the mean Q-values of five
 # trained the same way, seeds 2 to 6 (38-50 min each two side by side; all five at once on two
 # cores, about two hours): the
 # same observation on the paper reward with gamma 0.995 (a collision's loss of the rest of the
@@ -17,6 +18,10 @@
 # (2.1M-step) networks, online for seeds 2 and 3, the moving average for 4, 5 and 6: of the
 # snapshots scored on 512 more validation worlds (2^61 + 1000 on), each run's best. An
 # ensemble is as good as its student but slower in OpenCV (157 us a forward pass for three).
+# That student (shipped until 2026-12-17; its run was gone, so the students of this commit were
+# taught by its copy rebuilt by tools/import_onnx.py, equal to 5e-6) then teaches, weighted 5,
+# beside seeds 7 and 8 (online and the average, each run's best on the 512), two students; the
+# equal mean of those two and it teaches the network shipped.
 # d3qn_avoid: the hybrid mode's avoidance network, the earlier d3qn_paper: 3 frames, 1.5M
 # steps, none of the above but gamma 0.995 (the hybrid's rollout check was tuned with it).
 # d3qn_camera: the goal recipe on the camera's pseudo-scan of the true depth (camera mode).
@@ -37,12 +42,14 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
     fi
     # runs: the network's members, "folder|flags" each; missing ones are trained side by side.
     teachers=""; student=""  # set: the members are distilled into one network, the student
+    stages=()  # then "student|teachers|flags" distillations in order; the last one ships
     case $r in
       goal) runs=("runs/goal_st5_plr3_ema_s1|--replay-failures 0.3" "runs/goal_st5_plr5_ema_s1|--replay-failures 0.5")
             args=(--reward goal --stack 5 --ema-decay 0.9995) ;;
       paper) runs=("runs/paper_conv16_pm1_s2|--seed 2" "runs/paper_conv16_pm1_s3|--seed 3"
                    "runs/paper_conv16_pm1_s4|--seed 4" "runs/paper_conv16_pm1_s5|--seed 5"
-                   "runs/paper_conv16_pm1_s6|--seed 6")
+                   "runs/paper_conv16_pm1_s6|--seed 6" "runs/paper_conv16_pm1_s7|--seed 7"
+                   "runs/paper_conv16_pm1_s8|--seed 8")
              args=(--reward paper --gamma 0.995 --people-min 1 --total-steps 2100000 --eps-fraction 0.17
                    --validation-episodes 128 --validate-steps 150000 --stack 5
                    --frame-offsets 0,1,2,4,8 --collision-margin-m 0.1 --ema-decay 0.9995
@@ -51,6 +58,12 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
              teachers=runs/paper_conv16_pm1_s2/$v/online_2100000.pt,runs/paper_conv16_pm1_s3/$v/online_2100000.pt
              teachers+=,runs/paper_conv16_pm1_s4/$v/ema_2100000.pt,runs/paper_conv16_pm1_s5/$v/ema_2100000.pt
              teachers+=,runs/paper_conv16_pm1_s6/$v/ema_2100000.pt
+             # Then that student (weight 5, for its five) beside seeds 7 and 8, twice (DAgger
+             # seeds 1 and 2), and the shipped network: the equal mean of those three students.
+             s78=runs/paper_conv16_pm1_s7/$v/online_2100000.pt,runs/paper_conv16_pm1_s8/$v/ema_2100000.pt
+             stages=("runs/distill_paper_7t_s1|runs/distill_paper_5t/best.pt,$s78|--teacher-weights 5,1,1 --seed 1"
+                     "runs/distill_paper_7t_s2|runs/distill_paper_5t/best.pt,$s78|--teacher-weights 5,1,1 --seed 2"
+                     "runs/distill_paper_students_s3|runs/distill_paper_7t_s1/best.pt,runs/distill_paper_7t_s2/best.pt,runs/distill_paper_5t/best.pt|--seed 3")
              student=runs/distill_paper_5t ;;
       avoid) runs=("runs/d3qn_paper_s1|")
              args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 1500000 --eps-fraction 0.24
@@ -73,6 +86,12 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
           > "$student.log" 2>&1 || { echo "make_models.sh: distilling $r failed, see $student.log"; exit 1; }
       nets=("$student/best.pt"); run=$student
     fi
+    for st in "${stages[@]}"; do
+      student=${st%%|*}; rest=${st#*|}; read -ra flags <<< "${rest#*|}"
+      [ -f "$student/best.pt" ] || $PY tools/distill.py --teachers "${rest%%|*}" "${flags[@]}" --out "$student" \
+          --no-progress > "$student.log" 2>&1 || { echo "make_models.sh: distilling $student failed, see $student.log"; exit 1; }
+      nets=("$student/best.pt"); run=$student
+    done
     $PY tools/export_onnx.py "${nets[@]}" --name "d3qn_$r"
     build/activeslam_policy_eval --model "models/d3qn_$r.onnx" --episodes 200 --out "$run/eval.json"
     $PY tools/export_onnx.py "${nets[@]}" --name "d3qn_$r" --evaluation "$run/eval.json"

@@ -56,7 +56,7 @@ def load(path: str, tool: str = "validate.py") -> Member:
                          f"({type(e).__name__}: {e})")
     q.eval()
     about = {k: v for k, v in ck.items() if k in ("settings", "n_obs", "step", "episodes", "wall_s",
-                                                  "validation", "imported")}
+                                                  "validation", "imported", "distillation")}
     return Member(path, s, q, offsets_of(s) or list(range(s.stack)), about)
 
 
