@@ -41,8 +41,9 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
       continue
     fi
     # runs: the network's members, "folder|flags" each; missing ones are trained side by side.
-    teachers=""; student=""  # set: the members are distilled into one network, the student
-    stages=()  # then "student|teachers|flags" distillations in order; the last one ships
+    # stages: "student|teachers|flags" distillations (tools/distill.py) in order after the
+    # training, each student may teach the next; set, the last student ships, not the members.
+    stages=()
     case $r in
       goal) runs=("runs/goal_st5_plr3_ema_s1|--replay-failures 0.3" "runs/goal_st5_plr5_ema_s1|--replay-failures 0.5")
             args=(--reward goal --stack 5 --ema-decay 0.9995) ;;
@@ -55,16 +56,16 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
                    --frame-offsets 0,1,2,4,8 --collision-margin-m 0.1 --ema-decay 0.9995
                    --replay-failures 0.5 --conv-channels 16 --keep-validated)
              v=validated
-             teachers=runs/paper_conv16_pm1_s2/$v/online_2100000.pt,runs/paper_conv16_pm1_s3/$v/online_2100000.pt
-             teachers+=,runs/paper_conv16_pm1_s4/$v/ema_2100000.pt,runs/paper_conv16_pm1_s5/$v/ema_2100000.pt
-             teachers+=,runs/paper_conv16_pm1_s6/$v/ema_2100000.pt
+             t5=runs/paper_conv16_pm1_s2/$v/online_2100000.pt,runs/paper_conv16_pm1_s3/$v/online_2100000.pt
+             t5+=,runs/paper_conv16_pm1_s4/$v/ema_2100000.pt,runs/paper_conv16_pm1_s5/$v/ema_2100000.pt
+             t5+=,runs/paper_conv16_pm1_s6/$v/ema_2100000.pt
              # Then that student (weight 5, for its five) beside seeds 7 and 8, twice (DAgger
              # seeds 1 and 2), and the shipped network: the equal mean of those three students.
              s78=runs/paper_conv16_pm1_s7/$v/online_2100000.pt,runs/paper_conv16_pm1_s8/$v/ema_2100000.pt
-             stages=("runs/distill_paper_7t_s1|runs/distill_paper_5t/best.pt,$s78|--teacher-weights 5,1,1 --seed 1"
+             stages=("runs/distill_paper_5t|$t5|"
+                     "runs/distill_paper_7t_s1|runs/distill_paper_5t/best.pt,$s78|--teacher-weights 5,1,1 --seed 1"
                      "runs/distill_paper_7t_s2|runs/distill_paper_5t/best.pt,$s78|--teacher-weights 5,1,1 --seed 2"
-                     "runs/distill_paper_students_s3|runs/distill_paper_7t_s1/best.pt,runs/distill_paper_7t_s2/best.pt,runs/distill_paper_5t/best.pt|--seed 3")
-             student=runs/distill_paper_5t ;;
+                     "runs/distill_paper_students_s3|runs/distill_paper_7t_s1/best.pt,runs/distill_paper_7t_s2/best.pt,runs/distill_paper_5t/best.pt|--seed 3") ;;
       avoid) runs=("runs/d3qn_paper_s1|")
              args=(--reward paper --gamma 0.995 --people-min 0 --total-steps 1500000 --eps-fraction 0.24
                    --validation-episodes 128 --validate-steps 150000) ;;
@@ -81,11 +82,6 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
       pids+=($!)
     done
     for p in "${pids[@]}"; do wait "$p" || { echo "make_models.sh: a $r training failed, see runs/*.log"; exit 1; }; done
-    if [ -n "$teachers" ]; then
-      [ -f "$student/best.pt" ] || $PY tools/distill.py --teachers "$teachers" --out "$student" --no-progress \
-          > "$student.log" 2>&1 || { echo "make_models.sh: distilling $r failed, see $student.log"; exit 1; }
-      nets=("$student/best.pt"); run=$student
-    fi
     for st in "${stages[@]}"; do
       student=${st%%|*}; rest=${st#*|}; read -ra flags <<< "${rest#*|}"
       [ -f "$student/best.pt" ] || $PY tools/distill.py --teachers "${rest%%|*}" "${flags[@]}" --out "$student" \
