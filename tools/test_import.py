@@ -3,7 +3,6 @@ graph and card gives the trained network's Q-values, and what cannot be rebuilt 
 a file that is not the card's, a card of another shape) is refused by name (ctest
 python.import)."""
 import dataclasses
-import json
 import os
 import subprocess
 import sys
@@ -74,8 +73,6 @@ def test_what_cannot_be_rebuilt_is_refused_by_name():
         assert r.returncode != 0 and "ensemble of 2 networks" in r.stderr, r.stderr
         onnx_path = export(tmp, "one", a)
         card_path = os.path.join(tmp, "one.yaml")
-        with open(card_path) as f:
-            card = f.read()
         # Another network's weights under this card: the hash tells.
         with open(onnx_path, "r+b") as f:
             data = bytearray(f.read())
