@@ -13,8 +13,15 @@ same in every row) and the mean of c in the value stream's last layer and the ce
 the advantage stream's, which gives the same Q-values (the advantage stream's mean is then
 zero). The rebuilt network must reproduce the card's parity reference (MODEL.reference.csv,
 PyTorch's Q-values of the trained network) within 1e-4, as OpenCV must, or nothing is written.
-Ensembles (several members on one input) and quantile networks (whose quantiles the export
-averaged away) cannot be rebuilt and are refused.
+
+An ensemble of N (the members as branches on one input, one last layer that takes the mean)
+is written as N checkpoints, OUT_member1.pt .. OUT_memberN.pt, each member's settings from
+its block of the card. The export summed the members' last biases into one mean, which
+cannot be split again: every member gets that mean bias, so the equal mean of all N is the
+ensemble exactly, while one member alone is off by a constant per action. The checkpoints
+say so (`imported.ensemble`), and tools/distill.py and tools/validate.py refuse them unless
+all N are there, with equal weights. Quantile networks (whose quantiles the export averaged away) cannot be
+rebuilt and are refused.
 """
 from __future__ import annotations
 
@@ -40,38 +47,48 @@ def fail(path: str, why: str):
     raise SystemExit(f"import_onnx.py: {path}: {why}")
 
 
-def read_card(card_path: str) -> dict:
-    """What the rebuild needs of a card: the network's settings (a distilled student's are
-    its first teacher's, whose shape it has), its steps and episodes, how it was selected, and
-    its hash. The card is YAML that export_onnx.py writes one key per line (no YAML parser
-    in the tools' requirements)."""
+def read_card(card_path: str) -> list[dict]:
+    """What the rebuild needs of a card, per network (an ensemble's members in order): its
+    settings, its steps and episodes, how it was selected, and the file's hash. The card is
+    YAML that export_onnx.py writes one key per line (no YAML parser in the tools'
+    requirements)."""
     try:
         with open(card_path) as f:
             text = f.read()
     except OSError as e:
         fail(card_path, f"cannot read the model card ({e.strerror})")
-
-    def top(key):  # a key of the training block, indented two spaces
-        m = re.search(rf"^  {key}: (.*?)(\s+#.*)?$", text, re.M)
-        return m.group(1) if m else None
-
-    if top("ensemble") is not None:
-        fail(card_path, f"the network is an ensemble of {top('ensemble')} networks; only one "
-                        "network can be rebuilt")
-    m = re.search(r"^\s+settings: (\".*\")$", text, re.M)
     h = re.search(r"^onnx_fnv1a64: \"(0x[0-9a-f]+)\"$", text, re.M)
-    if not m or top("steps") is None or not h:
-        fail(card_path, "no training settings, steps or onnx_fnv1a64: not a card of "
-                        "tools/export_onnx.py")
-    try:
-        saved = json.loads(json.loads(m.group(1)))
-        steps, episodes = int(top("steps")), int(top("episodes") or 0)
-    except ValueError as e:
-        fail(card_path, f"unreadable training settings or steps ({e})")
-    selected = top("selected")
-    return dict(settings=saved, steps=steps, episodes=episodes,
-                selected=json.loads(selected) if selected else "", fnv1a64=h.group(1),
-                distilled=top("distillation") is not None)
+    m = re.search(r"^  ensemble: (\d+)", text, re.M)
+    if m:  # each member's block: from "  member_k:" to the next key indented two spaces
+        n = int(m.group(1))
+        blocks = [re.search(rf"^  member_{k}:\n((?:    .*\n)+)", text, re.M) for k in range(1, n + 1)]
+        if not all(blocks):
+            fail(card_path, f"an ensemble of {n} networks without a block member_1 .. member_{n}")
+        texts, indent = [b.group(1) for b in blocks], "    "
+    else:
+        texts, indent = [text], "  "
+    cards = []
+    for t in texts:
+        def top(key):  # a key of the training block (or of a member's)
+            k = re.search(rf"^{indent}{key}: (.*?)(\s+#.*)?$", t, re.M)
+            return k.group(1) if k else None
+
+        # The first settings line: the network's own, or for a student distilled before its
+        # card carried them, its first teacher's (whose shape it has).
+        sm = re.search(r"^\s+settings: (\".*\")$", t, re.M)
+        if not sm or top("steps") is None or not h:
+            fail(card_path, "no training settings, steps or onnx_fnv1a64: not a card of "
+                            "tools/export_onnx.py")
+        try:
+            saved = json.loads(json.loads(sm.group(1)))
+            steps, episodes = int(top("steps")), int(top("episodes") or 0)
+        except ValueError as e:
+            fail(card_path, f"unreadable training settings or steps ({e})")
+        selected = top("selected")
+        cards.append(dict(settings=saved, steps=steps, episodes=episodes,
+                          selected=json.loads(selected) if selected else "", fnv1a64=h.group(1),
+                          distilled=top("distillation") is not None))
+    return cards
 
 
 def graph_layers(onnx_path: str, data: bytes):
@@ -102,11 +119,48 @@ def graph_layers(onnx_path: str, data: bytes):
     return n_obs, layers
 
 
-def rebuild(onnx_path: str, data: bytes, card: dict) -> tuple[torch.nn.Module, object, int]:
-    s = settings_of(dict(settings=card["settings"]))
+def layer_count(s) -> int:
+    """Conv and Gemm layers of a network of these settings, folded: the convolutional front's
+    two, the body's two Gemms, the streams' hidden layer and the folded last (or the head)."""
+    return (2 if s.conv_channels > 0 else 0) + 2 + (2 if s.algo == "d3qn" else 1)
+
+
+def split_members(onnx_path: str, layers: list, settings: list) -> list[list]:
+    """An ensemble's layers as each member's: the branches' layers in graph order (each as
+    many as its settings make), then each member's share of the last layer, scaled back from
+    the mean (x n), with the mean bias."""
+    n = len(settings)
+    if n == 1:
+        return [layers]
+    *rest, (kind, w_o, b_o) = layers
+    counts = [layer_count(s) - 1 for s in settings]  # the last layers are merged into one
+    if kind != "Gemm" or len(rest) != sum(counts):
+        fail(onnx_path, f"{len(rest)} layers before the last, but the card's {n} members make "
+                        f"{' + '.join(map(str, counts))}: the card does not describe this network")
+    members, col, at = [], 0, 0
+    for c in counts:
+        own = rest[at:at + c]
+        at += c
+        width = own[-1][1].shape[0]
+        members.append(own + [("Gemm", np.ascontiguousarray(w_o[:, col:col + width] * n), b_o)])
+        col += width
+    if col != w_o.shape[1]:
+        fail(onnx_path, f"the last layer takes {w_o.shape[1]} inputs, the branches give {col}")
+    return members
+
+
+def rebuild(onnx_path: str, data: bytes, cards: list[dict]) -> tuple[list, list, int]:
+    """The networks (one, or an ensemble's members) with their settings, and the input size."""
+    n_obs, layers = graph_layers(onnx_path, data)
+    ss = [settings_of(dict(settings=c["settings"])) for c in cards]
+    qs = [rebuild_one(onnx_path, n_obs, own, s)
+          for s, own in zip(ss, split_members(onnx_path, layers, ss))]
+    return qs, ss, n_obs
+
+
+def rebuild_one(onnx_path: str, n_obs: int, layers: list, s) -> torch.nn.Module:
     if s.quantiles > 0:
         fail(onnx_path, f"a network of {s.quantiles} quantiles: the export kept only their mean")
-    n_obs, layers = graph_layers(onnx_path, data)
     convs = [(w, b) for k, w, b in layers if k == "Conv"]
     gemms = [(w, b) for k, w, b in layers if k == "Gemm"]
     want_obs = s.sectors * s.stack + (2 if s.reward == "goal" else 0)
@@ -151,40 +205,52 @@ def rebuild(onnx_path: str, data: bytes, card: dict) -> tuple[torch.nn.Module, o
         q.load_state_dict(state)
     except RuntimeError as e:
         fail(onnx_path, f"its weights do not fit the card's network ({e})")
-    return q.eval(), s, n_obs
+    return q.eval()
 
 
-def parity(q: torch.nn.Module, ref_path: str, n_obs: int) -> float:
+def parity(qs: list, ref_path: str, n_obs: int) -> float:
+    """The largest difference of the networks' equal mean from the reference's Q-values."""
     try:
         ref = np.loadtxt(ref_path, delimiter=",", comments="#", dtype=np.float64, ndmin=2)
     except (OSError, ValueError) as e:
         fail(ref_path, f"cannot read the parity reference ({e})")
     if ref.shape[1] != n_obs + activeslam_py.num_actions:
         fail(ref_path, f"{ref.shape[1]} columns, not {n_obs} inputs + {activeslam_py.num_actions} Q-values")
+    x = torch.from_numpy(ref[:, :n_obs].astype(np.float32))
     with torch.no_grad():
-        got = q(torch.from_numpy(ref[:, :n_obs].astype(np.float32))).numpy()
+        got = torch.stack([q(x) for q in qs]).mean(dim=0).numpy()
     return float(np.abs(got - ref[:, n_obs:]).max())
+
+
+def out_paths(out: str, n: int) -> list[str]:
+    """OUT for one network; OUT_member1.pt .. for an ensemble's members."""
+    if n == 1:
+        return [out]
+    stem, ext = os.path.splitext(out)
+    return [f"{stem}_member{k}{ext or '.pt'}" for k in range(1, n + 1)]
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("model", help="models/NAME.onnx; NAME.yaml and NAME.reference.csv beside it")
-    p.add_argument("--out", required=True, help="the checkpoint to write (best.pt's format)")
+    p.add_argument("--out", required=True, help="the checkpoint to write (best.pt's format); an "
+                   "ensemble's members go to OUT_member1.pt, OUT_member2.pt, ...")
     a = p.parse_args()
     stem = os.path.splitext(a.model)[0]
-    card = read_card(stem + ".yaml")
+    cards = read_card(stem + ".yaml")
     try:
         with open(a.model, "rb") as f:
             data = f.read()
     except OSError as e:
         fail(a.model, f"cannot read the network ({e.strerror})")
     got_hash = f"0x{fnv1a64(data):016x}"
-    if got_hash != card["fnv1a64"]:
-        fail(a.model, f"fnv1a64 {got_hash}, but its card says {card['fnv1a64']}: not the card's network")
-    q, s, n_obs = rebuild(a.model, data, card)
-    diff = parity(q, stem + ".reference.csv", n_obs)
+    if got_hash != cards[0]["fnv1a64"]:
+        fail(a.model, f"fnv1a64 {got_hash}, but its card says {cards[0]['fnv1a64']}: not the card's network")
+    qs, ss, n_obs = rebuild(a.model, data, cards)
+    diff = parity(qs, stem + ".reference.csv", n_obs)
     if not diff < PARITY_TOLERANCE:
-        fail(a.model, f"the rebuilt network misses the parity reference by {diff:.3g} "
+        what = "network" if len(qs) == 1 else f"mean of the {len(qs)} members"
+        fail(a.model, f"the rebuilt {what} misses the parity reference by {diff:.3g} "
                       f"(tolerance {PARITY_TOLERANCE})")
     # The commit whose card says how the network was made: only for the file as committed.
     git = ["git", "-C", os.path.dirname(os.path.abspath(a.model))]
@@ -192,13 +258,20 @@ def main() -> None:
     changed = subprocess.run(git + ["status", "--porcelain", "--", name], capture_output=True, text=True)
     logged = subprocess.run(git + ["log", "-1", "--format=%h", "--", name], capture_output=True, text=True)
     commit = logged.stdout.strip() if changed.returncode == 0 and not changed.stdout.strip() else ""
-    ck = dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs, step=card["steps"],
-              episodes=card["episodes"], wall_s=0.0,
-              imported=dict(model=a.model, onnx_fnv1a64=card["fnv1a64"], selected=card["selected"],
-                            distilled=card["distilled"], commit=commit))
-    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
-    torch.save(ck, a.out)
-    print(f"{a.model} -> {a.out}: {n_obs} inputs, parity with {stem}.reference.csv {diff:.2g}")
+    paths = out_paths(a.out, len(qs))
+    for k, (q, s, card, path) in enumerate(zip(qs, ss, cards, paths), 1):
+        imported = dict(model=a.model, onnx_fnv1a64=card["fnv1a64"], selected=card["selected"],
+                        distilled=card["distilled"], commit=commit)
+        if len(qs) > 1:
+            imported["ensemble"] = dict(
+                member=k, members=len(qs),
+                bias="the ensemble's mean last bias: exact only as the equal mean of all members")
+        ck = dict(q=q.state_dict(), settings=dataclasses.asdict(s), n_obs=n_obs, step=card["steps"],
+                  episodes=card["episodes"], wall_s=0.0, imported=imported)
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        torch.save(ck, path)
+    print(f"{a.model} -> {', '.join(paths)}: {n_obs} inputs, parity with {stem}.reference.csv "
+          f"{diff:.2g}")
 
 
 if __name__ == "__main__":

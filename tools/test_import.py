@@ -1,7 +1,7 @@
 """Tests of import_onnx.py: a network exported by export_onnx.py and rebuilt from its ONNX
-graph and card gives the trained network's Q-values, and what cannot be rebuilt (an ensemble,
-a file that is not the card's, a card of another shape) is refused by name (ctest
-python.import)."""
+graph and card gives the trained network's Q-values (an ensemble's members: their equal
+mean), and what cannot be rebuilt (a file that is not the card's, a card of another shape)
+is refused by name (ctest python.import)."""
 import dataclasses
 import os
 import subprocess
@@ -64,13 +64,54 @@ def test_rebuilt_networks_give_the_trained_q_values():
             assert ck["step"] == 123 and ck["imported"]["model"].endswith(name + ".onnx")
 
 
+def load_rebuilt(path: str) -> tuple[torch.nn.Module, dict]:
+    ck = torch.load(path, weights_only=False)
+    q = t.make_network(t.settings_of(ck), ck["n_obs"])
+    q.load_state_dict(ck["q"])
+    return q.eval(), ck
+
+
+def test_an_ensemble_is_rebuilt_as_members_whose_mean_it_is():
+    """Members of different widths (the split must follow each branch's own width) and one
+    convolutional; each member alone is off by a constant per action (the shared mean bias),
+    their equal mean is the ensemble."""
+    torch.manual_seed(2)
+    with tempfile.TemporaryDirectory() as tmp:
+        kws = [dict(), dict(hidden=24, stream_hidden=8, seed=2), dict(conv_channels=4, seed=3)]
+        nets = [network_file(tmp, f"m{i}", **kw) for i, kw in enumerate(kws)]
+        r = rebuild(export(tmp, "ens", *(p for p, _, _ in nets)), os.path.join(tmp, "ens.pt"))
+        assert r.returncode == 0, r.stderr
+        x = torch.rand(256, nets[0][2])
+        rebuilt = [load_rebuilt(os.path.join(tmp, f"ens_member{k}.pt")) for k in (1, 2, 3)]
+        with torch.no_grad():
+            want = torch.stack([q(x) for _, q, _ in nets]).mean(dim=0)
+            got = torch.stack([q(x) for q, _ in rebuilt]).mean(dim=0)
+            for (q2, ck), (_, q, _), kw in zip(rebuilt, nets, kws):
+                assert ck["settings"]["hidden"] == kw.get("hidden", 32)
+                assert ck["settings"]["conv_channels"] == kw.get("conv_channels", 0)
+                off = q2(x) - q(x)  # a constant per action: the same in every row
+                assert float((off - off[0]).abs().max()) < 1e-5
+        diff = float((got - want).abs().max())
+        print(f"ensemble of 3: the members' mean vs the trained mean max |dQ| {diff:.2g}")
+        assert diff < 1e-5, diff
+        e = [ck["imported"]["ensemble"] for _, ck in rebuilt]
+        assert [v["member"] for v in e] == [1, 2, 3] and {v["members"] for v in e} == {3}
+
+
 def test_what_cannot_be_rebuilt_is_refused_by_name():
     torch.manual_seed(1)
     with tempfile.TemporaryDirectory() as tmp:
         a, _, _ = network_file(tmp, "a")
         b, _, _ = network_file(tmp, "b")
-        r = rebuild(export(tmp, "ens", a, b), os.path.join(tmp, "x.pt"))
-        assert r.returncode != 0 and "ensemble of 2 networks" in r.stderr, r.stderr
+        # An ensemble's card without its second member's block.
+        export(tmp, "ens", a, b)
+        ens_card = os.path.join(tmp, "ens.yaml")
+        with open(ens_card) as f:
+            text = f.read()
+        with open(ens_card, "w") as f:
+            f.write(text.replace("  member_2:", "  member_9:"))
+        r = rebuild(os.path.join(tmp, "ens.onnx"), os.path.join(tmp, "x.pt"))
+        assert r.returncode != 0 and "without a block member_1 .. member_2" in r.stderr, r.stderr
         onnx_path = export(tmp, "one", a)
         card_path = os.path.join(tmp, "one.yaml")
         # Another network's weights under this card: the hash tells.
@@ -92,7 +133,7 @@ def test_what_cannot_be_rebuilt_is_refused_by_name():
             f.write(card.replace("onnx_fnv1a64:", "hash:"))
         r = rebuild(onnx_path, os.path.join(tmp, "x.pt"))
         assert r.returncode != 0 and "one.yaml: no training settings" in r.stderr, r.stderr
-        assert not os.path.exists(os.path.join(tmp, "x.pt"))
+        assert not any(n.startswith("x") for n in os.listdir(tmp)), os.listdir(tmp)
 
 
 if __name__ == "__main__":
