@@ -1,4 +1,4 @@
-"""Distil an ensemble of trained Q-networks into one network of the same shape, on CPU.
+"""Distil an ensemble of trained Q-networks into one network, on CPU.
 
 The mean-Q ensemble of several networks of one recipe avoids collisions more often than any
 of its members (three convolutional paper-reward D3QNs: 96.0% survival on 4,096 validation
@@ -16,7 +16,8 @@ state visited is labelled with the ensemble's Q-values and kept (the dataset agg
 the rounds), and after each round the student trains on all of it: a KL term between the
 softmax of the teacher's and the student's Q-values at a low temperature (what the greedy
 policy depends on, the order of the actions), plus the squared error of the Q-values (so the
-student's outputs stay Q-values). The student starts from the first teacher's weights. After
+student's outputs stay Q-values). The student has the first teacher's shape and starts from
+its weights, or, of other widths (--student-hidden, --student-stream-hidden), from random ones. After
 each round it is validated greedily on validation worlds (seeds from 2^61, as train_dqn.py
 validates) and the best round is kept as best.pt, in train_dqn.py's checkpoint format with
 the teachers named and described (their settings, steps and validation, not their weights:
@@ -43,11 +44,11 @@ import torch.nn.functional as F
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from train_dqn import (activeslam_py, make_envs, make_network, random_world, seed_all,  # noqa: E402
                        settings_parser, validate)
-from validate import load  # noqa: E402
+from validate import check_ensemble_members, load  # noqa: E402
 
 DISTILL_SEED_BASE = 2**60
 # Teachers must agree on these to share one observation (export_onnx.py's list) and on these
-# to share one network shape (the student is the first teacher's shape).
+# to share one network shape (the student's, unless it is narrower).
 _SAME = ("algo", "reward", "sectors", "stack", "frame_offsets", "motion_compensated",
          "clip_range_m", "sensor", "conv_channels", "hidden", "stream_hidden")
 
@@ -58,6 +59,10 @@ class Settings:
     teacher_weights: str = ""       # comma-separated weights of the teachers' Q-values in their
                                     # mean, e.g. 5,1,1 for a student of five beside two more
                                     # networks (empty: all 1)
+    student_hidden: int = 0         # the student's hidden width (0: the first teacher's); a
+                                    # smaller student is faster in OpenCV (fewer weights to
+                                    # stream per decision) and starts from random weights
+    student_stream_hidden: int = 0  # its dueling streams' width (0: the first teacher's)
     seed: int = 1
     rounds: int = 4                 # data collections; round 0 drives with the teachers
     steps_per_round: int = 250_000  # environment steps collected per round, summed over the vector
@@ -81,6 +86,9 @@ def parse_settings(argv=None) -> Settings:
     d = Settings(**vars(p.parse_args(argv)))
     if not d.teachers:
         p.error("--teachers: name at least one train_dqn.py checkpoint (comma-separated)")
+    for k in ("student_hidden", "student_stream_hidden"):
+        if getattr(d, k) < 0:
+            p.error(f"--{k.replace('_', '-')} must be >= 0 (0: the first teacher's), got {getattr(d, k)}")
     for k in ("rounds", "steps_per_round", "num_envs", "epochs", "batch_size"):
         if getattr(d, k) < 1:
             p.error(f"--{k.replace('_', '-')} must be at least 1, got {getattr(d, k)}")
@@ -104,6 +112,12 @@ def weights_of(d: Settings, n: int) -> torch.Tensor:
     """The teachers' weights in the mean of their Q-values, summing to 1."""
     w = torch.tensor([float(v) for v in d.teacher_weights.split(",")] if d.teacher_weights else [1.0] * n)
     return w / w.sum()
+
+
+def student_settings(d: Settings, s):
+    """The first teacher's settings with the student's widths."""
+    return dataclasses.replace(s, hidden=d.student_hidden or s.hidden,
+                               stream_hidden=d.student_stream_hidden or s.stream_hidden)
 
 
 def load_teachers(paths: list[str]):
@@ -161,10 +175,12 @@ def distill(d: Settings) -> str:
     paths = d.teachers.split(",")
     teachers = load_teachers(paths)
     weights = weights_of(d, len(teachers))
-    s = teachers[0].settings
+    check_ensemble_members(teachers, weights.tolist(), "distill.py")
+    s = student_settings(d, teachers[0].settings)
     n_obs = teachers[0].about["n_obs"]
     student = make_network(s, n_obs)
-    student.load_state_dict(teachers[0].q.state_dict())
+    if s == teachers[0].settings:
+        student.load_state_dict(teachers[0].q.state_dict())
     opt = torch.optim.Adam(student.parameters(), lr=d.learning_rate)
     os.makedirs(os.path.join(d.out, "validated"), exist_ok=True)
     with open(os.path.join(d.out, "settings.json"), "w") as f:

@@ -217,6 +217,9 @@ def training_lines(s: Settings, ck: dict, indent: str) -> list[str]:
         where = f"{im['model']}, fnv1a64 {im['onnx_fnv1a64']}"
         if im.get("commit"):
             where += f", as committed in {im['commit']}"
+        if im.get("ensemble"):
+            e = im["ensemble"]
+            where = f"member {e['member']} of the {e['members']} of {where}"
         return [f"{indent}steps: {ck['step']}",
                 f"{indent}imported: {yaml_value(where + ' (rebuilt by tools/import_onnx.py; its card says how it was made)')}",
                 f"{indent}selected: {yaml_value(im['selected'])}"]
@@ -227,6 +230,8 @@ def training_lines(s: Settings, ck: dict, indent: str) -> list[str]:
                 f"{indent}wall_time_s: {ck.get('wall_s', 0.0):.0f}  # distillation time",
                 f"{indent}world_seeds: "
                 f"{yaml_value('2^60 + seed * 10^9 + round * 10^8 + k, k = 0, 1, ...')}",
+                # The student's own shape first: tools/import_onnx.py takes the first settings.
+                settings_line(s, indent),
                 *distillation_lines(ck, indent)]
     selected = []
     if "validation" in ck:
@@ -244,8 +249,13 @@ def training_lines(s: Settings, ck: dict, indent: str) -> list[str]:
         f"{indent}wall_time_s: {ck.get('wall_s', 0.0):.0f}  # training time up to this network",
         *selected,
         f"{indent}world_seeds: {yaml_value(f'{s.seed} * 10^9 + k, k = 0, 1, ...')}",
-        f"{indent}settings: {yaml_value(json.dumps({k: v for k, v in vars(s).items() if k not in ('out', 'resume', 'progress')}))}",
+        settings_line(s, indent),
     ]
+
+
+def settings_line(s: Settings, indent: str) -> str:
+    kept = {k: v for k, v in vars(s).items() if k not in ("out", "resume", "progress")}
+    return f"{indent}settings: {yaml_value(json.dumps(kept))}"
 
 
 def write_card(path: str, name: str, members: list[tuple[Settings, dict]], n_obs: int,

@@ -80,6 +80,20 @@ mv "$T/online_3000.pt" "$T/d3qn/validated/online_3000.pt"
 "$PY" "$ROOT/tools/export_onnx.py" "$T/distilled_w/best.pt" --name smoke_distilled_w --out-dir "$T/models"
 grep -q "weighted mean Q-values (weights 3,1) of 2 networks" "$T/models/smoke_distilled_w.yaml"
 grep -q "imported: .*smoke_distilled.onnx, fnv1a64 0x" "$T/models/smoke_distilled_w.yaml"
+# An ensemble rebuilt as its members teaches a narrower student; the student's card carries
+# its own widths, so it can be rebuilt in turn. One member alone is refused.
+"$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn/validated/online_3000.pt" --name smoke_ens2 --out-dir "$T/models"
+"$PY" "$ROOT/tools/import_onnx.py" "$T/models/smoke_ens2.onnx" --out "$T/ens2.pt"
+"$PY" "$ROOT/tools/distill.py" --teachers "$T/ens2_member1.pt,$T/ens2_member2.pt" --student-hidden 16 \
+    --student-stream-hidden 8 --rounds 1 --steps-per-round 400 --num-envs 8 --validation-episodes 4 \
+    --out "$T/distilled_narrow" --no-progress
+"$PY" "$ROOT/tools/export_onnx.py" "$T/distilled_narrow/best.pt" --name smoke_distilled_narrow --out-dir "$T/models"
+grep -q "imported: \"member 2 of the 2 of .*smoke_ens2.onnx" "$T/models/smoke_distilled_narrow.yaml"
+grep -q '^  settings: .*\\"hidden\\": 16, .*\\"stream_hidden\\": 8' "$T/models/smoke_distilled_narrow.yaml"
+"$PY" "$ROOT/tools/import_onnx.py" "$T/models/smoke_distilled_narrow.onnx" --out "$T/narrow_back.pt"
+if "$PY" "$ROOT/tools/distill.py" --teachers "$T/ens2_member1.pt,$T/d3qn/q.pt" --out "$T/bad_distilled" \
+    --no-progress 2> "$T/bad_member.err"; then echo "one member of an ensemble taught alone"; exit 1; fi
+grep -q "smoke_ens2.onnx) with weights \[0.5\]: all 2 must be there" "$T/bad_member.err"
 if "$PY" "$ROOT/tools/distill.py" --teachers "$T/d3qn/q.pt,$T/d3qn_s2/q.pt" --out "$T/bad_distilled" \
     --no-progress 2> "$T/bad_distill.err"; then echo "teachers of two shapes were distilled"; exit 1; fi
 grep -q "d3qn_s2/q.pt: conv_channels is 4" "$T/bad_distill.err"
@@ -88,7 +102,7 @@ if "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/dqn/q.pt" --name smoke_
     2> "$T/bad.err"; then echo "an ensemble of different observations was exported"; exit 1; fi
 grep -q "algo is 'dqn'" "$T/bad.err"
 test ! -e "$T/models/smoke_bad.onnx"
-for m in smoke_d3qn smoke_dqn smoke_ens smoke_distilled smoke_distilled_w; do
+for m in smoke_d3qn smoke_dqn smoke_ens smoke_distilled smoke_distilled_w smoke_distilled_narrow; do
   # OpenCV DNN against PyTorch's Q-values on the exported reference inputs, then episodes.
   "$BUILD/activeslam_policy_eval" --model "$T/models/$m.onnx" --parity | tee "$T/$m.parity"
   grep -q "within 1e-4" "$T/$m.parity"

@@ -1,5 +1,6 @@
-"""Tests of distill.py: the loss, that a student learns an ensemble's greedy choices, and that
-teachers of another observation or shape are refused (run by ctest as python.distill)."""
+"""Tests of distill.py: the loss, that a student learns an ensemble's greedy choices, a narrower
+student's shape, and that teachers of another observation or shape, and an imported
+ensemble's members without the rest of it, are refused (run by ctest as python.distill)."""
 import dataclasses
 import os
 import sys
@@ -10,6 +11,7 @@ import torch
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 import distill as d  # noqa: E402
 import train_dqn as t  # noqa: E402
+import validate as v  # noqa: E402
 
 
 def small(**kw) -> t.Settings:
@@ -93,6 +95,39 @@ def test_teachers_of_another_shape_are_refused_by_name():
             assert "t1.pt: conv_channels is 4" in str(e), str(e)
         else:
             raise AssertionError("teachers of two shapes were accepted")
+
+
+def test_a_narrower_student_has_its_own_widths():
+    s = small()
+    narrow = d.student_settings(d.Settings(student_hidden=8, student_stream_hidden=4), s)
+    assert (narrow.hidden, narrow.stream_hidden) == (8, 4) and narrow.sectors == s.sectors
+    assert d.student_settings(d.Settings(), s) == s  # 0: the teacher's, and its weights
+    q = t.make_network(narrow, s.sectors * s.stack)
+    assert q.body[0].out_features == 8 and q.value[0].out_features == 4
+    try:
+        d.parse_settings(["--teachers", "a", "--student-hidden", "-1"])
+    except SystemExit:
+        return
+    raise AssertionError("--student-hidden -1 was accepted")
+
+
+def test_an_imported_ensembles_members_count_only_all_together():
+    def member(k, n=2, h="0x1"):
+        about = dict(imported=dict(model="models/x.onnx", onnx_fnv1a64=h,
+                                   ensemble=dict(member=k, members=n)))
+        return v.Member(f"m{k}.pt", None, None, [], about)
+    other = v.Member("o.pt", None, None, [], {})
+    v.check_ensemble_members([member(1), member(2)], [0.5, 0.5], "t")
+    v.check_ensemble_members([member(1), other, member(2)], [0.25, 0.5, 0.25], "t")
+    for members, weights in [([member(1)], [1.0]), ([member(1), other], [0.5, 0.5]),
+                             ([member(1), member(2)], [0.6, 0.4]),
+                             ([member(1), member(1)], [0.5, 0.5])]:
+        try:
+            v.check_ensemble_members(members, weights, "t")
+        except SystemExit as e:
+            assert "models/x.onnx" in str(e) and "all 2 must be there" in str(e), str(e)
+            continue
+        raise AssertionError(f"{[m.path for m in members]} with weights {weights} was accepted")
 
 
 if __name__ == "__main__":

@@ -60,6 +60,25 @@ def load(path: str, tool: str = "validate.py") -> Member:
     return Member(path, s, q, offsets_of(s) or list(range(s.stack)), about)
 
 
+def check_ensemble_members(members: list, weights: list[float], tool: str) -> None:
+    """The members of an imported ensemble (tools/import_onnx.py) share one mean bias, so only
+    the equal mean of all of them is the ensemble: all must be there, with equal weights."""
+    groups: dict[str, list[tuple[int, int]]] = {}
+    for i, m in enumerate(members):
+        e = m.about.get("imported", {}).get("ensemble")
+        if e:
+            groups.setdefault(m.about["imported"]["onnx_fnv1a64"], []).append((e["member"], i))
+    for h, got in groups.items():
+        ks = sorted(k for k, _ in got)
+        n = members[got[0][1]].about["imported"]["ensemble"]["members"]
+        w = {float(weights[i]) for _, i in got}
+        if ks != list(range(1, n + 1)) or len(w) != 1:
+            raise SystemExit(f"{tool}: members {ks} of the imported ensemble {h} "
+                             f"({members[got[0][1]].about['imported']['model']}) with weights "
+                             f"{sorted(w)}: all {n} must be there, with equal weights, since they "
+                             "share the ensemble's mean bias")
+
+
 def summary(outcomes: list, reward: str) -> dict:
     """The rates of the episodes' outcomes, the score (goals, or survival for the paper
     reward) and the failed episodes' indices."""
@@ -142,6 +161,7 @@ def main(argv=None) -> None:
     groups = [[m] for m in members] if a.each else [members]
     rows = []
     for g in groups:
+        check_ensemble_members(g, [1.0] * len(g), "validate.py")
         r = (score_cpp if a.cpp else score)(g, a.episodes, a.seed_base, a.people_max)
         rows.append((" + ".join(m.path for m in g), r))
         print(f"{rows[-1][0]}: score {r['score']:.4f}  goal {r['goal']:.4f}  "
