@@ -2,10 +2,17 @@
 # Reproduces the shipped models: trains, exports to ONNX, evaluates in C++ (OpenCV DNN, 200
 # held-out random worlds) and writes the evaluation into each model card.
 #   bash tools/make_models.sh [goal|paper|avoid|camera|fcrn ...]      (default: all five)
-# d3qn_goal: two networks trained side by side (one per core, about 45 min) and shipped as one,
-# the mean of their Q-values: tools/train_dqn.py's defaults (72 motion-compensated sectors,
-# worlds with 1-2 people, 2.4M steps) with 5 stacked frames, the weights' moving average, and
-# replay of failed worlds, 30% of the episodes in one and 50% in the other.
+# d3qn_goal: two networks trained side by side (one per core, about 45 min): tools/train_dqn.py's
+# defaults (72 motion-compensated sectors, worlds with 1-2 people, 2.4M steps, 256/128 wide)
+# with 5 stacked frames, the weights' moving average, and replay of failed worlds, 30% of the
+# episodes in one and 50% in the other; the mean of their Q-values (shipped as one network of
+# both until 2026-12-17) then teaches one narrower network (128/64, random start; 6 DAgger
+# rounds of 250k states, 3 epochs each; 15 min alone on the machine with 2 torch threads, so
+# 59 min in all), 4x faster in OpenCV, which ships.
+# Its teachers in the commit that shipped it were the ensemble's members rebuilt from
+# models/d3qn_goal.onnx by tools/import_onnx.py (their mean equal to 6.6e-7; the runs were
+# gone) and it was distilled with one torch thread beside another distillation, so a rerun
+# from the runs themselves is not bit-identical.
 # d3qn_paper: one network distilled (tools/distill.py, 11-25 min each) in two steps from seven
 # networks; first from the mean Q-values of five
 # trained the same way, seeds 2 to 6 (38-50 min each two side by side; all five at once on two
@@ -46,7 +53,8 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
     stages=()
     case $r in
       goal) runs=("runs/goal_st5_plr3_ema_s1|--replay-failures 0.3" "runs/goal_st5_plr5_ema_s1|--replay-failures 0.5")
-            args=(--reward goal --stack 5 --ema-decay 0.9995) ;;
+            args=(--reward goal --stack 5 --ema-decay 0.9995)
+            stages=("runs/distill_goal_h128_r6_s2|runs/goal_st5_plr3_ema_s1/best.pt,runs/goal_st5_plr5_ema_s1/best.pt|--student-hidden 128 --student-stream-hidden 64 --rounds 6 --epochs 3 --seed 2 --torch-threads 2") ;;
       paper) runs=("runs/paper_conv16_pm1_s2|--seed 2" "runs/paper_conv16_pm1_s3|--seed 3"
                    "runs/paper_conv16_pm1_s4|--seed 4" "runs/paper_conv16_pm1_s5|--seed 5"
                    "runs/paper_conv16_pm1_s6|--seed 6" "runs/paper_conv16_pm1_s7|--seed 7"
