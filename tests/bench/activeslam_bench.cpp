@@ -2,6 +2,8 @@
 // control step on four_static (physics, people, odometry and a scan).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include "activeslam/app/episode.hpp"
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/policy/q_policy.hpp"
@@ -115,21 +117,48 @@ BENCHMARK(BM_FullStackRbpf30)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // One decision of the shipped goal-directed D3QN through OpenCV DNN: the observation from a
 // real scan (sectors, stack, goal) and the forward pass. BM_PolicyForward/0 is the forward
-// pass alone.
+// pass alone. /1 is a decision of a robot standing still, the worst case: every frame is seen
+// from the pose it was taken at, so a fifth of its points (1-degree beams, 5-degree sectors)
+// lie on sector edges, where std::atan2 decides. /2 is a decision in motion, as in a run: the
+// robot drives four_static with the policy's own actions (the simulator's step between
+// decisions is not timed; at the goal the episode starts again), so only the newest frame's
+// points lie on edges. /2 times each decision with the steady clock (manual time): pausing the
+// benchmark's timer reads the CPU-time clock, a system call of about 1 us on the VMs here.
 void BM_PolicyForward(benchmark::State& state) {
   const sim::WorldSpec w = four_static(360);
   sim::Simulator sim(w, 1);
   policy::QPolicy q(ACTIVESLAM_MODELS_DIR "/d3qn_goal.onnx");
   policy::ObservationBuilder b(q.card().observation);
-  const bool with_observation = state.range(0) != 0;
+  const int mode = static_cast<int>(state.range(0));
   std::vector<float> obs = b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position);
+  int episodes = 0;
   for (auto _ : state) {
-    if (with_observation) obs = b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position);
-    benchmark::DoNotOptimize(q.act(obs));
+    const auto t0 = std::chrono::steady_clock::now();
+    if (mode == 1) obs = b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position);
+    if (mode == 2)
+      obs = b.push(sim.scan(), w.lidar.X_RL, sim.ground_truth().X_WR, w.goal.position);
+    const int a = q.act(obs);
+    benchmark::DoNotOptimize(a);
+    if (mode == 2) {
+      state.SetIterationTime(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      const policy::Action& u = policy::action(a);
+      if (sim.step({u.v_mps, u.omega_radps}).done()) {
+        if (sim.last_result().outcome != sim::Outcome::kGoal) {
+          state.SkipWithError("the policy did not reach the goal");
+          break;
+        }
+        sim.reset(1);
+        b.reset();
+        ++episodes;
+      }
+    }
   }
   state.SetItemsProcessed(state.iterations());
+  if (mode == 2) state.counters["episodes"] = episodes;
 }
 BENCHMARK(BM_PolicyForward)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PolicyForward)->Arg(2)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // One decision of the shipped paper-reward D3QN (d3qn_paper: no goal inputs, one network),
 // the observation and the forward pass, as BM_PolicyForward/1 for d3qn_goal.
