@@ -133,7 +133,8 @@ void BM_PolicyForward(benchmark::State& state) {
   std::vector<float> obs = b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position);
   int episodes = 0;
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    // Only /2 reads the clock: /0 and /1 are timed by the benchmark's own loop.
+    const auto t0 = mode == 2 ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     if (mode == 1) obs = b.push(sim.scan(), w.lidar.X_RL, w.robot.start, w.goal.position);
     if (mode == 2)
       obs = b.push(sim.scan(), w.lidar.X_RL, sim.ground_truth().X_WR, w.goal.position);
