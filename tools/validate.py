@@ -63,20 +63,20 @@ def load(path: str, tool: str = "validate.py") -> Member:
 def check_ensemble_members(members: list, weights: list[float], tool: str) -> None:
     """The members of an imported ensemble (tools/import_onnx.py) share one mean bias, so only
     the equal mean of all of them is the ensemble: all must be there, with equal weights."""
-    groups: dict[str, list[tuple[int, int]]] = {}
-    for i, m in enumerate(members):
-        e = m.about.get("imported", {}).get("ensemble")
-        if e:
-            groups.setdefault(m.about["imported"]["onnx_fnv1a64"], []).append((e["member"], i))
+    groups: dict[str, list[tuple[dict, float]]] = {}
+    for m, w in zip(members, weights):
+        im = m.about.get("imported", {})
+        if im.get("ensemble"):
+            groups.setdefault(im["onnx_fnv1a64"], []).append((im, float(w)))
     for h, got in groups.items():
-        ks = sorted(k for k, _ in got)
-        n = members[got[0][1]].about["imported"]["ensemble"]["members"]
-        w = {float(weights[i]) for _, i in got}
-        if ks != list(range(1, n + 1)) or len(w) != 1:
-            raise SystemExit(f"{tool}: members {ks} of the imported ensemble {h} "
-                             f"({members[got[0][1]].about['imported']['model']}) with weights "
-                             f"{sorted(w)}: all {n} must be there, with equal weights, since they "
-                             "share the ensemble's mean bias")
+        im = got[0][0]
+        n = im["ensemble"]["members"]
+        ks = sorted(g["ensemble"]["member"] for g, _ in got)
+        ws = sorted({w for _, w in got})
+        if ks != list(range(1, n + 1)) or len(ws) != 1:
+            raise SystemExit(f"{tool}: members {ks} of the imported ensemble {h} ({im['model']}) "
+                             f"with weights {ws}: all {n} must be there, with equal weights, since "
+                             "they share the ensemble's mean bias")
 
 
 def summary(outcomes: list, reward: str) -> dict:
