@@ -47,9 +47,9 @@ def fail(path: str, why: str):
     raise SystemExit(f"import_onnx.py: {path}: {why}")
 
 
-def read_card(card_path: str) -> list[dict]:
-    """What the rebuild needs of a card, per network (an ensemble's members in order): its
-    settings, its steps and episodes, how it was selected, and the file's hash. The card is
+def read_card(card_path: str) -> tuple[str, list[dict]]:
+    """What the rebuild needs of a card: the file's hash, and per network (an ensemble's
+    members in order) its settings, its steps and episodes and how it was selected. The card is
     YAML that export_onnx.py writes one key per line (no YAML parser in the tools'
     requirements)."""
     try:
@@ -86,9 +86,9 @@ def read_card(card_path: str) -> list[dict]:
             fail(card_path, f"unreadable training settings or steps ({e})")
         selected = top("selected")
         cards.append(dict(settings=saved, steps=steps, episodes=episodes,
-                          selected=json.loads(selected) if selected else "", fnv1a64=h.group(1),
+                          selected=json.loads(selected) if selected else "",
                           distilled=top("distillation") is not None))
-    return cards
+    return h.group(1), cards
 
 
 def graph_layers(onnx_path: str, data: bytes):
@@ -237,15 +237,15 @@ def main() -> None:
                    "ensemble's members go to OUT_member1.pt, OUT_member2.pt, ...")
     a = p.parse_args()
     stem = os.path.splitext(a.model)[0]
-    cards = read_card(stem + ".yaml")
+    card_hash, cards = read_card(stem + ".yaml")
     try:
         with open(a.model, "rb") as f:
             data = f.read()
     except OSError as e:
         fail(a.model, f"cannot read the network ({e.strerror})")
     got_hash = f"0x{fnv1a64(data):016x}"
-    if got_hash != cards[0]["fnv1a64"]:
-        fail(a.model, f"fnv1a64 {got_hash}, but its card says {cards[0]['fnv1a64']}: not the card's network")
+    if got_hash != card_hash:
+        fail(a.model, f"fnv1a64 {got_hash}, but its card says {card_hash}: not the card's network")
     qs, ss, n_obs = rebuild(a.model, data, cards)
     diff = parity(qs, stem + ".reference.csv", n_obs)
     if not diff < PARITY_TOLERANCE:
@@ -260,7 +260,7 @@ def main() -> None:
     commit = logged.stdout.strip() if changed.returncode == 0 and not changed.stdout.strip() else ""
     paths = out_paths(a.out, len(qs))
     for k, (q, s, card, path) in enumerate(zip(qs, ss, cards, paths), 1):
-        imported = dict(model=a.model, onnx_fnv1a64=card["fnv1a64"], selected=card["selected"],
+        imported = dict(model=a.model, onnx_fnv1a64=card_hash, selected=card["selected"],
                         distilled=card["distilled"], commit=commit)
         if len(qs) > 1:
             imported["ensemble"] = dict(
