@@ -53,81 +53,103 @@ add_dependencies(activeslam_lcmtypes activeslam_lcmgen)
 target_include_directories(activeslam_lcmtypes INTERFACE ${LCM_GEN_DIR})
 target_link_libraries(activeslam_lcmtypes INTERFACE lcm::lcm)
 
-# --- core library: one folder per module, dependencies pointing toward app/ -------------
-add_library(activeslam_core
-  src/common/config_error.cpp
-  src/sensors/camera.cpp
-  src/sensors/depth_net.cpp
-  src/sensors/lidar.cpp
-  src/sensors/odometry.cpp
-  src/sim/shapes.cpp
-  src/sim/world_io.cpp
-  src/sim/world_validate.cpp
-  src/sim/simulator.cpp
-  src/sim/random_world.cpp
-  src/sim/static_geometry.cpp
-  src/nav/goal_seeker.cpp
-  src/nav/planner.cpp
-  src/nav/grid_path.cpp
-  src/nav/dwa.cpp
-  src/nav/obstacle_tracker.cpp
-  src/nav/safety.cpp
-  src/policy/observation.cpp
-  src/policy/actions.cpp
-  src/policy/q_policy.cpp
-  src/bus/bus.cpp
-  src/bus/messages.cpp
-  src/bus/log.cpp
-  src/bus/staleness.cpp
-  src/app/camera_frames.cpp
-  src/app/episode.cpp
-  src/slam/dead_reckoning.cpp
-  src/slam/rbpf_slam.cpp
-  src/slam/rawlog.cpp
-  src/app/outputs.cpp
-  src/app/map_quality.cpp
-  src/app/training_env.cpp
-  src/app/sim_node.cpp
-  src/app/nav_node.cpp
-  src/app/robot_config.cpp
-)
+# --- one library per module, linked along the layering ------------------------------------
+#   common <- sensors <- {sim, slam, policy} <- nav <- bus <- report <- node <- app
+#   {sim, policy, sensors} <- training <- app
+# Each library publishes only its own headers, through a folder of its own in the build tree
+# (include/<module>/activeslam/<module> -> include/activeslam/<module>), so a module sees the
+# headers of the modules it links and no others: an include that runs up the layering fails
+# to compile (tests/layering/ checks that it does).
+set(ACTIVESLAM_MODULES)
+function(activeslam_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PUBLIC_EXTERNAL;PRIVATE" ${ARGN})
+  set(stage ${CMAKE_BINARY_DIR}/include/${name})
+  file(MAKE_DIRECTORY ${stage}/activeslam)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/include/activeslam/${name} ${stage}/activeslam/${name} SYMBOLIC)
+  # Targets activeslam_<module>_lib (activeslam_sim and activeslam_nav are executables).
+  set(t activeslam_${name}_lib)
+  add_library(${t} STATIC ${M_SOURCES})
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME activeslam_${name})
+  target_include_directories(${t} PUBLIC $<BUILD_INTERFACE:${stage}>)
+  list(TRANSFORM M_DEPS PREPEND activeslam_)
+  list(TRANSFORM M_DEPS APPEND _lib)
+  target_link_libraries(${t} PUBLIC ${M_DEPS} ${M_PUBLIC_EXTERNAL} PRIVATE ${M_PRIVATE})
+  target_compile_definitions(${t} PRIVATE
+    ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
+    ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+  # The Python binding links them into a shared module.
+  set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(ACTIVESLAM_MODULES ${ACTIVESLAM_MODULES} ${name} PARENT_SCOPE)
+endfunction()
+
+activeslam_module(common SOURCES src/common/config_error.cpp)
+activeslam_module(sensors DEPS common
+  SOURCES src/sensors/camera.cpp src/sensors/depth_net.cpp src/sensors/lidar.cpp src/sensors/odometry.cpp
+  PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_dnn)
+activeslam_module(sim DEPS sensors common
+  SOURCES src/sim/shapes.cpp src/sim/world_io.cpp src/sim/world_validate.cpp src/sim/simulator.cpp
+          src/sim/random_world.cpp src/sim/static_geometry.cpp
+  PRIVATE box2d::box2d yaml-cpp)
+activeslam_module(slam DEPS sensors common
+  SOURCES src/slam/dead_reckoning.cpp src/slam/rbpf_slam.cpp src/slam/rawlog.cpp
+  PRIVATE mrpt::slam Eigen3::Eigen yaml-cpp)
+activeslam_module(policy DEPS sensors common
+  SOURCES src/policy/observation.cpp src/policy/actions.cpp src/policy/q_policy.cpp
+  PRIVATE yaml-cpp opencv_core opencv_dnn)
 # The pooling's branch-free loop vectorises only where FP operations may be assumed not to
 # trap (no code here enables FP exceptions); the results are the same.
 set_source_files_properties(src/policy/observation.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
-target_include_directories(activeslam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(activeslam_core PUBLIC activeslam_lcmtypes PRIVATE box2d::box2d yaml-cpp Eigen3::Eigen mrpt::slam opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn opencv_highgui)
-target_compile_definitions(activeslam_core PRIVATE
-  ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
-    ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+activeslam_module(nav DEPS policy slam sensors common
+  SOURCES src/nav/goal_seeker.cpp src/nav/planner.cpp src/nav/grid_path.cpp src/nav/dwa.cpp
+          src/nav/obstacle_tracker.cpp src/nav/safety.cpp)
+activeslam_module(bus DEPS sim slam sensors common
+  PUBLIC_EXTERNAL activeslam_lcmtypes
+  SOURCES src/bus/bus.cpp src/bus/messages.cpp src/bus/log.cpp src/bus/staleness.cpp)
+activeslam_module(report DEPS bus sim slam common
+  SOURCES src/report/outputs.cpp src/report/map_quality.cpp
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
+activeslam_module(node DEPS report bus nav sim slam sensors common
+  SOURCES src/node/sim_node.cpp src/node/nav_node.cpp src/node/episode.cpp src/node/robot_config.cpp
+          src/node/robot_controller.cpp
+  PRIVATE yaml-cpp)
+activeslam_module(training DEPS sim policy sensors common
+  SOURCES src/training/training_env.cpp src/training/camera_frames.cpp)
+# The executables' shared command line (header-only, include/activeslam/app/).
+add_library(activeslam_app INTERFACE)
+set(app_stage ${CMAKE_BINARY_DIR}/include/app)
+file(MAKE_DIRECTORY ${app_stage}/activeslam)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/include/activeslam/app ${app_stage}/activeslam/app SYMBOLIC)
+target_include_directories(activeslam_app INTERFACE ${app_stage})
+target_link_libraries(activeslam_app INTERFACE activeslam_node_lib activeslam_report_lib activeslam_training_lib CLI11::CLI11)
 
 add_executable(activeslam_run src/app/run_main.cpp)
-target_link_libraries(activeslam_run PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(activeslam_run PRIVATE activeslam_app nlohmann_json::nlohmann_json)
 
 add_executable(activeslam_worldgen src/app/worldgen_main.cpp)
-target_link_libraries(activeslam_worldgen PRIVATE activeslam_core CLI11::CLI11)
+target_link_libraries(activeslam_worldgen PRIVATE activeslam_app)
 
 add_executable(activeslam_sim src/app/sim_main.cpp)
-target_link_libraries(activeslam_sim PRIVATE activeslam_core CLI11::CLI11)
+target_link_libraries(activeslam_sim PRIVATE activeslam_app)
 
 add_executable(activeslam_nav src/app/nav_main.cpp)
-target_link_libraries(activeslam_nav PRIVATE activeslam_core CLI11::CLI11)
+target_link_libraries(activeslam_nav PRIVATE activeslam_app)
 add_executable(activeslam_robot src/app/robot_main.cpp)
-target_link_libraries(activeslam_robot PRIVATE activeslam_core CLI11::CLI11)
+target_link_libraries(activeslam_robot PRIVATE activeslam_app)
 
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
-target_link_libraries(activeslam_rawlog PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(activeslam_rawlog PRIVATE activeslam_app nlohmann_json::nlohmann_json)
 
 add_executable(activeslam_policy_eval src/app/policy_eval_main.cpp)
-target_link_libraries(activeslam_policy_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(activeslam_policy_eval PRIVATE activeslam_app nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(activeslam_depth_eval src/app/depth_eval_main.cpp)
-target_link_libraries(activeslam_depth_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(activeslam_depth_eval PRIVATE activeslam_app nlohmann_json::nlohmann_json)
 
 add_executable(activeslam_eval src/app/eval_main.cpp)
-target_link_libraries(activeslam_eval PRIVATE activeslam_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(activeslam_eval PRIVATE activeslam_app nlohmann_json::nlohmann_json)
 
 add_executable(activeslam_replay src/app/replay_main.cpp)
-target_link_libraries(activeslam_replay PRIVATE activeslam_core CLI11::CLI11)
+target_link_libraries(activeslam_replay PRIVATE activeslam_app)
 
 # Python binding for training (pybind11 from Debian, against Debian's python3).
 option(ACTIVESLAM_BUILD_PYTHON "Build the Python binding activeslam_py" ON)
@@ -136,10 +158,9 @@ if(ACTIVESLAM_BUILD_PYTHON)
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 CONFIG REQUIRED)
-  set_target_properties(activeslam_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
   # NO_EXTRAS: no LTO (its serial-compilation warnings) and no stripping.
   pybind11_add_module(activeslam_py NO_EXTRAS python/activeslam_py.cpp)
-  target_link_libraries(activeslam_py PRIVATE activeslam_core)
+  target_link_libraries(activeslam_py PRIVATE activeslam_training_lib)
   set_target_properties(activeslam_py PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 endif()
 
@@ -151,7 +172,7 @@ endif()
 if(ACTIVESLAM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(activeslam_bench tests/bench/activeslam_bench.cpp)
-  target_link_libraries(activeslam_bench PRIVATE activeslam_core benchmark::benchmark)
+  target_link_libraries(activeslam_bench PRIVATE activeslam_node_lib activeslam_training_lib benchmark::benchmark)
   target_include_directories(activeslam_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_compile_definitions(activeslam_bench PRIVATE
     ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"

@@ -7,15 +7,16 @@
 #include <cstring>
 #include <deque>
 
-#include "activeslam/app/camera_frames.hpp"
-#include "activeslam/app/training_env.hpp"
+#include "activeslam/training/camera_frames.hpp"
+#include "activeslam/sensors/sensor_kind.hpp"
+#include "activeslam/training/training_env.hpp"
 
 namespace py = pybind11;
 using namespace activeslam;
 
 namespace {
 
-app::TrainingEnvParams make_params(const std::string& world, const std::string& reward,
+training::TrainingEnvParams make_params(const std::string& world, const std::string& reward,
                                    int sectors, int stack, bool with_goal,
                                    const py::dict& reward_params = {},
                                    const py::dict& random_world = {},
@@ -23,9 +24,8 @@ app::TrainingEnvParams make_params(const std::string& world, const std::string& 
                                    const std::string& sensor = "lidar",
                                    const std::vector<int>& frame_offsets = {},
                                    double clip_range_m = policy::ObservationParams{}.clip_range_m) {
-  app::TrainingEnvParams p;
-  if (sensor == "camera") p.camera = true;
-  else if (sensor != "lidar") throw std::invalid_argument("sensor must be 'lidar' or 'camera', got '" + sensor + "'");
+  training::TrainingEnvParams p;
+  p.camera = sensors::parse_sensor_kind(sensor) == sensors::SensorKind::kCamera;
   for (const auto& kv : random_world) {
     const std::string k = py::str(kv.first);
     auto& r = p.random;
@@ -76,7 +76,7 @@ py::array_t<float> to_array(const std::vector<float>& v) {
   return py::array_t<float>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())}, v.data());
 }
 
-// Camera frames for the depth network (app::drive_frames, which activeslam_depth_eval uses too).
+// Camera frames for the depth network (training::drive_frames, which activeslam_depth_eval uses too).
 py::tuple render_frames(int n, std::uint64_t seed, int every, int people_max) {
   const sensors::CameraParams cp;
   const int H = cp.height_px, W = cp.width_px;
@@ -85,13 +85,13 @@ py::tuple render_frames(int n, std::uint64_t seed, int every, int people_max) {
                                  static_cast<py::ssize_t>(W), static_cast<py::ssize_t>(3)});
   py::array_t<float> depth({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(H),
                             static_cast<py::ssize_t>(W)});
-  app::DriveFramesParams dp;
+  training::DriveFramesParams dp;
   dp.frames = n;
   dp.seed = seed;
   dp.every = every;
   dp.people_max = people_max;
   int made = 0;
-  app::drive_frames(dp, cp, [&](const sensors::CameraFrame& f) {
+  training::drive_frames(dp, cp, [&](const sensors::CameraFrame& f) {
     std::memcpy(rgb.mutable_data(made), f.rgb.data(), f.rgb.size());
     std::memcpy(depth.mutable_data(made), f.depth_m.data(), f.depth_m.size() * sizeof(float));
     ++made;
@@ -102,9 +102,9 @@ py::tuple render_frames(int n, std::uint64_t seed, int every, int people_max) {
 // N environments; step() takes N actions and returns arrays, resetting finished ones.
 class VecEnv {
  public:
-  VecEnv(int n, const app::TrainingEnvParams& p, std::uint64_t seed) {
+  VecEnv(int n, const training::TrainingEnvParams& p, std::uint64_t seed) {
     if (n < 1) throw std::invalid_argument("VecEnv needs at least one environment");
-    for (int i = 0; i < n; ++i) envs_.emplace_back(std::make_unique<app::TrainingEnv>(p));
+    for (int i = 0; i < n; ++i) envs_.emplace_back(std::make_unique<training::TrainingEnv>(p));
     final_.resize(static_cast<size_t>(n));
     final_seed_.assign(static_cast<size_t>(n), 0);
     seed_.assign(static_cast<size_t>(n), 0);
@@ -141,7 +141,7 @@ class VecEnv {
     auto te = term.mutable_unchecked<1>();
     auto tr = trunc.mutable_unchecked<1>();
     for (size_t i = 0; i < envs_.size(); ++i) {
-      app::EnvStep s = envs_[i]->step(actions[i]);
+      training::EnvStep s = envs_[i]->step(actions[i]);
       r(i) = s.reward;
       te(i) = s.terminated;
       tr(i) = s.truncated;
@@ -193,7 +193,7 @@ class VecEnv {
     return envs_[i]->reset(seed_[i]);
   }
 
-  std::vector<std::unique_ptr<app::TrainingEnv>> envs_;
+  std::vector<std::unique_ptr<training::TrainingEnv>> envs_;
   std::vector<std::vector<float>> final_;
   std::vector<std::uint64_t> seed_, final_seed_;  // world seed of the current / last finished episode
   std::deque<std::uint64_t> queued_;
@@ -216,11 +216,11 @@ PYBIND11_MODULE(activeslam_py, m) {
         py::arg("person_clearance_weight") = d.person_clearance_weight);
   }
   m.def("action", [](int i) { const auto& a = policy::action(i); return py::make_tuple(a.v_mps, a.omega_radps); });
-  py::class_<app::TrainingEnv>(m, "Env")
+  py::class_<training::TrainingEnv>(m, "Env")
       .def(py::init([](const std::string& world, const std::string& reward, int sectors,
                        int stack, bool with_goal, bool motion_compensated, const std::string& sensor,
                        const std::vector<int>& frame_offsets, double clip_range_m) {
-             return std::make_unique<app::TrainingEnv>(make_params(
+             return std::make_unique<training::TrainingEnv>(make_params(
                  world, reward, sectors, stack, with_goal, {}, {}, motion_compensated, sensor, frame_offsets,
                  clip_range_m));
            }),
@@ -228,11 +228,11 @@ PYBIND11_MODULE(activeslam_py, m) {
            py::arg("stack") = 3, py::arg("with_goal") = true, py::arg("motion_compensated") = false,
            py::arg("sensor") = "lidar", py::arg("frame_offsets") = std::vector<int>{},
            py::arg("clip_range_m") = policy::ObservationParams{}.clip_range_m)
-      .def_property_readonly("observation_size", &app::TrainingEnv::observation_size)
-      .def("reset", [](app::TrainingEnv& e, std::uint64_t seed) { return to_array(e.reset(seed)); },
+      .def_property_readonly("observation_size", &training::TrainingEnv::observation_size)
+      .def("reset", [](training::TrainingEnv& e, std::uint64_t seed) { return to_array(e.reset(seed)); },
            py::arg("seed"))
-      .def("step", [](app::TrainingEnv& e, int a) {
-        const app::EnvStep s = e.step(a);
+      .def("step", [](training::TrainingEnv& e, int a) {
+        const training::EnvStep s = e.step(a);
         return py::make_tuple(to_array(s.observation), s.reward, s.terminated, s.truncated, s.outcome);
       });
   py::class_<VecEnv>(m, "VecEnv")

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(activeslam_tests
   common/pose2_test.cpp
   common/rng_test.cpp
+  common/enum_names_test.cpp
   sensors/camera_test.cpp
   sensors/depth_net_test.cpp
   sensors/lidar_test.cpp
@@ -20,27 +21,27 @@ add_executable(activeslam_tests
   policy/observation_test.cpp
   policy/actions_test.cpp
   policy/q_policy_test.cpp
-  app/episode_test.cpp
-  app/training_env_test.cpp
-  app/nav_node_test.cpp
-  app/robot_config_test.cpp
+  node/episode_test.cpp
+  training/training_env_test.cpp
+  node/nav_node_test.cpp
+  node/robot_controller_test.cpp
+  node/robot_config_test.cpp
   bus/bus_test.cpp
   slam/dead_reckoning_test.cpp
   slam/rbpf_slam_test.cpp
 )
-target_link_libraries(activeslam_tests PRIVATE activeslam_core GTest::gtest_main)
+target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main)
 target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
   ACTIVESLAM_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   ACTIVESLAM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs"
   ACTIVESLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(activeslam_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(activeslam_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The command line, as a user runs it.
 foreach(w two_static four_static dynamic)
   add_test(NAME cli.validate.${w} COMMAND activeslam_run --world ${w}.yaml --validate)
-  set_tests_properties(cli.validate.${w} PROPERTIES PASS_REGULAR_EXPRESSION "valid")
 endforeach()
 add_test(NAME cli.run.four_static
   COMMAND activeslam_run --world four_static.yaml --seed 3 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
@@ -58,7 +59,6 @@ foreach(case two_static:classical:goal four_static:classical:goal dynamic:classi
 endforeach()
 add_test(NAME cli.eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_test.sh
   $<TARGET_FILE:activeslam_eval> $<TARGET_FILE:activeslam_run> ${PROJECT_SOURCE_DIR}/worlds)
-set_tests_properties(cli.eval PROPERTIES PASS_REGULAR_EXPRESSION "eval test passed")
 add_test(NAME cli.run.view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/view_test.sh $<TARGET_FILE:activeslam_run>)
 add_test(NAME cli.run.realtime COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/realtime_run_test.sh $<TARGET_FILE:activeslam_run>)
 set_tests_properties(cli.run.realtime PROPERTIES RUN_SERIAL TRUE)
@@ -83,7 +83,6 @@ add_test(NAME bus.replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/replay_test.sh 
 # driver, SIGTERM (issue 7's three cases).
 add_test(NAME robot.udpm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME robot.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_cli_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(robot.bad_input PROPERTIES PASS_REGULAR_EXPRESSION "OK")
 set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.logplayer
   bus.realtime robot.udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 
@@ -107,13 +106,12 @@ if(ACTIVESLAM_BUILD_PYTHON)
     FAIL_REGULAR_EXPRESSION "FAIL ")
   # Train (dqn, ddqn, d3qn), resume, export and run in C++: the learning pipeline, small.
   add_test(NAME python.train_smoke COMMAND ${PROJECT_SOURCE_DIR}/tools/smoke_test.sh ${CMAKE_BINARY_DIR})
-  set_tests_properties(python.train_smoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "smoke test passed")
+  set_tests_properties(python.train_smoke PROPERTIES TIMEOUT 300)
 endif()
 
 # The shipped models: parity with PyTorch through the command line, and bad model arguments.
 foreach(m d3qn_goal d3qn_paper d3qn_avoid d3qn_camera)
   add_test(NAME policy.parity.${m} COMMAND activeslam_policy_eval --model ${PROJECT_SOURCE_DIR}/models/${m}.onnx --parity)
-  set_tests_properties(policy.parity.${m} PROPERTIES PASS_REGULAR_EXPRESSION "within 1e-4")
 endforeach()
 # Camera mode: the depth network's parity with PyTorch, a camera run and its refusals.
 add_test(NAME depth.parity COMMAND activeslam_depth_eval --model ${PROJECT_SOURCE_DIR}/models/fcrn_depth.onnx --parity)
@@ -122,3 +120,58 @@ add_test(NAME cli.run.camera COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/camera_cli_
 set_tests_properties(cli.run.camera PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_model_cli.sh
   $<TARGET_FILE:activeslam_policy_eval> ${PROJECT_SOURCE_DIR}/models $<TARGET_FILE:activeslam_run>)
+
+# Layering: a module compiles against its own headers and those of the modules it links, and
+# an include of a module above it (or beside it) does not compile. Each pair builds two probes
+# on demand (EXCLUDE_FROM_ALL): one including a header of its own, which must build, and one
+# including the upper module's, which must fail for want of that header.
+foreach(pair sensors:sim sim:slam slam:policy policy:nav nav:bus bus:report report:node
+             training:node sim:training common:sensors)
+  string(REPLACE ":" ";" p ${pair})
+  list(GET p 0 lower)
+  list(GET p 1 upper)
+  foreach(side ${lower} ${upper})
+    file(GLOB h ${PROJECT_SOURCE_DIR}/include/activeslam/${side}/*.hpp)
+    list(SORT h)
+    list(GET h 0 h)
+    get_filename_component(h ${h} NAME)
+    set(header_${side} activeslam/${side}/${h})
+  endforeach()
+  foreach(probe own:${header_${lower}} up:${header_${upper}})
+    string(REPLACE ":" ";" q ${probe})
+    list(GET q 0 kind)
+    list(GET q 1 header)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/layering/${lower}_${kind}_${upper}.cpp)
+    file(GENERATE OUTPUT ${src} CONTENT "#include \"${header}\"\n")
+    add_library(layering_${lower}_${kind}_${upper} OBJECT EXCLUDE_FROM_ALL ${src})
+    target_link_libraries(layering_${lower}_${kind}_${upper} PRIVATE activeslam_${lower}_lib)
+  endforeach()
+  add_test(NAME layering.${lower}.below.${upper}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering/probe.sh ${CMAKE_BINARY_DIR}
+      layering_${lower}_own_${upper} layering_${lower}_up_${upper} ${header_${upper}})
+  set_tests_properties(layering.${lower}.below.${upper} PROPERTIES LABELS unit RUN_SERIAL TRUE)
+endforeach()
+
+# Docs say what is: no dates or history words in README, docs or code comments; and
+# docs/results.md is what tools/results.sh renders from the json it was generated from.
+add_test(NAME docs.history COMMAND bash ${PROJECT_SOURCE_DIR}/tools/lint_history.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.results COMMAND bash ${PROJECT_SOURCE_DIR}/tools/results.sh check
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.history docs.results PROPERTIES LABELS unit)
+
+# Labels: unit (gtest, the layering probes, the docs checks), cli (the executables end to
+# end), netns (root: LCM over UDP multicast in a private network namespace), python (the
+# .venv tools), slow (a minute or more).
+get_property(all_tests DIRECTORY PROPERTY TESTS)
+foreach(t ${all_tests})
+  if(t MATCHES "^(bus\\.|robot\\.udpm)")
+    set_property(TEST ${t} APPEND PROPERTY LABELS netns)
+  elseif(t MATCHES "^python\\.")
+    set_property(TEST ${t} APPEND PROPERTY LABELS python)
+  elseif(t MATCHES "^(cli|policy|depth|slam|robot)\\.")
+    set_property(TEST ${t} APPEND PROPERTY LABELS cli)
+  endif()
+endforeach()
+set_property(TEST python.train_smoke slam.rawlog.telecom bus.multiprocess.four_static
+  bus.multiprocess.dynamic robot.udpm cli.eval APPEND PROPERTY LABELS slow)

@@ -12,7 +12,7 @@
 #include <iomanip>
 #include <iostream>
 
-#include "activeslam/app/camera_frames.hpp"
+#include "activeslam/training/camera_frames.hpp"
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/sensors/depth_net.hpp"
 
@@ -41,14 +41,14 @@ int main(int argc, char** argv) {
     }
     const sensors::Camera camera{sensors::CameraParams{}};
     net.check_camera(camera);
-    app::DriveFramesParams dp;
+    training::DriveFramesParams dp;
     dp.frames = frames;
     dp.seed = seed_base;
     dp.every = every;
     double abs_rel = 0, sq = 0, log10 = 0;
     std::size_t n = 0, d1 = 0, d2 = 0, d3 = 0;
     std::vector<float> pred;
-    app::drive_frames(dp, camera.params(), [&](const sensors::CameraFrame& f) {
+    training::drive_frames(dp, camera.params(), [&](const sensors::CameraFrame& f) {
       net.predict(f, pred);
       for (size_t i = 0; i < pred.size(); ++i) {
         const double p = std::max(0.05, static_cast<double>(pred[i])), t = f.depth_m[i];

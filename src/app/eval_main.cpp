@@ -19,7 +19,7 @@
 #include <iostream>
 
 #include "activeslam/app/cli.hpp"
-#include "activeslam/app/episode.hpp"
+#include "activeslam/node/episode.hpp"
 #include "activeslam/common/rng.hpp"
 #include "activeslam/sim/random_world.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -30,22 +30,16 @@ using namespace activeslam;
 namespace {
 
 nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitter,
-                       const app::NavParams& nav_cli, std::uint64_t seed, int i,
+                       const node::NavParams& nav_cli, const app::NavOptions& nav_options,
+                       std::uint64_t seed, int i,
                        const std::string& failures_dir) {
   const std::uint64_t episode_seed = mix_seed(seed, 1000 + static_cast<std::uint64_t>(i));
   const sim::WorldSpec w = sim::jitter_world(base, jitter, episode_seed);
-  app::NavParams nav = app::nav_params_for(w);
+  node::NavParams nav = nav_options.for_world(w, nav_cli);
   nav.seed = episode_seed;
-  nav.estimator = nav_cli.estimator;
-  nav.slam = nav_cli.slam;
-  nav.planner.mode = nav_cli.planner.mode;
-  nav.planner.model = nav_cli.planner.model;
-  nav.planner.hybrid = nav_cli.planner.hybrid;
-  nav.planner.sensor = nav_cli.planner.sensor;
-  nav.depth_model = nav_cli.depth_model;
-  app::LockstepOptions o;
+  node::LockstepOptions o;
   o.nav = nav;
-  const app::EpisodeRecord r = app::run_lockstep_episode(w, episode_seed, o);
+  const node::EpisodeRecord r = node::run_lockstep_episode(w, episode_seed, o);
   // SPL's shortest path: the straight line less the goal tolerance (a lower bound of the
   // free-space geodesic, so SPL here is an upper bound of SPL with the true geodesic).
   const double shortest = std::max(
@@ -58,10 +52,10 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
     f << sim::world_to_yaml(w);
     if (!f) throw std::runtime_error("cannot write " + yaml.string());
     replay = "activeslam_run --world " + yaml.string() + " --seed " + std::to_string(episode_seed) +
-             " --mode " + nav.planner.mode + (nav.planner.model.empty() ? "" : " --model " + nav.planner.model) +
-             (nav.planner.mode == "hybrid" ? " --hybrid-avoid-m " + std::to_string(nav.planner.hybrid.avoid_distance_m) : "") +
-             (nav.estimator == "rbpf" ? "" : " --estimator " + nav.estimator) +
-             (nav.planner.sensor == "lidar" ? "" : " --sensor " + nav.planner.sensor + " --depth-model " + nav.depth_model);
+             " --mode " + nav::to_string(nav.planner.mode) + (nav.planner.model.empty() ? "" : " --model " + nav.planner.model) +
+             (nav.planner.mode == nav::PlannerMode::kHybrid ? " --hybrid-avoid-m " + std::to_string(nav.planner.hybrid.avoid_distance_m) : "") +
+             (nav.estimator == slam::EstimatorKind::kRbpf ? "" : std::string(" --estimator ") + slam::to_string(nav.estimator)) +
+             (nav.planner.sensor == sensors::SensorKind::kLidar ? "" : std::string(" --sensor ") + sensors::to_string(nav.planner.sensor) + " --depth-model " + nav.depth_model);
   }
   return {{"episode", i},
           {"replay", replay},
@@ -86,7 +80,7 @@ int main(int argc, char** argv) {
   int episodes = 100, workers = 2;
   std::uint64_t seed = 1;
   sim::JitterParams jitter;
-  app::NavParams nav;
+  node::NavParams nav;
   app::NavOptions nav_options;
   cli.add_option("--world", world_arg, "world file, or a name in worlds/")->required();
   cli.add_option("--episodes", episodes, "episodes")->capture_default_str()->check(CLI::Range(1, 100000));
@@ -132,7 +126,7 @@ int main(int argc, char** argv) {
       std::ofstream f(tmp / (std::to_string(k) + ".jsonl"));
       try {
         for (int i = k; i < episodes; i += workers) {
-          f << run_one(*base, jitter, nav, seed, i, failures_dir).dump() << '\n' << std::flush;
+          f << run_one(*base, jitter, nav, nav_options, seed, i, failures_dir).dump() << '\n' << std::flush;
           if (k == 0) std::cerr << "\r" << i + 1 << "/" << episodes << std::flush;
         }
       } catch (const std::exception& e) {
@@ -179,7 +173,8 @@ int main(int argc, char** argv) {
   }
   const double n = episodes;
   const nlohmann::json summary = {
-      {"world", base->name}, {"mode", nav.planner.mode}, {"sensor", nav.planner.sensor}, {"estimator", nav.estimator},
+      {"world", base->name}, {"mode", nav::to_string(nav.planner.mode)}, {"sensor", sensors::to_string(nav.planner.sensor)},
+      {"estimator", slam::to_string(nav.estimator)},
       {"seed", seed}, {"episodes", episodes},
       {"jitter", {{"start_goal_m", jitter.start_goal_m}, {"start_yaw_rad", jitter.start_yaw_rad},
                   {"obstacle_m", jitter.obstacle_m}}},
@@ -188,7 +183,7 @@ int main(int argc, char** argv) {
       {"mean_ate_rmse_m", ate / n}, {"mean_policy_forward_us", fwd / n}};
   std::cout << std::fixed << std::setprecision(3) << "| world | mode | episodes | success | collision | timeout | SPL | time s | path m | ATE m |\n"
             << "|---|---|---|---|---|---|---|---|---|---|\n"
-            << "| " << base->name << " | " << nav.planner.mode << (nav.planner.sensor == "camera" ? " (camera)" : "") << " | " << episodes << " | "
+            << "| " << base->name << " | " << nav::to_string(nav.planner.mode) << (nav.planner.sensor == sensors::SensorKind::kCamera ? " (camera)" : "") << " | " << episodes << " | "
             << goal / n << " | " << coll / n << " | " << timeout / n << " | " << spl / n << " | "
             << std::setprecision(1) << time_s / n << " | " << std::setprecision(2) << path / n
             << " | " << std::setprecision(3) << ate / n << " |\n";

@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "activeslam/app/cli.hpp"
-#include "activeslam/app/nav_node.hpp"
+#include "activeslam/node/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/log.hpp"
 
@@ -20,7 +20,7 @@ using app::wall_utime;
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_nav: pose estimate and goal seeking over LCM"};
   std::string url = bus::default_lcm_url(), log_path;
-  app::NavParams params;
+  node::NavParams params;
   bool exit_at_end = false;
   double max_s = 0.0;
   cli.add_option("--lcm-url", url, "LCM URL")->capture_default_str();
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     bus::Bus bus(url);
     std::unique_ptr<bus::LogWriter> log;
     if (!log_path.empty()) log = std::make_unique<bus::LogWriter>(bus, log_path, wall_utime);
-    app::NavNode node(bus, params, wall_utime);
+    node::NavNode node(bus, params, wall_utime);
     const auto t0 = std::chrono::steady_clock::now();
     while (!app::g_stop_requested) {
       bus.handle(20);

@@ -16,7 +16,7 @@
 #include <mutex>
 #include <thread>
 
-#include "activeslam/app/training_env.hpp"
+#include "activeslam/training/training_env.hpp"
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/policy/q_policy.hpp"
 
@@ -83,13 +83,13 @@ int main(int argc, char** argv) {
     std::cerr << "activeslam_policy_eval: " << e.what() << '\n';
     return 2;
   }
-  app::TrainingEnvParams env_params;
+  training::TrainingEnvParams env_params;
   env_params.random = worlds;
   env_params.observation = card.observation;
   env_params.reward = card.reward;
   // A camera-trained network sees the pseudo-scan of the camera's true depth here, as in
   // training (activeslam_eval --sensor camera runs it on the FCRN's predicted depth).
-  env_params.camera = card.sensor == "camera";
+  env_params.camera = card.sensor == sensors::SensorKind::kCamera;
 
   std::vector<EpisodeResult> results(static_cast<size_t>(episodes));
   std::atomic<int> next{0}, done{0};
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   auto worker = [&] {
     try {
       policy::QPolicy q(model);
-      app::TrainingEnv env(env_params);
+      training::TrainingEnv env(env_params);
       std::ofstream tf;
       if (!trace.empty()) tf.open(trace);
       auto trace_step = [&](int action) {
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
         while (true) {
           const int action = q.act(obs);
           trace_step(action);
-          app::EnvStep s = env.step(action);
+          training::EnvStep s = env.step(action);
           r.reward += s.reward;
           ++r.steps;
           r.min_clearance_m = std::min(r.min_clearance_m, env.simulator().clearance_m());

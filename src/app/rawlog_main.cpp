@@ -11,8 +11,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "activeslam/app/metrics.hpp"
-#include "activeslam/app/outputs.hpp"
+#include "activeslam/report/metrics.hpp"
+#include "activeslam/report/outputs.hpp"
 #include "activeslam/slam/rawlog.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
 
@@ -86,15 +86,15 @@ int main(int argc, char** argv) {
       while (j + 1 < gt.size() && std::fabs(gt[j + 1].first - t) <= std::fabs(gt[j].first - t)) ++j;
       gt_at.push_back(gt[j].second);
     }
-    ate = app::position_rmse_m(est, gt_at);
-    odom_ate = app::position_rmse_m(odom, gt_at);
+    ate = report::position_rmse_m(est, gt_at);
+    odom_ate = report::position_rmse_m(odom, gt_at);
   }
   const Pose2 last = est.back();
   try {
-    app::write_tum(out_dir + "/trajectory_slam.tum", utime, est);
-    app::write_tum(out_dir + "/trajectory_odom.tum", utime, odom);
-    if (!gt_at.empty()) app::write_tum(out_dir + "/trajectory_gt.tum", utime, gt_at);
-    if (auto m = slam.map()) app::write_map(out_dir, *m);
+    report::write_tum(out_dir + "/trajectory_slam.tum", utime, est);
+    report::write_tum(out_dir + "/trajectory_odom.tum", utime, odom);
+    if (!gt_at.empty()) report::write_tum(out_dir + "/trajectory_gt.tum", utime, gt_at);
+    if (auto m = slam.map()) report::write_map(out_dir, *m);
     nlohmann::json j = {
         {"rawlog", rawlog_path},
         {"format", log.format},
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
         {"final_pose", {{"x_m", last.x}, {"y_m", last.y}, {"yaw_deg", last.yaw * 180 / kPi}}},
         {"final_odometry", {{"x_m", odom.back().x}, {"y_m", odom.back().y},
                             {"yaw_deg", odom.back().yaw * 180 / kPi}}},
-        {"slam_update_ms_median", app::median(slam.stats().update_ms)},
+        {"slam_update_ms_median", report::median(slam.stats().update_ms)},
         {"wall_time_s", wall_s},
     };
     if (!gt_at.empty()) {

@@ -12,8 +12,8 @@
 #include <set>
 
 #include "activeslam/app/cli.hpp"
-#include "activeslam/app/episode.hpp"
-#include "activeslam/app/nav_node.hpp"
+#include "activeslam/node/episode.hpp"
+#include "activeslam/node/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/log.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"activeslam_replay: re-run estimation and planning on an LCM log"};
   std::string log_path, world_arg, out_log, mirror_url;
   std::optional<std::uint64_t> seed;
-  app::NavParams params;
+  node::NavParams params;
   app::NavOptions nav_options;
   cli.add_option("--log", log_path, "LCM event log to replay")->required();
   cli.add_option("--world", world_arg,
@@ -44,11 +44,7 @@ int main(int argc, char** argv) {
   if (!world_arg.empty()) {
     const auto world = app::load_world_or_report(world_arg, "activeslam_replay");
     if (!world) return 2;
-    const app::NavParams from_cli = params;
-    params = app::nav_params_for(*world);
-    params.estimator = from_cli.estimator;
-    params.planner.mode = from_cli.planner.mode;
-    params.planner.model = from_cli.planner.model;
+    params = node::nav_params_for(*world, params);
   }
   bus::LogContents log;
   try {
@@ -103,7 +99,7 @@ int main(int argc, char** argv) {
         mirror->publish_raw(m.channel, m.data, m.size);
       });
     }
-    app::NavNode node(bus, params);
+    node::NavNode node(bus, params);
     for (const auto& c : outputs)
       bus.subscribe_raw(c, [&produced](const bus::RawMessage& m) {
         const auto* d = static_cast<const unsigned char*>(m.data);

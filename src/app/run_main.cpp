@@ -1,5 +1,6 @@
-// activeslam_run: the main job. Loads a world, drives the simulated Turtlebot2 to the goal
-// and reports the outcome. SLAM and the learned policy join this loop in later issues.
+// activeslam_run: the main job. Loads a world and drives the simulated Turtlebot2 to the goal
+// with FastSLAM and the chosen planner in lock-step on the in-process bus, then writes the
+// run's outputs (metrics, trajectories, maps, plots, the LCM log).
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -17,10 +18,10 @@
 #include <unistd.h>
 
 #include "activeslam/app/cli.hpp"
-#include "activeslam/app/episode.hpp"
-#include "activeslam/app/live_view.hpp"
-#include "activeslam/app/map_quality.hpp"
-#include "activeslam/app/outputs.hpp"
+#include "activeslam/node/episode.hpp"
+#include "activeslam/report/live_view.hpp"
+#include "activeslam/report/map_quality.hpp"
+#include "activeslam/report/outputs.hpp"
 #include "activeslam/common/hash.hpp"
 #include "activeslam/sim/world_io.hpp"
 
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
   cli.add_flag("--view", view, "a live window: the map as it grows, the scan, the robot, its path, "
                                "the goal and the mode (needs a display; xvfb-run works)");
   cli.add_option("--view-snapshot", view_snapshot, "with --view: save the last frame to this PNG");
-  app::NavParams nav;  // the world's settings are filled in once it is read
+  node::NavParams nav;  // the world's settings are filled in once it is read
   app::NavOptions nav_options;
   nav_options.add_to(cli, nav, /*with_seed=*/false);  // --seed seeds the whole run
   cli.add_flag("--no-log", no_log, "do not record run.lcmlog (recorded by default)");
@@ -78,17 +79,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (max_steps > 0) world.max_steps = max_steps;
-  {
-    const app::NavParams from_cli = nav;
-    nav = app::nav_params_for(world);
-    nav.seed = seed;
-    nav.estimator = from_cli.estimator;
-    nav.planner.mode = from_cli.planner.mode;
-    nav.planner.model = from_cli.planner.model;
-    nav.planner.hybrid = from_cli.planner.hybrid;
-    nav.planner.sensor = from_cli.planner.sensor;
-    nav.depth_model = from_cli.depth_model;
-  }
+  nav.seed = seed;
+  nav = node::nav_params_for(world, nav);
   if (!nav_options.apply(nav, "activeslam_run")) return 2;
   if (view) {
     const char* display = std::getenv("DISPLAY");
@@ -102,7 +94,7 @@ int main(int argc, char** argv) {
     if (pid == 0) {
       const int devnull = open("/dev/null", O_WRONLY);
       if (devnull >= 0) dup2(devnull, STDERR_FILENO);
-      std::_Exit(app::can_open_window() ? 0 : 1);
+      std::_Exit(report::can_open_window() ? 0 : 1);
     }
     int status = 0;
     if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
@@ -113,7 +105,7 @@ int main(int argc, char** argv) {
   }
 
   const bool tty = isatty(STDERR_FILENO);
-  auto progress = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {
+  auto progress = [&](const sim::Simulator& s, const node::EpisodeRecord& r) {
     if (quiet || (!tty && r.steps % 50 != 0)) return;
     const auto& p = s.ground_truth().X_WR;
     std::fprintf(stderr, "%sstep %4d  t %6.1f s  to goal %5.2f m  mode %-12s%s",
@@ -130,18 +122,18 @@ int main(int argc, char** argv) {
               << '\n';
     return 1;
   }
-  app::LockstepOptions options;
-  std::unique_ptr<app::LiveView> live;
+  node::LockstepOptions options;
+  std::unique_ptr<report::LiveView> live;
   if (view) {
-    options.on_bus = [&](bus::Bus& b) { live = std::make_unique<app::LiveView>(b, world, view_snapshot); };
+    options.on_bus = [&](bus::Bus& b) { live = std::make_unique<report::LiveView>(b, world, view_snapshot); };
   }
-  options.observer = [&](const sim::Simulator& s, const app::EpisodeRecord& r) {
+  options.observer = [&](const sim::Simulator& s, const node::EpisodeRecord& r) {
     progress(s, r);
     if (live) live->draw(r.steps, s.last_result().t_s);
   };
   // Camera mode: a few frames as the planner saw them, for camera.png.
-  std::vector<app::CameraSnapshot> snapshots;
-  if (nav.planner.sensor == "camera")
+  std::vector<report::CameraSnapshot> snapshots;
+  if (nav.planner.sensor == sensors::SensorKind::kCamera)
     options.on_camera = [&](int step, const sensors::CameraFrame& f, const std::vector<float>& predicted) {
       if (snapshots.size() >= 4 || step % 20 != 5) return;
       snapshots.push_back({step, f.width_px, f.height_px, f.rgb, f.depth_m, predicted});
@@ -151,9 +143,9 @@ int main(int argc, char** argv) {
   options.nav = nav;
   if (!no_log) options.log_path = (fs::path(out_dir) / "run.lcmlog").string();
 
-  app::EpisodeRecord rec;
+  node::EpisodeRecord rec;
   try {
-    rec = app::run_lockstep_episode(world, seed, options);
+    rec = node::run_lockstep_episode(world, seed, options);
   } catch (const std::exception& e) {
     std::cerr << "\nactiveslam_run: " << e.what() << '\n';
     return 1;
@@ -162,30 +154,28 @@ int main(int argc, char** argv) {
   if (live) live->save_snapshot();
 
   try {
-    app::write_tum((fs::path(out_dir) / "trajectory_gt.tum").string(), rec.utime, rec.X_WR_true);
-    app::write_tum((fs::path(out_dir) / "trajectory_odom.tum").string(), rec.utime, rec.X_WR_odom);
-    app::write_tum((fs::path(out_dir) / "trajectory_slam.tum").string(), rec.est_utime,
+    report::write_tum((fs::path(out_dir) / "trajectory_gt.tum").string(), rec.utime, rec.X_WR_true);
+    report::write_tum((fs::path(out_dir) / "trajectory_odom.tum").string(), rec.utime, rec.X_WR_odom);
+    report::write_tum((fs::path(out_dir) / "trajectory_slam.tum").string(), rec.est_utime,
                    rec.X_WR_slam);
-    app::write_trajectory_png((fs::path(out_dir) / "trajectory.png").string(), world,
+    report::write_trajectory_png((fs::path(out_dir) / "trajectory.png").string(), world,
                               rec.map ? &*rec.map : nullptr, rec.X_WR_true, rec.X_WR_slam);
-    app::write_actions_png((fs::path(out_dir) / "actions.png").string(), rec.actions, rec.modes,
+    report::write_actions_png((fs::path(out_dir) / "actions.png").string(), rec.actions, rec.modes,
                            world.dt_s);
-    if (!snapshots.empty()) app::write_camera_png((fs::path(out_dir) / "camera.png").string(), snapshots);
-    app::MapQuality mq;
+    if (!snapshots.empty()) report::write_camera_png((fs::path(out_dir) / "camera.png").string(), snapshots);
+    report::MapQuality mq;
     if (rec.map) {
-      app::write_map(out_dir, *rec.map);
-      mq = app::evaluate_map(*rec.map, world, rec.X_WR_true, world.lidar.beams);
+      report::write_map(out_dir, *rec.map);
+      mq = report::evaluate_map(*rec.map, world, rec.X_WR_true, world.lidar.beams);
     }
     nlohmann::json m = {
         {"world", world.name},
         {"world_file", world.source},
         {"seed", seed},
-        {"mode", nav.planner.mode},
-        {"sensor", nav.planner.sensor},
+        {"mode", nav::to_string(nav.planner.mode)},
+        {"sensor", sensors::to_string(nav.planner.sensor)},
         {"model", !nav.planner.model.empty() ? nav.planner.model
-                  : nav.planner.sensor == "camera" ? "d3qn_camera"
-                  : nav.planner.mode == "d3qn" ? "d3qn_goal"
-                  : nav.planner.mode == "hybrid" ? nav::kHybridDefaultModel : ""},
+                                             : nav::default_model(nav.planner.mode, nav.planner.sensor)},
         {"outcome", sim::to_string(rec.outcome)},
         {"collided_with", rec.collided_with},
         {"steps", rec.steps},

@@ -13,8 +13,8 @@
 #include <thread>
 
 #include "activeslam/app/cli.hpp"
-#include "activeslam/app/outputs.hpp"
-#include "activeslam/app/sim_node.hpp"
+#include "activeslam/report/outputs.hpp"
+#include "activeslam/node/sim_node.hpp"
 #include "activeslam/bus/log.hpp"
 #include "activeslam/sim/world_io.hpp"
 
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
 
   try {
     bus::Bus bus(url);
-    app::SimNode node(bus, world, seed, realtime ? std::function<std::int64_t()>(wall_utime) : nullptr);
+    node::SimNode node(bus, world, seed, realtime ? std::function<std::int64_t()>(wall_utime) : nullptr);
     std::unique_ptr<bus::LogWriter> log;
     if (!log_path.empty()) log = std::make_unique<bus::LogWriter>(bus, log_path, wall_utime);
     const auto dt = std::chrono::microseconds(static_cast<std::int64_t>(world.dt_s * 1e6));
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
       node.step();
       record();
     }
-    if (!out_path.empty()) app::write_tum(out_path, utimes, poses);
+    if (!out_path.empty()) report::write_tum(out_path, utimes, poses);
     bus.handle(0);
     const auto& r = node.simulator().last_result();
     if (!quiet)

@@ -27,7 +27,7 @@ D3qnPlanner::D3qnPlanner(const std::string& model_path)
 
 Decision D3qnPlanner::decide(const PlanInput& in) {
   const auto t0 = std::chrono::steady_clock::now();
-  const bool camera = policy_.card().sensor == "camera";
+  const bool camera = policy_.card().sensor == sensors::SensorKind::kCamera;
   if (camera && !in.camera_scan)
     throw std::logic_error("D3qnPlanner: " + policy_.card().name +
                            " was trained on the camera, and no camera pseudo-scan came with the input");
@@ -217,34 +217,43 @@ int HybridPlanner::safe_action(const Pose2& X_MR, const std::vector<Vec2>& pts_R
   return best;  // nothing keeps clear for the whole horizon: the one that stays farthest
 }
 
+std::string default_model(PlannerMode mode, sensors::SensorKind sensor) {
+  switch (mode) {
+    case PlannerMode::kD3qn: return sensor == sensors::SensorKind::kCamera ? "d3qn_camera" : "d3qn_goal";
+    case PlannerMode::kHybrid: return kHybridDefaultModel;
+    case PlannerMode::kClassical:
+    case PlannerMode::kGoalSeeker: break;
+  }
+  return "";
+}
+
 std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
-  if (p.sensor == "camera") {
-    if (p.mode != "d3qn")
-      throw std::invalid_argument("the camera sensor drives the d3qn mode only (a network trained on "
-                                  "pseudo-scans), not '" + p.mode + "'");
-    auto planner = std::make_unique<D3qnPlanner>(p.model.empty() ? "d3qn_camera" : p.model);
-    if (planner->card().sensor != "camera")
+  const std::string model = p.model.empty() ? default_model(p.mode, p.sensor) : p.model;
+  if (p.sensor == sensors::SensorKind::kCamera) {
+    if (p.mode != PlannerMode::kD3qn)
+      throw std::invalid_argument(std::string("the camera sensor drives the d3qn mode only (a network trained on "
+                                  "pseudo-scans), not '") + to_string(p.mode) + "'");
+    auto planner = std::make_unique<D3qnPlanner>(model);
+    if (planner->card().sensor != sensors::SensorKind::kCamera)
       throw ConfigError(planner->card().card_path, "observation.sensor",
-                        planner->card().name + " was trained on the " + planner->card().sensor +
+                        planner->card().name + " was trained on the " + to_string(planner->card().sensor) +
                             "; camera mode needs a camera-trained network such as d3qn_camera");
     return planner;
   }
-  if (p.sensor != "lidar")
-    throw std::invalid_argument("unknown sensor '" + p.sensor + "' (known: lidar, camera)");
-  if (p.mode == "goal_seeker") return std::make_unique<GoalSeekerPlanner>(p.seeker);
-  if (p.mode == "d3qn") {
-    auto planner = std::make_unique<D3qnPlanner>(p.model.empty() ? "d3qn_goal" : p.model);
-    if (planner->card().sensor != "lidar")
-      throw ConfigError(planner->card().card_path, "observation.sensor",
-                        planner->card().name + " was trained on the " + planner->card().sensor +
-                            "; run it with --sensor " + planner->card().sensor);
-    return planner;
+  switch (p.mode) {
+    case PlannerMode::kGoalSeeker: return std::make_unique<GoalSeekerPlanner>(p.seeker);
+    case PlannerMode::kD3qn: {
+      auto planner = std::make_unique<D3qnPlanner>(model);
+      if (planner->card().sensor != sensors::SensorKind::kLidar)
+        throw ConfigError(planner->card().card_path, "observation.sensor",
+                          planner->card().name + " was trained on the " + to_string(planner->card().sensor) +
+                              "; run it with --sensor " + to_string(planner->card().sensor));
+      return planner;
+    }
+    case PlannerMode::kClassical: return std::make_unique<ClassicalPlanner>();
+    case PlannerMode::kHybrid: return std::make_unique<HybridPlanner>(model, p.hybrid);
   }
-  if (p.mode == "classical") return std::make_unique<ClassicalPlanner>();
-  if (p.mode == "hybrid")
-    return std::make_unique<HybridPlanner>(p.model.empty() ? kHybridDefaultModel : p.model, p.hybrid);
-  throw std::invalid_argument("unknown planner mode '" + p.mode +
-                              "' (known: d3qn, hybrid, classical, goal_seeker)");
+  throw std::logic_error("make_planner: a planner mode without a planner");
 }
 
 }  // namespace activeslam::nav

@@ -104,7 +104,7 @@ void ObservationBuilder::reset() {
 void ObservationBuilder::pool(const std::vector<Vec2>& points_F, const Pose2& X_FR,
                               float* out) {
   // The same sectors and values as min over points of hypot / clip_range_m, with the sector
-  // of each point from atan2 (the former code, kept in tests/policy/reference_observation.hpp,
+  // of each point from atan2 (the reference in tests/policy/reference_observation.hpp,
   // which observation_test holds this to, float for float): the nearest point of each sector
   // is found on squared distances, and std::atan2 runs only for points within kEdge_rad of a
   // sector's edge. Squared distances order two points differently from hypot only when their

@@ -77,9 +77,11 @@ ModelCard load_model_card(const std::string& card_path) {
       o.fail(o.field("frame_offsets"),
              "expected stack increasing whole steps from 0 (at most 1000)", o.get("frame_offsets"));
   }
-  c.sensor = o.string("sensor", "lidar");  // older cards: the lidar
-  if (c.sensor != "lidar" && c.sensor != "camera")
-    o.fail(o.field("sensor"), "expected lidar or camera", o.get("sensor"));
+  try {
+    c.sensor = sensors::parse_sensor_kind(o.string("sensor", "lidar"));  // no key: the lidar
+  } catch (const std::invalid_argument&) {
+    o.fail(o.field("sensor"), "expected " + common::enum_choices(sensors::kSensorKindNames), o.get("sensor"));
+  }
   const int expected = ObservationBuilder(c.observation).size();
   if (expected != c.observation_size)
     o.fail(o.field("size"),

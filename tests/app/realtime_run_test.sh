@@ -11,7 +11,7 @@ import json, sys
 rt = json.load(open(sys.argv[1] + "/rt/metrics.json"))
 fast = json.load(open(sys.argv[1] + "/fast/metrics.json"))
 assert rt["steps"] == 15 and fast["steps"] == 15
-# Pacing sleeps until each step's start: 14 sleeps of 0.2 s at least; not much more.
+# Pacing sleeps to each step's start: 14 sleeps of 0.2 s at least; not much more.
 assert 0.8 < rt["real_time_factor"] < 1.2, rt["real_time_factor"]
 assert fast["real_time_factor"] > 3, fast["real_time_factor"]
 print("OK: real-time factor", round(rt["real_time_factor"], 2), "paced,",

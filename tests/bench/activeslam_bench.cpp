@@ -4,7 +4,7 @@
 
 #include <chrono>
 
-#include "activeslam/app/episode.hpp"
+#include "activeslam/node/episode.hpp"
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/policy/q_policy.hpp"
 #include "activeslam/sensors/depth_net.hpp"
@@ -62,18 +62,18 @@ BENCHMARK(BM_SimStep)->Arg(90)->Arg(180)->Arg(360)->Arg(720);
 void BM_EpisodeDirect(benchmark::State& state) {
   const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
   int steps = 0;
-  for (auto _ : state) steps += app::run_direct_episode(w, 1, "dead_reckoning").steps;
+  for (auto _ : state) steps += node::run_direct_episode(w, 1, slam::EstimatorKind::kDeadReckoning).steps;
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EpisodeDirect)->Unit(benchmark::kMillisecond);
 
 void BM_EpisodeLockstepBus(benchmark::State& state) {
   const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
-  app::LockstepOptions o;
-  o.nav = app::nav_params_for(w);
-  o.nav->estimator = "dead_reckoning";
+  node::LockstepOptions o;
+  o.nav = node::nav_params_for(w);
+  o.nav->estimator = slam::EstimatorKind::kDeadReckoning;
   int steps = 0;
-  for (auto _ : state) steps += app::run_lockstep_episode(w, 1, o).steps;
+  for (auto _ : state) steps += node::run_lockstep_episode(w, 1, o).steps;
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EpisodeLockstepBus)->Unit(benchmark::kMillisecond);
@@ -108,7 +108,7 @@ BENCHMARK(BM_SlamUpdate)->Arg(10)->Arg(30)->Arg(100)->Unit(benchmark::kMilliseco
 void BM_FullStackRbpf30(benchmark::State& state) {
   const sim::WorldSpec w = sim::load_world_file(ACTIVESLAM_WORLDS_DIR "/four_static.yaml");
   double sim_s = 0;
-  for (auto _ : state) sim_s += app::run_lockstep_episode(w, 1).sim_time_s;
+  for (auto _ : state) sim_s += node::run_lockstep_episode(w, 1).sim_time_s;
   state.counters["real_time_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FullStackRbpf30)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -176,7 +176,7 @@ BENCHMARK(BM_PaperPolicyForward)->Unit(benchmark::kMicrosecond);
 
 // The shipped goal network's observation alone (5 motion-compensated frames of 72 sectors
 // from a 360-beam scan, the robot turning on the spot so every frame is re-pooled):
-// BM_ObservationPush/1 is ObservationBuilder, /0 the former per-point atan2 and hypot
+// BM_ObservationPush/1 is ObservationBuilder, /0 the reference per-point atan2 and hypot
 // (tests/policy/reference_observation.hpp), the baseline.
 void BM_ObservationPush(benchmark::State& state) {
   const sim::WorldSpec w = four_static(360);

@@ -237,7 +237,7 @@ TEST(Bus, DeliversInPublishOrderInProcess) {
     c.v_mps = i;
     bus.publish(channel::kCmdVel, c);
   }
-  EXPECT_TRUE(got.empty());  // nothing is delivered until the bus is handled
+  EXPECT_TRUE(got.empty());  // nothing is delivered before the bus is handled
   EXPECT_EQ(bus.handle_pending(), 5);
   EXPECT_EQ(got, (std::vector<double>{0, 1, 2, 3, 4}));
 }

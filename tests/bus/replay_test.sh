@@ -21,7 +21,7 @@ cat "$tmp/cut.out"
 [ $rc -eq 0 ] || fail "truncated log: exit $rc"
 grep -q "corrupt or truncated after event" "$tmp/cut.out" || fail "no truncation warning"
 
-# The replay run with another world's lidar mount no longer reproduces the estimates.
+# The replay run with another world's lidar mount does not reproduce the estimates.
 printf 'name: shifted\nroom: {width_m: 6.0, height_m: 6.0}\nrobot: {start: [0.8, 0.8, 0.785]}\ngoal: {position: [5.2, 5.2]}\nlidar: {mount: [0.05, 0.0, 0.0]}\n' > "$tmp/shifted.yaml"
 "$B/activeslam_replay" --log "$log" --world "$tmp/shifted.yaml" > "$tmp/shift.out" 2>&1; rc=$?
 cat "$tmp/shift.out"

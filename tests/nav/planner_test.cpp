@@ -58,10 +58,10 @@ TEST(HybridPlanner, RefusesBadParams) {
 // round: a network would otherwise steer on a scan shaped unlike any it was trained on.
 TEST(MakePlanner, SensorAndNetworkMustAgree) {
   PlannerParams p;
-  p.sensor = "camera";
-  p.mode = "hybrid";
+  p.sensor = sensors::SensorKind::kCamera;
+  p.mode = PlannerMode::kHybrid;
   EXPECT_THROW(make_planner(p), std::invalid_argument);
-  p.mode = "d3qn";
+  p.mode = PlannerMode::kD3qn;
   p.model = "d3qn_goal";
   try {
     make_planner(p);
@@ -70,9 +70,7 @@ TEST(MakePlanner, SensorAndNetworkMustAgree) {
     EXPECT_NE(std::string(e.what()).find("observation.sensor"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("lidar"), std::string::npos) << e.what();
   }
-  p.sensor = "sonar";
-  EXPECT_THROW(make_planner(p), std::invalid_argument);
-  p.sensor = "lidar";
+  p.sensor = sensors::SensorKind::kLidar;
   EXPECT_NE(make_planner(p), nullptr);
 }
 

@@ -126,7 +126,7 @@ TEST(Observation, ApproxAtan2IsWithinItsBoundEverywhere) {
 }
 
 // The cheaper pooling (squared distances, atan2 only at sector edges) gives the very floats
-// the former per-point atan2 and hypot gave: the shipped networks were trained on those.
+// the reference per-point atan2 and hypot give: the shipped networks were trained on those.
 TEST(Observation, MotionCompensatedPoolingMatchesThePerPointAtan2AndHypotExactly) {
   ObservationParams p;  // d3qn_goal's layout
   p.sectors = 72;

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "activeslam/app/camera_frames.hpp"
+#include "activeslam/training/camera_frames.hpp"
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/common/hash.hpp"
 #include "../common/model_files.hpp"
@@ -36,13 +36,13 @@ TEST(DepthNet, OpenCvReproducesPyTorchOnTheReferenceFrame) {
 // a network that ignored its input could not be.
 TEST(DepthNet, PredictsDepthThatTracksTheTruth) {
   DepthNet net("fcrn_depth");
-  app::DriveFramesParams dp;
+  training::DriveFramesParams dp;
   dp.frames = 8;
   dp.seed = (1ULL << 62) + 777;
   double err = 0, spread = 0, mean = 0;
   std::size_t n = 0;
   std::vector<CameraFrame> frames;
-  app::drive_frames(dp, CameraParams{}, [&](const CameraFrame& f) { frames.push_back(f); });
+  training::drive_frames(dp, CameraParams{}, [&](const CameraFrame& f) { frames.push_back(f); });
   for (const auto& f : frames)
     for (float z : f.depth_m) mean += z, ++n;
   mean /= static_cast<double>(n);

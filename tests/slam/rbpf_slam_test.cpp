@@ -7,8 +7,8 @@
 #include <fstream>
 #include <limits>
 
-#include "activeslam/app/episode.hpp"
-#include "activeslam/app/map_quality.hpp"
+#include "activeslam/node/episode.hpp"
+#include "activeslam/report/map_quality.hpp"
 #include "activeslam/nav/goal_seeker.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -25,17 +25,17 @@ sim::WorldSpec world(const char* name) {
 TEST(RbpfSlam, BeatsOdometryAndMapsThePaperWorlds) {
   for (const char* name : {"two_static", "four_static", "dynamic"}) {
     const sim::WorldSpec w = world(name);
-    const app::EpisodeRecord r = app::run_direct_episode(w, 1, "rbpf");
+    const node::EpisodeRecord r = node::run_direct_episode(w, 1, slam::EstimatorKind::kRbpf);
     EXPECT_EQ(r.outcome, sim::Outcome::kGoal) << name;
     EXPECT_LE(r.ate_rmse_m, 0.05) << name;
     EXPECT_LE(3.0 * r.ate_rmse_m, r.odom_ate_rmse_m) << name;
     ASSERT_TRUE(r.map.has_value());
-    const app::MapQuality q = app::evaluate_map(*r.map, w, r.X_WR_true, w.lidar.beams);
+    const report::MapQuality q = report::evaluate_map(*r.map, w, r.X_WR_true, w.lidar.beams);
     EXPECT_GE(q.precision, 0.9) << name;
     EXPECT_GE(q.recall, 0.9) << name;
     EXPECT_GT(q.occupied_cells, 100) << name;
     // The evaluation can fail: the same map judged against another world does.
-    const app::MapQuality wrong = app::evaluate_map(*r.map, world(std::string(name) == "two_static" ? "dynamic" : "two_static"),
+    const report::MapQuality wrong = report::evaluate_map(*r.map, world(std::string(name) == "two_static" ? "dynamic" : "two_static"),
                                                     r.X_WR_true, w.lidar.beams);
     EXPECT_LT(wrong.precision, 0.9) << name;
   }
@@ -43,8 +43,8 @@ TEST(RbpfSlam, BeatsOdometryAndMapsThePaperWorlds) {
 
 TEST(RbpfSlam, SameSeedSameEstimates) {
   const sim::WorldSpec w = world("four_static");
-  const auto a = app::run_direct_episode(w, 7, "rbpf");
-  const auto b = app::run_direct_episode(w, 7, "rbpf");
+  const auto a = node::run_direct_episode(w, 7, slam::EstimatorKind::kRbpf);
+  const auto b = node::run_direct_episode(w, 7, slam::EstimatorKind::kRbpf);
   ASSERT_EQ(a.X_WR_est.size(), b.X_WR_est.size());
   for (size_t i = 0; i < a.X_WR_est.size(); ++i) {
     ASSERT_EQ(a.X_WR_est[i].x, b.X_WR_est[i].x) << i;
@@ -199,7 +199,7 @@ namespace activeslam::slam {
 namespace {
 
 // A kidnapped robot: carried to another place, its odometry restarting there (a jump,
-// ignored). The scans no longer fit the map; the filter must not run away with them.
+// ignored). The scans then do not fit the map; the filter must not run away with them.
 TEST(RbpfSlam, AKidnappedRobotDoesNotMakeTheMapRunAway) {
   const sim::WorldSpec w = world("four_static");
   RbpfSlam slam(RbpfParams{}, 1);

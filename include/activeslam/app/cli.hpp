@@ -11,7 +11,10 @@
 #include <optional>
 #include <string>
 
-#include "activeslam/app/nav_node.hpp"
+#include <map>
+
+#include "activeslam/node/episode.hpp"
+#include "activeslam/node/nav_node.hpp"
 #include "activeslam/sim/world_io.hpp"
 
 namespace activeslam::app {
@@ -42,33 +45,40 @@ inline std::optional<sim::WorldSpec> load_world_or_report(const std::string& arg
   }
 }
 
-/// Adds --estimator and --slam-config (and --seed unless `with_seed` is false) for `params`.
+/// An option's value read into an enum through its table of names (common::EnumNames).
+template <class E, std::size_t N>
+CLI::Option* add_enum_option(CLI::App& cli, const std::string& name, E& value,
+                             const common::EnumNames<E, N>& names, const std::string& help) {
+  std::map<std::string, E> by_name;
+  for (const auto& [v, n] : names) by_name.emplace(n, v);
+  return cli.add_option(name, value, help)
+      ->transform(CLI::CheckedTransformer(by_name))
+      ->default_str(common::enum_name(names, value));
+}
+
+/// Adds the navigation stack's options (--estimator, --slam-config, --mode, --model, --sensor,
+/// --depth-model, --hybrid-avoid-m, and --seed unless `with_seed` is false) for `params`.
 struct NavOptions {
   std::string slam_config;
-  void add_to(CLI::App& cli, NavParams& params, bool with_seed = true) {
+  void add_to(CLI::App& cli, node::NavParams& params, bool with_seed = true) {
     if (with_seed)
       cli.add_option("--seed", params.seed, "seed of the particle filter")->capture_default_str();
-    cli.add_option("--estimator", params.estimator, "rbpf (FastSLAM) or dead_reckoning")
-        ->check(CLI::IsMember({"rbpf", "dead_reckoning"}))
-        ->capture_default_str();
+    add_enum_option(cli, "--estimator", params.estimator, slam::kEstimatorKindNames,
+                    "rbpf (FastSLAM) or dead_reckoning");
     cli.add_option("--slam-config", slam_config,
                    "particle filter settings (YAML; docs/slam.yaml lists every key)");
     // The command-line default: the best mode on the evaluation (README, the headline table).
-    params.planner.mode = "d3qn";
-    cli.add_option("--mode", params.planner.mode,
-                   "planner: d3qn (the goal-directed D3QN), hybrid (A* path + the paper-reward "
-                   "D3QN near obstacles), classical (A* + DWA) or goal_seeker (reactive)")
-        ->check(CLI::IsMember({"d3qn", "hybrid", "classical", "goal_seeker"}))
-        ->capture_default_str();
+    params.planner.mode = nav::PlannerMode::kD3qn;
+    add_enum_option(cli, "--mode", params.planner.mode, nav::kPlannerModeNames,
+                    "planner: d3qn (the goal-directed D3QN), hybrid (A* path + the paper-reward "
+                    "D3QN near obstacles), classical (A* + DWA) or goal_seeker (reactive)");
     cli.add_option("--model", params.planner.model,
                    "network: models/NAME.onnx, its card, or NAME (default d3qn_goal for d3qn, "
                    "d3qn_avoid for hybrid)");
-    cli.add_option("--sensor", params.planner.sensor,
-                   "what the planner's obstacles come from: lidar, or camera (depth predicted "
-                   "from RGB by the FCRN, its pseudo-scan fed to a camera-trained D3QN; d3qn "
-                   "mode only; SLAM keeps the lidar)")
-        ->check(CLI::IsMember({"lidar", "camera"}))
-        ->capture_default_str();
+    add_enum_option(cli, "--sensor", params.planner.sensor, sensors::kSensorKindNames,
+                    "what the planner's obstacles come from: lidar, or camera (depth predicted "
+                    "from RGB by the FCRN, its pseudo-scan fed to a camera-trained D3QN; d3qn "
+                    "mode only; SLAM keeps the lidar)");
     cli.add_option("--depth-model", params.depth_model,
                    "camera: the depth network, models/NAME.onnx, its card, or NAME")
         ->capture_default_str();
@@ -80,7 +90,7 @@ struct NavOptions {
   /// ..." and returns false when it cannot be used.
   /// Also loads the planner once (its model), printing "<tool>: cannot use the planner: ..."
   /// and returning false for a missing, corrupt or mismatched model.
-  bool apply(NavParams& params, const char* tool) const {
+  bool apply(node::NavParams& params, const char* tool) const {
     if (!slam_config.empty()) {
       try {
         params.slam = slam::load_rbpf_params(slam_config, params.slam);
@@ -92,11 +102,12 @@ struct NavOptions {
     try {
       nav::make_planner(params.planner);
     } catch (const std::exception& e) {
-      std::cerr << tool << ": cannot use the planner (--mode " << params.planner.mode
-                << (params.planner.sensor == "camera" ? ", --sensor camera" : "") << "): " << e.what() << '\n';
+      std::cerr << tool << ": cannot use the planner (--mode " << nav::to_string(params.planner.mode)
+                << (params.planner.sensor == sensors::SensorKind::kCamera ? ", --sensor camera" : "") << "): "
+                << e.what() << '\n';
       return false;
     }
-    if (params.planner.sensor == "camera") {
+    if (params.planner.sensor == sensors::SensorKind::kCamera) {
       try {
         sensors::DepthNet(params.depth_model).check_camera(sensors::Camera{sensors::CameraParams{}});
       } catch (const std::exception& e) {
@@ -106,6 +117,13 @@ struct NavOptions {
       }
     }
     return true;
+  }
+  /// `chosen` for `world` (node::nav_params_for), the --slam-config file layered over the
+  /// world's SLAM settings as it is over the defaults without a world.
+  node::NavParams for_world(const sim::WorldSpec& world, const node::NavParams& chosen) const {
+    node::NavParams p = node::nav_params_for(world, chosen);
+    if (!slam_config.empty()) p.slam = slam::load_rbpf_params(slam_config, p.slam);
+    return p;
   }
 };
 

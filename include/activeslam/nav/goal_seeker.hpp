@@ -1,8 +1,7 @@
 #pragma once
 // A reactive goal-seeking controller: steer toward the goal along the freest corridor the
-// lidar shows, slow down near obstacles, turn in place when boxed in. It is the stand-in
-// planner until the learned policy and the map-based planner land, and the fallback they
-// are compared against. Uses only what a real robot has: a scan, a pose estimate, the goal.
+// lidar shows, slow down near obstacles, turn in place when boxed in. It is the goal_seeker
+// mode, the simplest baseline the learned and map-based planners are compared against. Uses only what a real robot has: a scan, a pose estimate, the goal.
 
 #include <vector>
 

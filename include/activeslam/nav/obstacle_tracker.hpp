@@ -30,7 +30,7 @@ struct ObstacleTrackerParams {
 struct TrackedObstacle {
   int id = 0;
   Vec2 centre_M;                ///< mean of the latest cluster's returns, map frame
-  Vec2 velocity_M_mps;          ///< zero until the track spans min_span_s
+  Vec2 velocity_M_mps;          ///< zero while the track spans less than min_span_s
   std::vector<Vec2> points_M;   ///< the latest cluster's returns
   bool moving = false;          ///< speed at least moving_speed_mps
 };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "activeslam/common/enum_names.hpp"
 #include "activeslam/common/pose2.hpp"
 #include "activeslam/nav/dwa.hpp"
 #include "activeslam/nav/goal_seeker.hpp"
@@ -15,6 +16,7 @@
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/policy/q_policy.hpp"
 #include "activeslam/sensors/lidar.hpp"
+#include "activeslam/sensors/sensor_kind.hpp"
 
 namespace activeslam::nav {
 
@@ -139,21 +141,41 @@ class HybridPlanner : public Planner {
 };
 
 /// The hybrid mode's avoidance network: the paper-reward D3QN its rollout check was tuned
-/// with (the earlier d3qn_paper; the later one drops the hybrid's dynamic world to 94%).
+/// with (with d3qn_paper instead, the hybrid reaches 94% in the dynamic world).
 constexpr const char* kHybridDefaultModel = "d3qn_avoid";
 
+enum class PlannerMode {
+  kD3qn,        ///< the goal-directed D3QN end to end
+  kHybrid,      ///< A* on the SLAM map, the paper-reward D3QN near obstacles
+  kClassical,   ///< A* on the inflated map + DWA
+  kGoalSeeker,  ///< the reactive goal seeker
+};
+
+inline constexpr common::EnumNames<PlannerMode, 4> kPlannerModeNames{{{PlannerMode::kD3qn, "d3qn"},
+                                                                      {PlannerMode::kHybrid, "hybrid"},
+                                                                      {PlannerMode::kClassical, "classical"},
+                                                                      {PlannerMode::kGoalSeeker, "goal_seeker"}}};
+inline const char* to_string(PlannerMode m) { return common::enum_name(kPlannerModeNames, m); }
+/// Throws std::invalid_argument for an unknown name.
+inline PlannerMode parse_planner_mode(const std::string& s) {
+  return common::parse_enum(kPlannerModeNames, s, "planner mode");
+}
+
+/// The network a mode runs when none is named: d3qn_goal (d3qn), d3qn_camera (d3qn on the
+/// camera), kHybridDefaultModel (hybrid); "" for the modes without one.
+std::string default_model(PlannerMode mode, sensors::SensorKind sensor);
+
 struct PlannerParams {
-  std::string mode = "goal_seeker";  ///< d3qn | hybrid | classical | goal_seeker
-  /// lidar, or camera: the d3qn mode on a camera-trained network (default d3qn_camera),
-  /// fed the pseudo-scan of the predicted depth (SLAM keeps the lidar).
-  std::string sensor = "lidar";
-  std::string model;          ///< d3qn: the goal network (default d3qn_goal); hybrid: the
-                              ///< avoidance network (default kHybridDefaultModel)
+  PlannerMode mode = PlannerMode::kGoalSeeker;
+  /// kCamera: the d3qn mode on a camera-trained network (default d3qn_camera), fed the
+  /// pseudo-scan of the predicted depth (SLAM keeps the lidar).
+  sensors::SensorKind sensor = sensors::SensorKind::kLidar;
+  std::string model;          ///< the network; empty: default_model(mode, sensor)
   GoalSeekerParams seeker;
   HybridParams hybrid;
 };
 
-/// Throws std::invalid_argument for an unknown mode, ConfigError for a bad model.
+/// Throws std::invalid_argument for a sensor the mode cannot use, ConfigError for a bad model.
 std::unique_ptr<Planner> make_planner(const PlannerParams& p);
 
 }  // namespace activeslam::nav

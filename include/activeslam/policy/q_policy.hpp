@@ -14,6 +14,7 @@
 
 #include "activeslam/policy/actions.hpp"
 #include "activeslam/policy/observation.hpp"
+#include "activeslam/sensors/sensor_kind.hpp"
 
 namespace activeslam::policy {
 
@@ -27,7 +28,7 @@ struct ModelCard {
   ObservationParams observation;
   /// What the scan in the observation comes from: "lidar", or "camera" (the pseudo-scan of
   /// a depth image over the camera's field of view: sensors::pseudo_scan).
-  std::string sensor = "lidar";
+  sensors::SensorKind sensor = sensors::SensorKind::kLidar;
   std::vector<Action> actions;     ///< must equal kActions
   std::string card_path;
 };

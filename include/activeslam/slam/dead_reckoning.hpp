@@ -2,7 +2,7 @@
 // Odometry-only pose estimation: the robot's pose in the map is the start pose composed with
 // the odometry, and its covariance grows by the linearised odometry motion model (the EKF
 // prediction step of Probabilistic Robotics, ch. 7, with the model of Table 5.6). It is the
-// estimator until the particle filter lands, and the baseline that SLAM must beat.
+// baseline that SLAM must beat (--estimator dead_reckoning).
 
 #include <array>
 #include <cstdint>

@@ -19,7 +19,7 @@ struct RbpfParams {
   double resample_ess = 0.5;                 ///< resample when ESS/N falls below this
   double resolution_m = 0.05;                ///< grid cell size
   double localize_lin_m = 0.2;               ///< filter update after this much travel ...
-  double localize_ang_rad = 0.17;            ///< ... or this much turning (MRPT: idle until then)
+  double localize_ang_rad = 0.17;            ///< ... or this much turning (MRPT stays idle below both)
   double insert_lin_m = 0.3;                 ///< map insertion after this much travel ...
   double insert_ang_rad = 0.35;              ///< ... or this much turning
   // Scan matching (ICP against each particle's grid) of the optimal proposal.
@@ -65,7 +65,7 @@ class RbpfSlam : public PoseEstimator {
   RbpfSlam(const RbpfParams& params, std::uint64_t seed);
   ~RbpfSlam() override;
 
-  std::string name() const override { return "rbpf"; }
+  EstimatorKind kind() const override { return EstimatorKind::kRbpf; }
   void initialize(const Pose2& X_MR) override;
   bool initialized() const override;
   /// The weighted mean of the particles, with the odometry since the last filter update

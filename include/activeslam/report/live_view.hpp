@@ -9,7 +9,7 @@
 #include "activeslam/bus/bus.hpp"
 #include "activeslam/sim/world_spec.hpp"
 
-namespace activeslam::app {
+namespace activeslam::report {
 
 /// Opens and closes a test window; false (or an abort from Qt) when there is no display.
 bool can_open_window();
@@ -29,4 +29,4 @@ class LiveView {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace activeslam::app
+}  // namespace activeslam::report

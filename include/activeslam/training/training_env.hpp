@@ -15,7 +15,7 @@
 #include "activeslam/sim/random_world.hpp"
 #include "activeslam/sim/simulator.hpp"
 
-namespace activeslam::app {
+namespace activeslam::training {
 
 struct TrainingEnvParams {
   std::string world;                 ///< world file or name; empty: a random world per episode
@@ -64,4 +64,4 @@ class TrainingEnv {
   bool over_ = true;
 };
 
-}  // namespace activeslam::app
+}  // namespace activeslam::training

@@ -1,11 +1,11 @@
-#include "activeslam/app/nav_node.hpp"
+#include "activeslam/node/nav_node.hpp"
 
 #include <algorithm>
 #include <iostream>
 
 #include "activeslam/bus/channels.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
 namespace ch = bus::channel;
 
@@ -22,15 +22,16 @@ bool old_news(std::int64_t utime, std::int64_t last_utime, bool accept_clock_res
 }  // namespace
 
 std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
-  if (p.estimator == "rbpf") {
-    slam::RbpfParams sp = p.slam;
-    sp.X_RL = p.X_RL;
-    return std::make_unique<slam::RbpfSlam>(sp, p.seed);
+  switch (p.estimator) {
+    case slam::EstimatorKind::kRbpf: {
+      slam::RbpfParams sp = p.slam;
+      sp.X_RL = p.X_RL;
+      return std::make_unique<slam::RbpfSlam>(sp, p.seed);
+    }
+    case slam::EstimatorKind::kDeadReckoning:
+      return std::make_unique<slam::DeadReckoningEstimator>(p.odometry_noise);
   }
-  if (p.estimator == "dead_reckoning")
-    return std::make_unique<slam::DeadReckoningEstimator>(p.odometry_noise);
-  throw std::invalid_argument("unknown estimator '" + p.estimator +
-                              "' (known: rbpf, dead_reckoning)");
+  throw std::logic_error("make_estimator: an estimator kind without an estimator");
 }
 
 // --- SLAM --------------------------------------------------------------------------------
@@ -128,7 +129,7 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
     pose_ = m;
     maybe_tick();
   });
-  if (params_.planner.sensor == "camera") {
+  if (params_.planner.sensor == sensors::SensorKind::kCamera) {
     depth_ = std::make_unique<sensors::DepthNet>(params_.depth_model);
     bus_.subscribe<activeslam::camera_image_t>(params_.channels.camera, [this](const activeslam::camera_image_t& m) {
       image_ = m;
@@ -221,4 +222,4 @@ bool PlannerNode::check_inputs() {
   return true;
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

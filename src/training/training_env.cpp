@@ -1,11 +1,11 @@
-#include "activeslam/app/training_env.hpp"
+#include "activeslam/training/training_env.hpp"
 
 #include <stdexcept>
 
 #include "activeslam/sim/world_io.hpp"
 #include "activeslam/sim/world_validate.hpp"
 
-namespace activeslam::app {
+namespace activeslam::training {
 
 TrainingEnv::TrainingEnv(const TrainingEnvParams& params)
     : p_(params), builder_(params.observation) {
@@ -91,4 +91,4 @@ EnvStep TrainingEnv::step(int index) {
   return s;
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::training

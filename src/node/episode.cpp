@@ -1,4 +1,4 @@
-#include "activeslam/app/episode.hpp"
+#include "activeslam/node/episode.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,18 +6,18 @@
 #include <stdexcept>
 #include <thread>
 
-#include "activeslam/app/metrics.hpp"
-#include "activeslam/app/sim_node.hpp"
+#include "activeslam/report/metrics.hpp"
+#include "activeslam/node/sim_node.hpp"
 #include "activeslam/bus/log.hpp"
 #include "activeslam/common/hash.hpp"
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/nav/planner.hpp"
 #include "activeslam/slam/dead_reckoning.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
-NavParams nav_params_for(const sim::WorldSpec& world) {
-  NavParams p;
+NavParams nav_params_for(const sim::WorldSpec& world, NavParams chosen) {
+  NavParams& p = chosen;
   p.planner.seeker.robot_radius_m = world.robot.radius_m;
   p.odometry_noise = world.odometry;
   p.X_RL = world.lidar.X_RL;
@@ -101,7 +101,7 @@ namespace {
 // Fills the estimation side of a record: estimates are at the utimes of steps 0..n-1.
 void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& est,
                    const slam::PoseEstimator& estimator) {
-  rec.estimator = estimator.name();
+  rec.estimator = slam::to_string(estimator.kind());
   for (const auto& e : est) {
     rec.est_utime.push_back(e.utime);
     rec.X_WR_est.push_back(e.X_MR);
@@ -110,15 +110,15 @@ void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& es
                            rec.X_WR_true.begin() + std::min(rec.X_WR_true.size(), est.size()));
   std::vector<Pose2> odom(rec.X_WR_odom.begin(),
                           rec.X_WR_odom.begin() + std::min(rec.X_WR_odom.size(), est.size()));
-  rec.ate_online_rmse_m = position_rmse_m(rec.X_WR_est, truth);
+  rec.ate_online_rmse_m = report::position_rmse_m(rec.X_WR_est, truth);
   if (!rec.X_WR_est.empty() && truth.size() == rec.X_WR_est.size())
     rec.final_pose_error_m = std::hypot(rec.X_WR_est.back().x - truth.back().x,
                                         rec.X_WR_est.back().y - truth.back().y);
-  rec.odom_ate_rmse_m = position_rmse_m(odom, truth);
+  rec.odom_ate_rmse_m = report::position_rmse_m(odom, truth);
   if (const auto* rbpf = dynamic_cast<const slam::RbpfSlam*>(&estimator)) {
     for (const auto& [t, p] : rbpf->most_likely_trajectory()) rec.X_WR_slam.push_back(p);
-    rec.ate_rmse_m = position_rmse_m(rec.X_WR_slam, truth);
-    rec.slam_update_ms_median = median(rbpf->stats().update_ms);
+    rec.ate_rmse_m = report::position_rmse_m(rec.X_WR_slam, truth);
+    rec.slam_update_ms_median = report::median(rbpf->stats().update_ms);
   } else {
     rec.X_WR_slam = rec.X_WR_est;
     rec.ate_rmse_m = rec.ate_online_rmse_m;
@@ -127,14 +127,14 @@ void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& es
 }
 
 void add_planner(EpisodeRecord& rec, const nav::Planner& planner) {
-  if (!planner.forward_us().empty()) rec.policy_forward_us_median = median(planner.forward_us());
+  if (!planner.forward_us().empty()) rec.policy_forward_us_median = report::median(planner.forward_us());
 }
 
 }  // namespace
 
 EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
-                                 const std::string& estimator, const StepObserver& observer,
-                                 const std::string& mode) {
+                                 slam::EstimatorKind estimator, const StepObserver& observer,
+                                 nav::PlannerMode mode) {
   sim::Simulator sim(world, seed);
   NavParams params = nav_params_for(world);
   params.estimator = estimator;
@@ -180,7 +180,7 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   }
   NavParams nav = options.nav ? *options.nav : nav_params_for(world);
   if (!options.nav) nav.seed = seed;
-  if (nav.planner.sensor == "camera") sim_node.enable_camera(sensors::CameraParams{});
+  if (nav.planner.sensor == sensors::SensorKind::kCamera) sim_node.enable_camera(sensors::CameraParams{});
   NavNode nav_node(bus, nav);
   const sim::Simulator& sim = sim_node.simulator();
   if (options.on_bus) options.on_bus(bus);
@@ -213,4 +213,4 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   return out;
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

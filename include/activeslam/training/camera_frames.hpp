@@ -8,7 +8,7 @@
 
 #include "activeslam/sensors/camera.hpp"
 
-namespace activeslam::app {
+namespace activeslam::training {
 
 struct DriveFramesParams {
   int frames = 1000;
@@ -23,4 +23,4 @@ struct DriveFramesParams {
 void drive_frames(const DriveFramesParams& params, const sensors::CameraParams& camera,
                   const std::function<void(const sensors::CameraFrame&)>& sink);
 
-}  // namespace activeslam::app
+}  // namespace activeslam::training

@@ -9,9 +9,10 @@
 
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/common/pose2.hpp"
+#include "activeslam/nav/planner.hpp"
 #include "activeslam/nav/safety.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
 struct RobotConfig {
   std::string source;                                   ///< the file it was read from
@@ -21,7 +22,7 @@ struct RobotConfig {
   Pose2 X_RL;                        ///< lidar mount in base_link: [x_m, y_m, yaw_rad]
   Pose2 X_MR_start;                  ///< the robot's pose at start, defining the map frame
   nav::SafetyParams safety;          ///< limits and stop distance
-  std::string mode = "d3qn";         ///< planner: d3qn | hybrid | classical | goal_seeker
+  nav::PlannerMode mode = nav::PlannerMode::kD3qn;
   std::string model;                 ///< network (default d3qn_goal / d3qn_avoid)
   std::string slam_config;           ///< FastSLAM settings file (docs/slam.yaml), or defaults
   std::uint64_t seed = 1;            ///< the particle filter's
@@ -39,4 +40,4 @@ RobotConfig load_robot_config(const std::string& path);
 RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& source,
                                const std::string& base_dir = ".");
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

@@ -1,11 +1,11 @@
-#include "activeslam/app/map_quality.hpp"
+#include "activeslam/report/map_quality.hpp"
 
 #include <cmath>
 #include <set>
 
 #include "activeslam/sim/static_geometry.hpp"
 
-namespace activeslam::app {
+namespace activeslam::report {
 
 MapQuality evaluate_map(const slam::OccupancyGrid& m, const sim::WorldSpec& world,
                         const std::vector<Pose2>& X_WR_true, int beams) {
@@ -72,4 +72,4 @@ MapQuality evaluate_map(const slam::OccupancyGrid& m, const sim::WorldSpec& worl
   return q;
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::report

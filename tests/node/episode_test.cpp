@@ -1,10 +1,10 @@
 // The stand-in planner end to end on the paper's worlds.
 #include <gtest/gtest.h>
 
-#include "activeslam/app/episode.hpp"
+#include "activeslam/node/episode.hpp"
 #include "activeslam/sim/world_io.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 namespace {
 
 TEST(Episode, GoalSeekerReachesEveryPaperGoalWithPerfectOdometry) {
@@ -55,4 +55,4 @@ TEST(Episode, LockstepOverTheBusGivesTheDirectTrajectory) {
 }
 
 }  // namespace
-}  // namespace activeslam::app
+}  // namespace activeslam::node

@@ -1,4 +1,4 @@
-#include "activeslam/app/training_env.hpp"
+#include "activeslam/training/training_env.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace activeslam::app {
+namespace activeslam::training {
 namespace {
 
 // Straight at the goal of an empty room: the goal reward ends the episode there, the paper
@@ -215,4 +215,4 @@ TEST(TrainingEnv, PersonClearanceTermPenalisesANearPersonNotAFarOne) {
 }
 
 }  // namespace
-}  // namespace activeslam::app
+}  // namespace activeslam::training

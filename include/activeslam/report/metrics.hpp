@@ -7,7 +7,7 @@
 
 #include "activeslam/common/pose2.hpp"
 
-namespace activeslam::app {
+namespace activeslam::report {
 
 /// Root mean square of the position differences over the common length (0 when empty).
 inline double position_rmse_m(const std::vector<Pose2>& a, const std::vector<Pose2>& b) {
@@ -34,4 +34,4 @@ inline double percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::report

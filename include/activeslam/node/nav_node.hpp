@@ -22,11 +22,11 @@
 #include "activeslam/slam/dead_reckoning.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
 struct NavParams {
   nav::PlannerParams planner;               ///< mode, model, goal-seeker settings
-  std::string estimator = "rbpf";          ///< rbpf (FastSLAM) | dead_reckoning
+  slam::EstimatorKind estimator = slam::EstimatorKind::kRbpf;
   slam::RbpfParams slam;                   ///< for rbpf
   double map_rate_hz = 1.0;                ///< MAP publishing rate, in sensor time
   std::uint64_t seed = 1;                  ///< seeds the particle filter
@@ -46,13 +46,13 @@ struct NavParams {
   /// that restarted its clock; go on with the map instead of waiting for time to catch up.
   bool accept_clock_restart = false;
   bus::channel::Names channels;             ///< the channels it reads and writes
-  /// Camera mode (planner.sensor camera): the depth network that turns CAMERA frames into
+  /// Camera mode (planner.sensor kCamera): the depth network that turns CAMERA frames into
   /// the pseudo-scan the planner steers on, and the pseudo-scan's settings.
   std::string depth_model = "fcrn_depth";
   sensors::PseudoScanParams pseudo_scan;
 };
 
-/// The estimator NavParams asks for. Throws std::invalid_argument on an unknown name.
+/// The estimator NavParams asks for.
 std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& params);
 
 class SlamNode {
@@ -148,4 +148,4 @@ class NavNode {
   PlannerNode planner_;
 };
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

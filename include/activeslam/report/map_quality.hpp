@@ -7,7 +7,7 @@
 #include "activeslam/sim/world_spec.hpp"
 #include "activeslam/slam/occupancy_grid.hpp"
 
-namespace activeslam::app {
+namespace activeslam::report {
 
 struct MapQuality {
   double precision = 0.0;  ///< occupied map cells within one cell of a true surface or inside
@@ -26,4 +26,4 @@ MapQuality evaluate_map(const slam::OccupancyGrid& map, const sim::WorldSpec& wo
 /// Occupied: at least map_server's occupied_thresh (0.65).
 constexpr int kOccupiedValue = 65;
 
-}  // namespace activeslam::app
+}  // namespace activeslam::report

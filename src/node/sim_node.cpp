@@ -1,8 +1,8 @@
-#include "activeslam/app/sim_node.hpp"
+#include "activeslam/node/sim_node.hpp"
 
 #include "activeslam/bus/channels.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
 namespace ch = bus::channel;
 
@@ -86,4 +86,4 @@ void SimNode::publish_event(std::int8_t type, const std::string& detail) {
   bus_.publish(ch::kEvent, e);
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

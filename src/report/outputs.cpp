@@ -1,6 +1,6 @@
-#include "activeslam/app/outputs.hpp"
+#include "activeslam/report/outputs.hpp"
 
-#include "activeslam/app/live_view.hpp"
+#include "activeslam/report/live_view.hpp"
 #include "activeslam/bus/channels.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -15,7 +15,7 @@
 #include <iomanip>
 #include <stdexcept>
 
-namespace activeslam::app {
+namespace activeslam::report {
 
 void write_tum(const std::string& path, const std::vector<std::int64_t>& utime,
                const std::vector<Pose2>& poses) {
@@ -354,4 +354,4 @@ void LiveView::save_snapshot() const {
     throw std::runtime_error("cannot write " + impl_->snapshot);
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::report

@@ -1,4 +1,4 @@
-#include "activeslam/app/robot_config.hpp"
+#include "activeslam/node/robot_config.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include "../common/yaml_reader.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
 namespace fs = std::filesystem;
 
@@ -55,9 +55,11 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
   if (r.has("planner")) {
     common::MapReader p = r.map("planner");
     p.expect_keys({"mode", "model"});
-    c.mode = p.string("mode", c.mode);
-    if (c.mode != "d3qn" && c.mode != "hybrid" && c.mode != "classical" && c.mode != "goal_seeker")
-      p.fail("planner.mode", "expected d3qn, hybrid, classical or goal_seeker", p.get("mode"));
+    try {
+      c.mode = nav::parse_planner_mode(p.string("mode", nav::to_string(c.mode)));
+    } catch (const std::invalid_argument&) {
+      p.fail("planner.mode", "expected " + common::enum_choices(nav::kPlannerModeNames), p.get("mode"));
+    }
     // A path is taken from the file's folder; a bare name (d3qn_goal) the loader finds in models/.
     c.model = p.string("model", c.model);
     if (c.model.find('/') != std::string::npos) c.model = relative_to(c.model, base_dir);
@@ -109,4 +111,4 @@ RobotConfig load_robot_config(const std::string& path) {
                                                 : fs::path(path).parent_path().string());
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

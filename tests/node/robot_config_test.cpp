@@ -1,6 +1,6 @@
 // robot.yaml: the documented example is what the defaults are; bad settings are refused
 // naming the file, line, field and value.
-#include "activeslam/app/robot_config.hpp"
+#include "activeslam/node/robot_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "activeslam/common/config_error.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 namespace {
 
 std::string error_of(const std::string& yaml) {
@@ -71,7 +71,7 @@ channels: {scan: ODOM, odom: WHEEL_ODOM, cmd_vel: KOBUKI_CMD}
   EXPECT_EQ(c.X_MR_start.yaw, 0.5);
   EXPECT_EQ(c.safety.max_accel_mps2, 0.5);
   EXPECT_EQ(c.safety.stop_distance_m, 0.1);
-  EXPECT_EQ(c.mode, "hybrid");
+  EXPECT_EQ(c.mode, nav::PlannerMode::kHybrid);
   EXPECT_EQ(c.model, "/cfg/nets/mine.onnx");
   EXPECT_EQ(c.slam_config, "/cfg/slam.yaml");
   EXPECT_EQ(c.seed, 4u);
@@ -110,4 +110,4 @@ TEST(RobotConfig, RefusesBadSettingsByName) {
 }
 
 }  // namespace
-}  // namespace activeslam::app
+}  // namespace activeslam::node

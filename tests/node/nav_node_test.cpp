@@ -2,10 +2,10 @@
 // and stops the robot when its inputs go stale.
 #include <gtest/gtest.h>
 
-#include "activeslam/app/nav_node.hpp"
+#include "activeslam/node/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 namespace {
 
 namespace ch = bus::channel;
@@ -113,9 +113,9 @@ TEST(NavNode, StaleInputsStopTheRobotAndFreshOnesResume) {
 }
 
 }  // namespace
-}  // namespace activeslam::app
+}  // namespace activeslam::node
 
-namespace activeslam::app {
+namespace activeslam::node {
 namespace {
 
 namespace ch = bus::channel;
@@ -168,7 +168,7 @@ struct D3qnRig {
   bus::Bus b{bus::kInProcessUrl};
   PlannerNode planner{b, [] {
                         NavParams p;
-                        p.planner.mode = "d3qn";
+                        p.planner.mode = nav::PlannerMode::kD3qn;
                         return p;
                       }()};
   std::vector<std::vector<float>> q;
@@ -254,7 +254,7 @@ TEST(PlannerNode, WithoutTheStepsOdometryNoCommandGoesOut) {
 TEST(SlamNode, PublishesAPoseForEveryStepAndAMapOncePerSecond) {
   bus::Bus b(bus::kInProcessUrl);
   NavParams p;
-  p.estimator = "dead_reckoning";  // no map: MAP stays silent
+  p.estimator = slam::EstimatorKind::kDeadReckoning;  // no map: MAP stays silent
   SlamNode slam(b, p);
   int poses = 0, maps = 0;
   b.subscribe<activeslam::pose_estimate_t>(ch::kPose, [&](const auto&) { ++poses; });
@@ -295,4 +295,4 @@ TEST(SlamNode, PublishesAPoseForEveryStepAndAMapOncePerSecond) {
 }
 
 }  // namespace
-}  // namespace activeslam::app
+}  // namespace activeslam::node

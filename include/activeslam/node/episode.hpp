@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "activeslam/app/nav_node.hpp"
+#include "activeslam/node/nav_node.hpp"
 #include "activeslam/common/pose2.hpp"
 #include "activeslam/sim/simulator.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
 struct EpisodeRecord {
   std::string world;
@@ -50,14 +50,16 @@ struct EpisodeRecord {
 /// Called after every step (for progress lines); may be empty.
 using StepObserver = std::function<void(const sim::Simulator&, const EpisodeRecord&)>;
 
-/// The navigation settings that go with a world (lidar mount, robot size, noise model).
-NavParams nav_params_for(const sim::WorldSpec& world);
+/// The navigation settings for a world: `chosen` (planner, estimator, sensor, models, SLAM
+/// settings, seed) with what the world fixes put in: the lidar mount, the robot's size, the
+/// odometry noise model and the SLAM insertion range (the lidar's).
+NavParams nav_params_for(const sim::WorldSpec& world, NavParams chosen = {});
 
 /// Simulator, estimator and goal seeker called directly: the reference for the bus.
 EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
-                                 const std::string& estimator = "rbpf",
+                                 slam::EstimatorKind estimator = slam::EstimatorKind::kRbpf,
                                  const StepObserver& observer = {},
-                                 const std::string& mode = "goal_seeker");
+                                 nav::PlannerMode mode = nav::PlannerMode::kGoalSeeker);
 
 struct LockstepOptions {
   std::optional<NavParams> nav;  ///< default: nav_params_for(world), seeded with the run's seed
@@ -77,4 +79,4 @@ struct LockstepOptions {
 EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t seed,
                                    const LockstepOptions& options = {});
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

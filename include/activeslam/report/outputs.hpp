@@ -9,7 +9,7 @@
 #include "activeslam/sim/world_spec.hpp"
 #include "activeslam/slam/occupancy_grid.hpp"
 
-namespace activeslam::app {
+namespace activeslam::report {
 
 /// TUM trajectory format (timestamp_s x y z qx qy qz qw), as read by evo.
 /// Throws std::runtime_error naming the file when it cannot be written.
@@ -48,4 +48,4 @@ struct CameraSnapshot {
 void write_camera_png(const std::string& path, const std::vector<CameraSnapshot>& frames,
                       double depth_max_m = 6.0);
 
-}  // namespace activeslam::app
+}  // namespace activeslam::report

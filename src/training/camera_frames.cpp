@@ -1,4 +1,4 @@
-#include "activeslam/app/camera_frames.hpp"
+#include "activeslam/training/camera_frames.hpp"
 
 #include <stdexcept>
 
@@ -7,7 +7,7 @@
 #include "activeslam/sim/random_world.hpp"
 #include "activeslam/sim/simulator.hpp"
 
-namespace activeslam::app {
+namespace activeslam::training {
 
 void drive_frames(const DriveFramesParams& p, const sensors::CameraParams& camera,
                   const std::function<void(const sensors::CameraFrame&)>& sink) {
@@ -42,4 +42,4 @@ void drive_frames(const DriveFramesParams& p, const sensors::CameraParams& camer
   }
 }
 
-}  // namespace activeslam::app
+}  // namespace activeslam::training

@@ -10,7 +10,7 @@
 #include "activeslam/bus/bus.hpp"
 #include "activeslam/sim/simulator.hpp"
 
-namespace activeslam::app {
+namespace activeslam::node {
 
 class SimNode {
  public:
@@ -61,4 +61,4 @@ class SimNode {
   bool started_ = false;
 };
 
-}  // namespace activeslam::app
+}  // namespace activeslam::node

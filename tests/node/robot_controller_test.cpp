@@ -1,0 +1,190 @@
+// node::RobotController, driven by a fake clock on the in-process bus: the guarantees
+// activeslam_robot gives whatever the planner asks (watchdog, arrival, emergency stop,
+// limits, shutdown).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <limits>
+
+#include "activeslam/bus/channels.hpp"
+#include "activeslam/bus/messages.hpp"
+#include "activeslam/node/robot_controller.hpp"
+
+namespace activeslam::node {
+namespace {
+
+namespace ch = bus::channel;
+namespace fs = std::filesystem;
+using Event = activeslam::episode_event_t;
+
+constexpr std::int64_t kPeriodUs = 200000;  // 5 Hz, RobotConfig's default
+
+/// 72 beams all round; `ahead_m`: the range of the beams within ±20° of straight ahead.
+sensors::LaserScan scan_at(std::int64_t utime, float ahead_m = std::numeric_limits<float>::infinity()) {
+  sensors::LaserScan s;
+  s.utime = utime;
+  s.angle_min_rad = -kPi;
+  s.angle_increment_rad = 2 * kPi / 72;
+  s.range_min_m = 0.15;
+  s.range_max_m = 12;
+  s.ranges_m.assign(72, std::numeric_limits<float>::infinity());
+  for (int i = 0; i < 72; ++i)
+    if (std::abs(s.angle_min_rad + i * s.angle_increment_rad) <= 20 * kPi / 180) s.ranges_m[i] = ahead_m;
+  return s;
+}
+
+struct Rig {
+  bus::Bus bus{bus::kInProcessUrl};
+  std::int64_t now_us = 5'000'000;
+  std::vector<activeslam::velocity_command_t> cmds;
+  std::vector<Event> events;
+  RobotConfig cfg;
+  std::unique_ptr<RobotController> ctl;
+
+  explicit Rig(const std::string& name) {
+    cfg.mode = nav::PlannerMode::kGoalSeeker;  // no network: the guarantees do not depend on the planner
+    cfg.particles = 5;
+    cfg.map_dir = (fs::path(testing::TempDir()) / ("robot_controller_" + name)).string();
+    fs::remove_all(cfg.map_dir);
+    fs::create_directories(cfg.map_dir);
+    bus.subscribe<activeslam::velocity_command_t>(
+        cfg.channels.cmd_vel, [this](const activeslam::velocity_command_t& c) { cmds.push_back(c); });
+    bus.subscribe<Event>(cfg.channels.event, [this](const Event& e) { events.push_back(e); });
+  }
+  void start() { ctl = std::make_unique<RobotController>(bus, cfg, robot_nav_params(cfg), [this] { return now_us; }, true); }
+
+  /// The drivers' SCAN and ODOM at now, the robot standing at the origin.
+  void sense(float ahead_m = std::numeric_limits<float>::infinity()) {
+    bus.publish(cfg.channels.scan, bus::to_lcm(scan_at(now_us, ahead_m), 0.1));
+    sensors::OdometryReading o;
+    o.utime = now_us;
+    bus.publish(cfg.channels.odom, bus::to_lcm(o));
+    bus.handle_pending();
+  }
+  /// Time to the next due cycle, and the cycle.
+  void cycle() {
+    now_us += std::max<std::int64_t>(0, ctl->until_next_cycle_us());
+    ctl->cycle();
+    bus.handle_pending();
+  }
+  /// One period of a live robot: fresh sensors, then the control cycle.
+  void step(float ahead_m = std::numeric_limits<float>::infinity()) {
+    now_us += kPeriodUs - 1000;
+    sense(ahead_m);
+    cycle();
+  }
+  int count(std::int8_t type) const {
+    return static_cast<int>(std::count_if(events.begin(), events.end(), [type](const Event& e) { return e.type == type; }));
+  }
+};
+
+TEST(RobotController, WatchdogStopsUntilFreshInputsThenDrivesToTheGoal) {
+  Rig rig("watchdog");
+  rig.start();
+  rig.ctl->send_goal(3.0, 0.0);
+  rig.bus.handle_pending();
+  for (int i = 0; i < 3; ++i) rig.cycle();  // nothing from the drivers for 0.6 s
+  ASSERT_EQ(rig.cmds.size(), 3u);
+  for (const auto& c : rig.cmds) EXPECT_EQ(c.v_mps, 0.0);
+  EXPECT_EQ(rig.count(Event::STALE_INPUT), 1);
+  for (int i = 0; i < 5; ++i) rig.step();
+  EXPECT_EQ(rig.count(Event::RESUMED), 1);
+  EXPECT_GT(rig.cmds.back().v_mps, 0.0);  // the free way to the goal straight ahead
+  // The drivers go quiet: after the stale timeout the robot is commanded to stand.
+  for (int i = 0; i < 4; ++i) rig.cycle();
+  EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.cmds.back().omega_radps, 0.0);
+  EXPECT_EQ(rig.count(Event::STALE_INPUT), 2);
+  EXPECT_EQ(rig.ctl->stats().cycles, 12u);
+  EXPECT_EQ(rig.ctl->stats().latency_ms.size(), 5u);  // one decision per fresh scan
+}
+
+TEST(RobotController, AccelerationLimitRampsTheSpeedUp) {
+  Rig rig("limits");
+  rig.cfg.safety.max_accel_mps2 = 0.5;
+  rig.start();
+  rig.ctl->send_goal(5.0, 0.0);
+  std::vector<double> v;
+  for (int i = 0; i < 6; ++i) {
+    rig.step();
+    v.push_back(rig.cmds.back().v_mps);
+  }
+  // Each period (0.2 s) may add at most 0.5 m/s² x 0.2 s = 0.1 m/s, and never past max_v.
+  for (size_t i = 1; i < v.size(); ++i) {
+    EXPECT_LE(v[i] - v[i - 1], 0.1 + 1e-9) << "cycle " << i;
+    EXPECT_LE(v[i], rig.cfg.safety.max_v_mps + 1e-9);
+  }
+  EXPECT_GT(v.back(), 0.15);
+}
+
+TEST(RobotController, EmergencyStopForAnObstacleInsideTheStopDistance) {
+  Rig rig("estop");
+  rig.start();
+  rig.ctl->send_goal(3.0, 0.0);
+  for (int i = 0; i < 4; ++i) rig.step();
+  ASSERT_GT(rig.cmds.back().v_mps, 0.0);
+  rig.step(0.25f);  // a return 0.25 m from the lidar: 0.07 m from the footprint
+  EXPECT_LE(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.count(Event::EMERGENCY_STOP), 1);
+  EXPECT_EQ(rig.ctl->stats().emergency_stops, 1u);
+  rig.step(0.25f);  // still there: the same stop, not a second event
+  EXPECT_EQ(rig.count(Event::EMERGENCY_STOP), 1);
+}
+
+TEST(RobotController, StandsStillAtTheGoal) {
+  Rig rig("arrival");
+  rig.start();
+  rig.ctl->send_goal(0.1, 0.0);  // within the 0.3 m tolerance of where it stands
+  for (int i = 0; i < 4; ++i) rig.step();
+  EXPECT_EQ(rig.count(Event::GOAL), 1);  // once, not every cycle
+  for (size_t i = 1; i < rig.cmds.size(); ++i) {
+    EXPECT_EQ(rig.cmds[i].v_mps, 0.0);
+    EXPECT_EQ(rig.cmds[i].omega_radps, 0.0);
+  }
+}
+
+TEST(RobotController, ShutdownStopsSavesTheMapAndSendsZeroLast) {
+  Rig rig("shutdown");
+  rig.start();
+  rig.ctl->send_goal(3.0, 0.0);
+  for (int i = 0; i < 6; ++i) rig.step();
+  ASSERT_GT(rig.cmds.back().v_mps, 0.0);
+  const size_t before = rig.cmds.size();
+  rig.ctl->shutdown();
+  rig.bus.handle_pending();
+  ASSERT_EQ(rig.cmds.size(), before + 2);
+  EXPECT_EQ(rig.cmds[before].v_mps, 0.0);
+  EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.cmds.back().omega_radps, 0.0);
+  ASSERT_FALSE(rig.events.empty());
+  EXPECT_EQ(rig.events.back().type, Event::SHUTDOWN);
+  for (const char* f : {"map.pgm", "map.yaml", "map.png", "trajectory.tum"})
+    EXPECT_TRUE(fs::exists(fs::path(rig.cfg.map_dir) / f)) << f;
+  EXPECT_FALSE(fs::exists(fs::path(rig.cfg.map_dir) / ".saving" / "map.yaml"));
+}
+
+TEST(RobotController, SavesTheMapEveryPeriod) {
+  Rig rig("periodic");
+  rig.cfg.map_save_period_s = 0.5;
+  rig.start();
+  rig.ctl->send_goal(3.0, 0.0);
+  for (int i = 0; i < 2; ++i) rig.step();
+  EXPECT_FALSE(fs::exists(fs::path(rig.cfg.map_dir) / "trajectory.tum"));
+  for (int i = 0; i < 2; ++i) rig.step();
+  EXPECT_TRUE(fs::exists(fs::path(rig.cfg.map_dir) / "trajectory.tum"));
+}
+
+TEST(RobotController, CountsLateWakeUps) {
+  Rig rig("late");
+  rig.start();
+  rig.cycle();
+  rig.now_us += 3 * kPeriodUs;  // the process was not scheduled for three periods
+  rig.ctl->cycle();
+  EXPECT_EQ(rig.ctl->stats().late_wakeups, 1u);
+  EXPECT_LE(rig.ctl->until_next_cycle_us(), 0);  // due again at once, not three periods back
+  rig.ctl->cycle();
+  EXPECT_GT(rig.ctl->until_next_cycle_us(), 0);
+}
+
+}  // namespace
+}  // namespace activeslam::node
