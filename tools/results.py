@@ -1,0 +1,585 @@
+#!/usr/bin/python3
+"""Writes docs/results.md from the measurements in results/ and the model cards in models/.
+
+Python's standard library only (run with /usr/bin/python3); tools/results.sh calls it.
+
+  results.py [--root DIR] [--out FILE]   render (default: DIR/docs/results.md)
+  results.py --list-evals                the evaluations `results.sh run` makes, one a line:
+                                         "<json path> <world> <mode> <sensor>"
+
+Reads (paths relative to the repository root):
+  results/stamp.json                  {"commit": ..., "machine": ...}
+  results/headline/<world>-<mode>.json  activeslam_eval's eval.json, lidar
+  results/camera/<world>-d3qn.json    activeslam_eval's eval.json, --sensor camera
+  results/bench.json                  Google Benchmark's JSON (aggregates; the medians are shown)
+  results/parity.json                 OpenCV DNN against PyTorch on each model's reference
+  models/*.yaml                       the model cards: training, export and evaluation
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import math
+import os
+import re
+import sys
+import textwrap
+
+WORLDS = ["two_static", "four_static", "dynamic"]
+MODES = ["hybrid", "d3qn", "classical"]
+CAMERA_MODE = "d3qn"
+POLICIES = ["d3qn_goal", "d3qn_paper", "d3qn_avoid", "d3qn_camera"]  # table order; others follow
+DEPTH = "fcrn_depth"
+
+
+class Missing(Exception):
+    pass
+
+
+def evals():
+    """(relative json path, world, mode, sensor) of every evaluation the page shows."""
+    out = [(f"results/headline/{w}-{m}.json", w, m, "lidar") for w in WORLDS for m in MODES]
+    out += [(f"results/camera/{w}-{CAMERA_MODE}.json", w, CAMERA_MODE, "camera") for w in WORLDS]
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Reading
+
+
+def read_json(root, rel):
+    path = os.path.join(root, rel)
+    if not os.path.exists(path):
+        raise Missing(f"missing {rel} (`bash tools/results.sh run` writes it)")
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except json.JSONDecodeError as e:
+        raise Missing(f"{rel}: not valid JSON: {e}") from None
+
+
+def need(d, rel, *keys):
+    for k in keys:
+        if k not in d:
+            raise Missing(f"{rel}: no field '{k}'")
+    return d
+
+
+def _strip_comment(line):
+    quote = None
+    i = 0
+    while i < len(line):
+        c = line[i]
+        if quote:
+            if c == "\\" and quote == '"':
+                i += 2
+                continue
+            if c == quote:
+                quote = None
+        elif c in "\"'":
+            quote = c
+        elif c == "#" and (i == 0 or line[i - 1] in " \t"):
+            return line[:i].rstrip()
+        i += 1
+    return line.rstrip()
+
+
+def _scalar(s):
+    s = s.strip()
+    if s == "":
+        return None
+    if s[0] in '"[{':
+        try:
+            return json.loads(s)
+        except json.JSONDecodeError:
+            return s
+    if s[0] == "'" and s[-1] == "'":
+        return s[1:-1].replace("''", "'")
+    low = s.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    if low in ("null", "~"):
+        return None
+    for conv in (int, float):
+        try:
+            return conv(s)
+        except ValueError:
+            pass
+    return s
+
+
+_KEY = re.compile(r"^([^\s:][^:]*):(?:\s+(.*))?$")
+
+
+def read_card(path):
+    """The subset of YAML the model cards are written in: block mappings and sequences by
+    indentation, plain, double-quoted and flow scalars, # comments."""
+    with open(path, encoding="utf-8") as f:
+        raw = [_strip_comment(l.rstrip("\n")) for l in f]
+    lines = [(len(l) - len(l.lstrip(" ")), l.strip()) for l in raw if l.strip()]
+
+    def block(i, indent):
+        if lines[i][1].startswith("- "):
+            return seq(i, indent)
+        return mapping(i, indent)
+
+    def mapping(i, indent, first=None):
+        out = {}
+        while i < len(lines):
+            ind, text = lines[i]
+            if first is not None:
+                ind, text, first = indent, first, None
+            elif ind != indent or text.startswith("- "):
+                break
+            m = _KEY.match(text)
+            if not m:
+                raise Missing(f"{path}: cannot read line '{text}'")
+            key, rest = m.group(1).strip(), m.group(2)
+            i += 1
+            if rest is None or rest == "":
+                if i < len(lines) and (lines[i][0] > indent or
+                                       (lines[i][0] == indent and lines[i][1].startswith("- "))):
+                    out[key], i = block(i, lines[i][0])
+                else:
+                    out[key] = None
+            else:
+                out[key] = _scalar(rest)
+        return out, i
+
+    def seq(i, indent):
+        out = []
+        while i < len(lines) and lines[i][0] == indent and lines[i][1].startswith("- "):
+            item = lines[i][1][2:].strip()
+            if _KEY.match(item) and item[0] not in '"[{':
+                value, i = mapping(i, indent + 2, first=item)
+                out.append(value)
+            else:
+                out.append(_scalar(item))
+                i += 1
+        return out, i
+
+    value, i = mapping(0, lines[0][0]) if lines else ({}, 0)
+    if i != len(lines):
+        raise Missing(f"{path}: cannot read line '{lines[i][1]}'")
+    return value
+
+
+# ---------------------------------------------------------------------------------------------
+# Formatting
+
+
+def pct(x):
+    v = round(100.0 * x, 1)
+    return f"{v:.0f}%" if v == round(v) else f"{v:.1f}%"
+
+
+def fixed(x, digits):
+    return f"{x:.{digits}f}"
+
+
+def sig(x, digits=3):
+    """x to `digits` significant digits, without an exponent for everyday magnitudes."""
+    if x == 0 or not math.isfinite(x):
+        return str(x)
+    d = max(0, digits - 1 - int(math.floor(math.log10(abs(x)))))
+    return f"{x:,.{d}f}"
+
+
+def si(x):
+    for f, p in ((1e9, " G"), (1e6, " M"), (1e3, " k")):
+        if abs(x) >= f:
+            return sig(x / f) + p
+    return sig(x)
+
+
+def seed_text(s):
+    if s > 0 and s & (s - 1) == 0:
+        return f"2^{s.bit_length() - 1}"
+    return str(s)
+
+
+TO_SECONDS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+
+def duration(x, unit):
+    """A benchmark time in the unit that puts it between 1 and 1000 (ns, µs, ms, s)."""
+    s = x * TO_SECONDS[unit]
+    for f, name in ((1.0, "s"), (1e-3, "ms"), (1e-6, "µs")):
+        if abs(s) >= f:
+            return f"{sig(s / f)} {name}"
+    return f"{sig(s / 1e-9)} ns"
+
+
+# ---------------------------------------------------------------------------------------------
+# Sections
+
+
+def stamp(root):
+    rel = "results/stamp.json"
+    s = need(read_json(root, rel), rel, "commit", "machine")
+    return [
+        "# Results",
+        "",
+        "Generated by `bash tools/results.sh` from `results/*.json` and the model cards "
+        "`models/*.yaml`; never edited by hand. `bash tools/results.sh run` measures again and "
+        "`bash tools/results.sh check` says whether this page matches its sources.",
+        "",
+        f"Measured at commit `{s['commit']}` on {s['machine']}.",
+        "",
+    ]
+
+
+def collisions_by_kind(ev):
+    kinds = {}
+    for e in ev.get("per_episode", []):
+        if e.get("outcome") != "collision":
+            continue
+        label = e.get("collided_with", "") or "unknown"
+        m = re.search(r"\(([^)]*)\)\s*$", label)
+        kind = m.group(1) if m else ("wall" if "wall" in label else label)
+        kinds[kind] = kinds.get(kind, 0) + 1
+    return ", ".join(f"{k} {n}" for k, n in sorted(kinds.items(), key=lambda kv: (-kv[1], kv[0])))
+
+
+def eval_table(root, rows, label_mode):
+    loaded = []
+    for rel, w, m, sensor in rows:
+        ev = need(read_json(root, rel), rel, "world", "mode", "sensor", "episodes", "seed", "jitter",
+                  "success_rate", "collision_rate", "timeout_rate", "spl", "mean_time_s",
+                  "mean_path_length_m", "mean_ate_rmse_m")
+        if (ev["world"], ev["mode"], ev["sensor"]) != (w, m, sensor):
+            raise Missing(f"{rel}: holds world {ev['world']}, mode {ev['mode']}, sensor "
+                          f"{ev['sensor']}; expected {w}, {m}, {sensor}")
+        loaded.append((rel, ev))
+    first_rel, first = loaded[0]
+    for rel, ev in loaded[1:]:
+        for k in ("episodes", "seed", "jitter", "estimator"):
+            if ev.get(k) != first.get(k):
+                raise Missing(f"{rel}: {k} {ev.get(k)} where {first_rel} has {first.get(k)}: "
+                              "rerun `bash tools/results.sh run`")
+    out = ["| world | mode | success | collision | timeout | SPL | time s | path m | ATE m |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    notes = []
+    for rel, ev in loaded:
+        mode = label_mode(ev)
+        out.append(f"| {ev['world']} | {mode} | {pct(ev['success_rate'])} | "
+                   f"{pct(ev['collision_rate'])} | {pct(ev['timeout_rate'])} | "
+                   f"{fixed(ev['spl'], 2)} | {fixed(ev['mean_time_s'], 1)} | "
+                   f"{fixed(ev['mean_path_length_m'], 2)} | {fixed(ev['mean_ate_rmse_m'], 3)} |")
+        c = collisions_by_kind(ev)
+        if c:
+            notes.append(f"`{ev['world']}` `{mode}`: {c}")
+    return first, out, notes
+
+
+def jitter_text(j):
+    return (f"start and goal ±{j['start_goal_m']:g} m per axis, start heading "
+            f"±{j['start_yaw_rad']:g} rad, static obstacles and each person's route "
+            f"±{j['obstacle_m']:g} m per axis")
+
+
+def headline(root):
+    rows = [r for r in evals() if r[3] == "lidar"]
+    first, table, notes = eval_table(root, rows, lambda ev: ev["mode"])
+    out = [
+        "## Planner modes on the paper worlds",
+        "",
+        f"`build/activeslam_eval --world W --mode M --episodes {first['episodes']} --seed "
+        f"{first['seed']}` (`results/headline/W-M.json`): {first['episodes']} episodes per world "
+        f"and mode, each with seeded jitter ({jitter_text(first['jitter'])}), the full stack "
+        f"(estimator `{first.get('estimator', '?')}` with the default settings of "
+        "`docs/slam.yaml`; the planner on the SLAM pose and map). Success is the share of "
+        "episodes that reach the goal, SPL weights each success by the shortest path over the "
+        "path driven, with the straight line less the goal tolerance as the shortest path (an "
+        "upper bound of SPL with the true geodesic); time is simulated time, path the length "
+        "driven, ATE the RMSE of the SLAM trajectory against the truth, each the mean over "
+        "all episodes.",
+        "",
+        *table,
+        "",
+    ]
+    if notes:
+        out += ["What the collisions were with (from `per_episode`): " + "; ".join(notes) + ".", ""]
+    return out
+
+
+def camera(root):
+    rows = [r for r in evals() if r[3] == "camera"]
+    first, table, notes = eval_table(root, rows, lambda ev: f"{ev['mode']} (camera)")
+    out = [
+        "## Camera mode on the paper worlds",
+        "",
+        f"`build/activeslam_eval --world W --mode {CAMERA_MODE} --sensor camera --episodes "
+        f"{first['episodes']} --seed {first['seed']}` (`results/camera/W-{CAMERA_MODE}.json`): "
+        "the same jittered episodes; FastSLAM keeps the lidar, the planner steers `d3qn_camera` "
+        "on the pseudo-scan of the depth the FCRN predicts from the RGB image "
+        "([camera.md](camera.md)).",
+        "",
+        *table,
+        "",
+    ]
+    if notes:
+        out += ["What the collisions were with: " + "; ".join(notes) + ".", ""]
+    return out
+
+
+def worlds_text(s):
+    try:
+        w = json.loads(s) if isinstance(s, str) else s
+        return (f"{w['static_min']}–{w['static_max']} static obstacles and "
+                f"{w['people_min']}–{w['people_max']} walking people per world")
+    except (ValueError, KeyError, TypeError):
+        return str(s)
+
+
+def load_cards(root):
+    cards = {}
+    for path in sorted(glob.glob(os.path.join(root, "models", "*.yaml"))):
+        cards[os.path.splitext(os.path.basename(path))[0]] = (os.path.relpath(path, root), read_card(path))
+    for name in POLICIES + [DEPTH]:
+        if name not in cards:
+            raise Missing(f"missing models/{name}.yaml, the model card of a shipped model")
+    order = POLICIES + sorted(n for n, (_, c) in cards.items()
+                              if n not in POLICIES and c.get("format", "").startswith("activeslam-policy"))
+    return cards, order
+
+
+def teacher_text(t):
+    """One teacher of a distilled network, from its block of the card."""
+    steps = t.get("steps")
+    m = re.search(r"of (\d+) networks", str(t.get("selected", "")))
+    n = len(t.get("teachers") or []) or (int(m.group(1)) if m else 0)
+    student = n or "distillation" in t or str(t.get("selected", "")).startswith("distilled")
+    if not isinstance(steps, int):
+        return "a student" if student else "a network"
+    if student:
+        return f"a student of {n} ({steps:,} states)" if n else f"a student ({steps:,} states)"
+    return f"{steps:,} steps"
+
+
+def minutes(s):
+    return f"{s:,} s ({s / 60:.0f} min)"
+
+
+def models(root):
+    cards, order = load_cards(root)
+    rel_parity = "results/parity.json"
+    parity = read_json(root, rel_parity)
+    pol = parity.get("policy", {})
+    ev_rows, train_rows, par_rows = [], [], []
+    base = None
+    for name in order:
+        rel, c = cards[name]
+        e = c.get("evaluation")
+        if not isinstance(e, dict):
+            raise Missing(f"{rel}: no evaluation section (`bash tools/make_models.sh` writes it)")
+        need(e, rel + " evaluation", "episodes", "seed_base", "success_rate", "collision_rate",
+             "timeout_rate", "survival_rate", "mean_steps", "mean_min_clearance_m", "worlds")
+        if base is None:
+            base = e
+        elif (e["episodes"], e["seed_base"], e["worlds"]) != (base["episodes"], base["seed_base"], base["worlds"]):
+            raise Missing(f"{rel}: evaluated on other worlds than {cards[order[0]][0]}")
+        goal = c.get("reward") == "goal"
+        obs = c.get("observation", {}) or {}
+        ev_rows.append(
+            f"| `{name}` | {c.get('reward', '?')} | {obs.get('sensor', '?')}, {obs.get('size', '?')} "
+            f"| {pct(e['success_rate']) if goal else '–'} | {pct(e['collision_rate'])} | "
+            f"{pct(e['timeout_rate'])} | {pct(e['survival_rate'])} | {fixed(e['mean_steps'], 1)} | "
+            f"{fixed(e['mean_min_clearance_m'], 3)} |")
+        t = c.get("training", {}) or {}
+        teachers = t.get("teachers") or []
+        if teachers:
+            what = (f"{t.get('steps', 0):,} states, distilled from {len(teachers)} teachers: "
+                    + "; ".join(teacher_text(x) for x in teachers))
+            wall = minutes(t["wall_time_s"]) + ", the distillation" if "wall_time_s" in t else "–"
+        else:
+            what = f"{t.get('steps', 0):,} steps, {t.get('episodes', 0):,} episodes"
+            wall = minutes(t["wall_time_s"]) if "wall_time_s" in t else "–"
+        train_rows.append(f"| `{name}` | {c.get('algo', '?')} | {what} | {wall} | {t.get('selected', '–')} |")
+        x = c.get("export", {}) or {}
+        p = pol.get(name)
+        if p is None:
+            raise Missing(f"{rel_parity}: no entry for {name}")
+        par_rows.append(f"| `{name}` | {x.get('max_abs_diff_folded_vs_trained', '–')} | "
+                        f"{p['max_abs_diff']:.2g} over {p['reference_rows']} rows |")
+    out = [
+        "## Shipped policies on held-out random worlds",
+        "",
+        f"From the model cards' `evaluation` (`build/activeslam_policy_eval --model "
+        f"models/NAME.onnx --episodes {base['episodes']}`, written into the card by "
+        f"`bash tools/make_models.sh`): C++, OpenCV DNN, the ground-truth pose, {base['episodes']} "
+        f"random worlds from seed {seed_text(base['seed_base'])} on ({worlds_text(base['worlds'])}), "
+        "which neither training nor validation uses. Survival: the share of episodes without a "
+        "collision (the `paper` reward has no goal, so its episodes run to the step limit). "
+        "Closest: the mean over episodes of the closest approach, robot surface to obstacle "
+        "surface.",
+        "",
+        "| model | reward | input | goal | collision | timeout | survival | mean steps | closest m |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *ev_rows,
+        "",
+        "How each was trained and chosen (the cards' `training`; the teachers of a distilled "
+        "network are listed in its card):",
+        "",
+        "| model | algorithm | training | wall time | selected |",
+        "|---|---|---|---|---|",
+        *train_rows,
+        "",
+        "Parity: the card's `export.max_abs_diff_folded_vs_trained` (the exported network against "
+        "the trained one, in PyTorch) and OpenCV DNN against PyTorch's Q-values on the card's "
+        "reference inputs (`build/activeslam_policy_eval --model NAME --parity`, "
+        "`results/parity.json`; the test's bar is 1e-4):",
+        "",
+        "| model | exported vs trained, max abs ΔQ | OpenCV vs PyTorch, max abs ΔQ |",
+        "|---|---|---|",
+        *par_rows,
+        "",
+    ]
+    out += depth(cards, parity)
+    return out
+
+
+def depth(cards, parity):
+    rel, c = cards[DEPTH]
+    e = c.get("evaluation")
+    if not isinstance(e, dict):
+        raise Missing(f"{rel}: no evaluation section")
+    need(e, rel + " evaluation", "frames", "world_seed_base", "rel", "rms_m", "log10", "delta_1_25",
+         "delta_1_25_2", "delta_1_25_3")
+    t = c.get("training", {}) or {}
+    d = parity.get("depth", {}).get(DEPTH)
+    if d is None:
+        raise Missing(f"results/parity.json: no depth entry for {DEPTH}")
+    out = [
+        "## Depth network",
+        "",
+        f"`{DEPTH}` on {e['frames']:,} frames of held-out rendered worlds (from seed "
+        f"{seed_text(e['world_seed_base'])} on; every pixel, the card's `evaluation`, "
+        "`build/activeslam_depth_eval --frames 1000`):",
+        "",
+        "| rel | RMSE m | log10 | δ < 1.25 | δ < 1.25² | δ < 1.25³ |",
+        "|---|---|---|---|---|---|",
+        f"| {fixed(e['rel'], 3)} | {fixed(e['rms_m'], 3)} | {fixed(e['log10'], 3)} | "
+        f"{fixed(e['delta_1_25'], 3)} | {fixed(e['delta_1_25_2'], 3)} | {fixed(e['delta_1_25_3'], 3)} |",
+        "",
+    ]
+    if e.get("nyu_fcrn"):
+        out += [f"Beside it, as the card quotes it: {e['nyu_fcrn']}.", ""]
+    if t:
+        out += [f"Training: {t.get('frames', 0):,} frames, {t.get('epochs', '?')} epochs, "
+                f"{minutes(t['wall_time_s']) if 'wall_time_s' in t else '–'}; loss {t.get('loss', '?')}. "
+                f"OpenCV DNN against PyTorch on the reference frame "
+                f"(`build/activeslam_depth_eval --parity`): max abs difference "
+                f"{d['max_abs_diff_m']:.2g} m.", ""]
+    return out
+
+
+BENCH_STD = {"name", "family_index", "per_family_instance_index", "run_name", "run_type",
+             "repetitions", "repetition_index", "threads", "aggregate_name", "aggregate_unit",
+             "iterations", "real_time", "cpu_time", "time_unit", "label", "error_occurred",
+             "error_message"}
+
+
+def bench(root):
+    rel = "results/bench.json"
+    b = need(read_json(root, rel), rel, "benchmarks")
+    ctx = b.get("context", {})
+    rows = []
+    for r in b["benchmarks"]:
+        if r.get("run_type") != "aggregate" or r.get("aggregate_name") != "median":
+            continue
+        need(r, rel, "real_time", "cpu_time", "time_unit")
+        if r["time_unit"] not in TO_SECONDS:
+            raise Missing(f"{rel}: {r['name']}: unknown time_unit '{r['time_unit']}'")
+        name = r.get("run_name") or re.sub(r"_median$", "", r["name"])
+        counters = [f"{k} {si(v)}" for k, v in sorted(r.items())
+                    if k not in BENCH_STD and isinstance(v, (int, float)) and not isinstance(v, bool)]
+        rows.append(f"| `{name}` | {duration(r['real_time'], r['time_unit'])} | "
+                    f"{duration(r['cpu_time'], r['time_unit'])} | "
+                    f"{', '.join(counters) or '–'} |")
+    if not rows:
+        raise Missing(f"{rel}: no median rows; run the benchmarks with "
+                      "--benchmark_repetitions=5 --benchmark_report_aggregates_only=true")
+    reps = {r.get("repetitions") for r in b["benchmarks"] if r.get("run_type") == "aggregate"}
+    where = []
+    if "num_cpus" in ctx:
+        where.append(f"{ctx['num_cpus']} CPUs")
+    if "mhz_per_cpu" in ctx:
+        where.append(f"{ctx['mhz_per_cpu']} MHz")
+    if "library_build_type" in ctx:
+        where.append(f"benchmark library built as {ctx['library_build_type']}")
+    return [
+        "## Benchmarks",
+        "",
+        "`taskset -c 0 build/activeslam_bench --benchmark_repetitions=5 "
+        "--benchmark_report_aggregates_only=true` (`results/bench.json`), one pinned core; the "
+        f"median of {', '.join(str(x) for x in sorted(reps, key=str))} repetitions"
+        + (f" ({', '.join(where)})" if where else "") + ". What each benchmark measures: the "
+        "README's \"Benchmarks\". A `/manual_time` row times only the part the benchmark "
+        "measures itself.",
+        "",
+        "| benchmark | real time | CPU time | counters |",
+        "|---|---|---|---|",
+        *rows,
+        "",
+    ]
+
+
+def footer():
+    return [
+        "## Elsewhere",
+        "",
+        "- The DQN / DDQN / D3QN comparison (the paper's Figs. 3 and 4): "
+        "`bash tools/compare_algos.sh` writes `docs/img/fig3_loss.png`, `docs/img/fig4_reward.png` "
+        "and the table `docs/img/training_summary.md`.",
+        "- FastSLAM's accuracy and the real-data replays: [slam.md](slam.md) "
+        "(`bash tools/slam_figures.sh`).",
+        "",
+    ]
+
+
+def wrap(lines, width=100):
+    """Paragraphs wrapped at `width` (tables, headings and list items are left as they are)."""
+    out = []
+    for line in lines:
+        if line and not line.startswith(("|", "#", "- ")) and len(line) > width:
+            out += textwrap.wrap(line, width, break_long_words=False, break_on_hyphens=False)
+        elif line.startswith("- ") and len(line) > width:
+            out += textwrap.wrap(line, width, subsequent_indent="  ", break_long_words=False,
+                                 break_on_hyphens=False)
+        else:
+            out.append(line)
+    return out
+
+
+def render(root):
+    lines = stamp(root) + headline(root) + camera(root) + models(root) + bench(root) + footer()
+    return "\n".join(wrap(lines)).rstrip("\n") + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--root", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    ap.add_argument("--out", help="where to write (default: ROOT/docs/results.md)")
+    ap.add_argument("--list-evals", action="store_true")
+    a = ap.parse_args()
+    if a.list_evals:
+        for rel, w, m, sensor in evals():
+            print(rel, w, m, sensor)
+        return 0
+    try:
+        text = render(a.root)
+    except Missing as e:
+        print(f"results.py: {e}", file=sys.stderr)
+        return 2
+    out = a.out or os.path.join(a.root, "docs", "results.md")
+    tmp = out + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
