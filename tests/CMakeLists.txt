@@ -122,9 +122,10 @@ add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_m
   $<TARGET_FILE:activeslam_policy_eval> ${PROJECT_SOURCE_DIR}/models $<TARGET_FILE:activeslam_run>)
 
 # Layering: a module compiles against its own headers and those of the modules it links, and
-# an include of a module above it (or beside it) does not compile. Each pair builds two probes
-# on demand (EXCLUDE_FROM_ALL): one including a header of its own, which must build, and one
-# including the upper module's, which must fail for want of that header.
+# an include of a module above it (or beside it) does not compile. Each pair has two probes,
+# built only by this test (EXCLUDE_FROM_ALL): one including a header of the lower module's
+# own, which must build, and one including the upper module's, which must fail for want of it.
+set(layering_probes)
 foreach(pair sensors:sim sim:slam slam:policy policy:nav nav:bus bus:report report:node
              training:node sim:training common:sensors)
   string(REPLACE ":" ";" p ${pair})
@@ -146,11 +147,12 @@ foreach(pair sensors:sim sim:slam slam:policy policy:nav nav:bus bus:report repo
     add_library(layering_${lower}_${kind}_${upper} OBJECT EXCLUDE_FROM_ALL ${src})
     target_link_libraries(layering_${lower}_${kind}_${upper} PRIVATE activeslam_${lower}_lib)
   endforeach()
-  add_test(NAME layering.${lower}.below.${upper}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering/probe.sh ${CMAKE_BINARY_DIR}
-      layering_${lower}_own_${upper} layering_${lower}_up_${upper} ${header_${upper}})
-  set_tests_properties(layering.${lower}.below.${upper} PROPERTIES LABELS unit RUN_SERIAL TRUE)
+  list(APPEND layering_probes layering_${lower}_own_${upper}:layering_${lower}_up_${upper}:${header_${upper}})
 endforeach()
+add_test(NAME layering.upward_include_fails
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering/probe.sh ${CMAKE_BINARY_DIR} ${layering_probes})
+# It runs the build tool in this build folder: nothing else may at the same time.
+set_tests_properties(layering.upward_include_fails PROPERTIES LABELS unit RUN_SERIAL TRUE)
 
 # Docs say what is: no dates or history words in README, docs or code comments; and
 # docs/results.md is what tools/results.sh renders from the json it was generated from.

@@ -5,31 +5,27 @@
 # d3qn_goal: two networks trained side by side (one per core, about 45 min): tools/train_dqn.py's
 # defaults (72 motion-compensated sectors, worlds with 1-2 people, 2.4M steps, 256/128 wide)
 # with 5 stacked frames, the weights' moving average, and replay of failed worlds, 30% of the
-# episodes in one and 50% in the other; the mean of their Q-values (shipped as one network of
-# both until 2026-12-17) then teaches one narrower network (128/64, random start; 6 DAgger
-# rounds of 250k states, 3 epochs each; 15 min alone on the machine with 2 torch threads, so
-# 59 min in all), 4x faster in OpenCV, which ships.
-# Its teachers in the commit that shipped it were the ensemble's members rebuilt from
-# models/d3qn_goal.onnx by tools/import_onnx.py (their mean equal to 6.6e-7; the runs were
-# gone) and it was distilled with one torch thread beside another distillation, so a rerun
-# from the runs themselves is not bit-identical.
+# episodes in one and 50% in the other; the mean of their Q-values then teaches one narrower
+# network (128/64, random start; 6 DAgger rounds of 250k states, 3 epochs each; 15 min alone
+# on the machine with 2 torch threads, so about an hour in all), 4x faster in OpenCV, which
+# ships.
 # d3qn_paper: one network distilled (tools/distill.py, 11-25 min each) in two steps from seven
-# networks; first from the mean Q-values of five
-# trained the same way, seeds 2 to 6 (38-50 min each two side by side; all five at once on two
-# cores, about two hours): the
-# same observation on the paper reward with gamma 0.995 (a collision's loss of the rest of the
+# networks trained the same way, seeds 2 to 8 (38-50 min each, two side by side): the same
+# observation on the paper reward with gamma 0.995 (a collision's loss of the rest of the
 # episode weighs more), worlds with 1-2 people, frames 0, 1, 2, 4 and 8 steps back, a 0.10 m
 # collision margin in training, the moving average, replay of failed worlds (50%), a
 # convolutional front (16 channels), 2.1M steps, validated on 128 worlds every 150k steps (its
 # episodes run to 500 steps), every validated network kept. The teachers are the final
-# (2.1M-step) networks, online for seeds 2 and 3, the moving average for 4, 5 and 6: of the
-# snapshots scored on 512 more validation worlds (2^61 + 1000 on), each run's best. An
-# ensemble is as good as its student but slower in OpenCV (157 us a forward pass for three).
-# That student (shipped until 2026-12-17; its run was gone, so the students of this commit were
-# taught by its copy rebuilt by tools/import_onnx.py, equal to 5e-6) then teaches, weighted 5,
-# beside seeds 7 and 8 (online and the average, each run's best on the 512), two students; the
-# equal mean of those two and it teaches the network shipped.
-# d3qn_avoid: the hybrid mode's avoidance network, the earlier d3qn_paper: 3 frames, 1.5M
+# (2.1M-step) networks, online for seeds 2, 3 and 7, the moving average for 4, 5, 6 and 8:
+# of the snapshots scored on 512 more validation worlds (2^61 + 1000 on), each run's best.
+# The mean of seeds 2-6 teaches a student; that student, weighted 5, beside seeds 7 and 8
+# teaches two students (DAgger seeds 1 and 2); the equal mean of those three teaches the
+# network shipped. An ensemble is as good as its student but slower in OpenCV.
+# The shipped d3qn_goal and d3qn_paper cards name teachers rebuilt from ONNX files by
+# tools/import_onnx.py (equal to them within 1e-5): this script trains every teacher from
+# scratch instead, so its networks are the same recipe but not bit-identical to the shipped
+# files.
+# d3qn_avoid: the hybrid mode's avoidance network, a paper-reward D3QN of 3 frames, 1.5M
 # steps, none of the above but gamma 0.995 (the hybrid's rollout check was tuned with it).
 # d3qn_camera: the goal recipe on the camera's pseudo-scan of the true depth (camera mode).
 # fcrn_depth: tools/train_fcrn.py's defaults (12,000 rendered frames, 5 epochs).

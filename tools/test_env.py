@@ -36,7 +36,7 @@ def test_same_seed_same_episode_and_random_worlds_differ():
 def test_paper_reward_and_collision():
     env = ActiveSlamEnv(world="two_static", reward="paper")
     env.reset(seed=1)
-    # Straight ahead at 0.4 m/s: v cos(0) dt = 0.08 per step, until the cylinder ends it.
+    # Straight ahead at 0.4 m/s: v cos(0) dt = 0.08 per step, till the cylinder ends it.
     total, steps = 0.0, 0
     while True:
         obs, r, term, trunc, info = env.step(2)

@@ -1,17 +1,23 @@
 #!/usr/bin/env bash
-# One layering check: the probe including a header of the lower module's own must build (so
-# the harness works), and the probe including the upper module's header must not, failing
-# because that header is not visible to the lower module.
-# usage: probe.sh BUILD_DIR OWN_TARGET UP_TARGET UP_HEADER
+# The layering checks: for each OWN:UP:HEADER, the probe OWN (a header of the lower module's
+# own) must build, so the harness works, and the probe UP (the upper module's HEADER) must
+# not, failing because that header is not visible to the lower module.
+# usage: probe.sh BUILD_DIR OWN:UP:HEADER...
 set -uo pipefail
-B=$1 own=$2 up=$3 header=$4
-if ! out=$(cmake --build "$B" --target "$own" 2>&1); then
-  echo "FAIL: $own (a module's own header) does not build:"; echo "$out"; exit 1
+B=$1; shift
+own=(); for p in "$@"; do own+=("${p%%:*}"); done
+if ! out=$(cmake --build "$B" --target "${own[@]}" 2>&1); then
+  echo "FAIL: a module's own header does not build:"; echo "$out"; exit 1
 fi
-if out=$(cmake --build "$B" --target "$up" 2>&1); then
-  echo "FAIL: $up built: $header is visible where the layering forbids it"; exit 1
-fi
-if ! grep -qF "$header: No such file or directory" <<<"$out"; then
-  echo "FAIL: $up failed, but not for want of $header:"; echo "$out"; exit 1
-fi
-echo "$own builds; $up fails: $header is not visible"
+fail=0
+for p in "$@"; do
+  IFS=: read -r o up header <<<"$p"
+  if out=$(cmake --build "$B" --target "$up" 2>&1); then
+    echo "FAIL: $up built: $header is visible where the layering forbids it"; fail=1
+  elif ! grep -qF "$header: No such file or directory" <<<"$out"; then
+    echo "FAIL: $up failed, but not for want of $header:"; echo "$out"; fail=1
+  else
+    echo "$o builds; $up fails: $header is not visible"
+  fi
+done
+exit $fail

@@ -82,7 +82,7 @@ class D3qnPlanner : public Planner {
 
 /// Nav2's default stack in spirit: A* on the SLAM map (unknown = free, inflated), re-planned
 /// every second and when the current scan blocks the path, followed by DWA on the scan.
-/// Until the first map it heads straight for the goal.
+/// Before the first map it heads straight for the goal.
 class ClassicalPlanner : public Planner {
  public:
   ClassicalPlanner(const GridPathParams& grid = {}, const DwaParams& dwa = {}) : grid_(grid), dwa_(dwa) {}

@@ -47,7 +47,7 @@ class RobotController {
 
   /// Publishes a goal in the map frame (as a GOAL message, like any other sender).
   void send_goal(double x_m, double y_m);
-  /// µs until the next cycle is due (≤ 0: due now).
+  /// µs left before the next cycle is due (≤ 0: due now).
   std::int64_t until_next_cycle_us() const;
   /// One control cycle at the clock's now: watchdog, arrival, safety filter, CMD_VEL, events,
   /// the periodic map save (a failed save is reported and the robot keeps running).
