@@ -134,8 +134,17 @@ TEST(RobotController, EmergencyStopForAnObstacleInsideTheStopDistance) {
 TEST(RobotController, StandsStillAtTheGoal) {
   Rig rig("arrival");
   rig.start();
-  rig.ctl->send_goal(0.1, 0.0);  // within the 0.3 m tolerance of where it stands
+  // 0.2 m ahead: within the robot's 0.3 m goal tolerance, though not within the goal's own
+  // 0.05 m, so the planner still asks to drive there.
+  activeslam::goal_t g;
+  g.utime = rig.now_us;
+  g.x_m = 0.2;
+  g.y_m = 0.0;
+  g.tolerance_m = 0.05;
+  g.frame_id = "map";
+  rig.bus.publish(rig.cfg.channels.goal, g);
   for (int i = 0; i < 4; ++i) rig.step();
+  ASSERT_FALSE(rig.ctl->stats().latency_ms.empty());  // the planner decided
   EXPECT_EQ(rig.count(Event::GOAL), 1);  // once, not every cycle
   for (size_t i = 1; i < rig.cmds.size(); ++i) {
     EXPECT_EQ(rig.cmds[i].v_mps, 0.0);
