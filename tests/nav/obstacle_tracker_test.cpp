@@ -1,5 +1,6 @@
 // The tracker on the simulator's own scans: a walking person is found and its velocity
 // measured; static shapes and walls never read as moving.
+#include "common/scans.hpp"
 #include "activeslam/nav/obstacle_tracker.hpp"
 
 #include <gtest/gtest.h>
@@ -87,14 +88,7 @@ TEST(ObstacleTracker, FindsAWalkerAndNothingElseMoves) {
 }
 
 sensors::LaserScan ring_scan(double range_m, std::int64_t utime) {
-  sensors::LaserScan s;
-  s.utime = utime;
-  s.angle_min_rad = -kPi;
-  s.angle_increment_rad = 2 * kPi / 360;
-  s.range_min_m = 0.15;
-  s.range_max_m = 12;
-  s.ranges_m.assign(360, static_cast<float>(range_m));
-  return s;
+  return test::ring_scan(360, static_cast<float>(range_m), utime);
 }
 
 TEST(ObstacleTracker, WallSeenBetweenTwoObstaclesIsNotAnObject) {

@@ -2,6 +2,7 @@
 // and stops the robot when its inputs go stale.
 #include <gtest/gtest.h>
 
+#include "common/scans.hpp"
 #include "activeslam/node/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
 
@@ -10,16 +11,7 @@ namespace {
 
 namespace ch = bus::channel;
 
-sensors::LaserScan open_scan(std::int64_t utime) {
-  sensors::LaserScan s;
-  s.utime = utime;
-  s.angle_min_rad = -kPi;
-  s.angle_increment_rad = 2 * kPi / 8;
-  s.range_min_m = 0.15;
-  s.range_max_m = 12;
-  s.ranges_m.assign(8, std::numeric_limits<float>::infinity());
-  return s;
-}
+sensors::LaserScan open_scan(std::int64_t utime) { return test::open_scan(8, utime); }
 
 activeslam::goal_t goal_at(double x_m, double y_m) {
   activeslam::goal_t g;

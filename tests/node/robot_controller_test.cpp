@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/scans.hpp"
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/messages.hpp"
 #include "activeslam/node/robot_controller.hpp"
@@ -21,13 +22,7 @@ constexpr std::int64_t kPeriodUs = 200000;  // 5 Hz, RobotConfig's default
 
 /// 72 beams all round; `ahead_m`: the range of the beams within ±20° of straight ahead.
 sensors::LaserScan scan_at(std::int64_t utime, float ahead_m = std::numeric_limits<float>::infinity()) {
-  sensors::LaserScan s;
-  s.utime = utime;
-  s.angle_min_rad = -kPi;
-  s.angle_increment_rad = 2 * kPi / 72;
-  s.range_min_m = 0.15;
-  s.range_max_m = 12;
-  s.ranges_m.assign(72, std::numeric_limits<float>::infinity());
+  sensors::LaserScan s = test::open_scan(72, utime);
   for (int i = 0; i < 72; ++i)
     if (std::abs(s.angle_min_rad + i * s.angle_increment_rad) <= 20 * kPi / 180) s.ranges_m[i] = ahead_m;
   return s;
