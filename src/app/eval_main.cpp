@@ -20,6 +20,7 @@
 
 #include "activeslam/app/cli.hpp"
 #include "activeslam/node/episode.hpp"
+#include "activeslam/common/hash.hpp"
 #include "activeslam/common/rng.hpp"
 #include "activeslam/sim/random_world.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -63,6 +64,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
           {"outcome", sim::to_string(r.outcome)},
           {"collided_with", r.collided_with},
           {"steps", r.steps},
+          {"trajectory_hash", hex64(r.trajectory_hash)},
           {"time_s", r.sim_time_s},
           {"wall_time_s", r.wall_time_s},
           {"path_length_m", r.path_length_m},
