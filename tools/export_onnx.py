@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 
@@ -47,18 +46,6 @@ def fnv1a64(data: bytes) -> int:
         h ^= b
         h = (h * 1099511628211) & 0xFFFFFFFFFFFFFFFF
     return h
-
-
-def mean_of_quantiles(last: nn.Linear, k: int, first: int) -> nn.Linear:
-    """A last layer of k quantiles per output (row a * k + j is output a's quantile j) as
-    the layer of the means of each output's first (lowest) `first`: exact, since the mean is
-    linear."""
-    rows = last.out_features // k
-    out = nn.Linear(last.in_features, rows)
-    with torch.no_grad():
-        out.weight.copy_(last.weight.view(rows, k, -1)[:, :first].mean(dim=1))
-        out.bias.copy_(last.bias.view(rows, k)[:, :first].mean(dim=1))
-    return out
 
 
 class ConvFront(nn.Module):
@@ -89,18 +76,13 @@ class ConvFront(nn.Module):
 
 
 def fold(q: nn.Module) -> nn.Sequential:
-    """An equivalent plain MLP: dueling streams merged, the aggregation in the last layer;
-    quantiles (train_dqn.py --quantiles) averaged into one Q-value per action; a
+    """An equivalent plain MLP: dueling streams merged, the aggregation in the last layer; a
     convolutional body (--conv-channels) as ConvFront."""
     layers = [ConvFront(q.body)] if isinstance(q.body, ConvBody) else list(q.body)
-    k = getattr(q, "n_quantiles", 1)
-    first = getattr(q, "n_act_quantiles", k)
     if not q.dueling:
-        return nn.Sequential(*layers, mean_of_quantiles(q.head, k, first) if k > 1 else q.head)
+        return nn.Sequential(*layers, q.head)
     v1, v2 = q.value[0], q.value[2]
     a1, a2 = q.advantage[0], q.advantage[2]
-    if k > 1:
-        v2, a2 = mean_of_quantiles(v2, k, first), mean_of_quantiles(a2, k, first)
     n_actions = a2.out_features
     hidden = nn.Linear(v1.in_features, v1.out_features + a1.out_features)
     out = nn.Linear(hidden.out_features, n_actions)
@@ -207,7 +189,7 @@ def distillation_lines(ck: dict, indent: str) -> list[str]:
                 raise SystemExit(f"export_onnx.py: the student's teacher {path}: cannot read it for "
                                  f"the card ({type(e).__name__}: {e})")
         lines += [f"{indent}  - file: {yaml_value(path)}"] + training_lines(
-            settings_of(t), t, indent + "    ")
+            settings_of(t, path), t, indent + "    ")
     return lines
 
 
@@ -365,7 +347,7 @@ def main() -> None:
     members, nets = [], []
     for path in a.checkpoint:
         ck = torch.load(path, weights_only=False)
-        s = settings_of(ck)
+        s = settings_of(ck, path)
         # q.pt or a checkpoint.pt (which has no n_obs or wall time)
         n_obs = ck.get("n_obs", s.sectors * s.stack + (2 if s.reward == "goal" else 0))
         if members:

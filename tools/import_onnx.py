@@ -3,8 +3,7 @@
 A shipped network outlives its training run (runs/ is not committed), so this inverts
 tools/export_onnx.py for one network: the weights come from the ONNX graph, the settings
 from the card, and the dueling streams are unfolded again from the folded last layer, so
-that the network can be a teacher of tools/distill.py, a starting point of
-`train_dqn.py --init-from`, or be scored by tools/validate.py:
+that the network can be a teacher of tools/distill.py or be scored by tools/validate.py:
 
     .venv/bin/python tools/import_onnx.py models/d3qn_paper.onnx --out runs/shipped_paper.pt
 
@@ -20,8 +19,9 @@ its block of the card. The export summed the members' last biases into one mean,
 cannot be split again: every member gets that mean bias, so the equal mean of all N is the
 ensemble exactly, while one member alone is off by a constant per action. The checkpoints
 say so (`imported.ensemble`), and tools/distill.py and tools/validate.py refuse them unless
-all N are there, with equal weights. Quantile networks (whose quantiles the export averaged away) cannot be
-rebuilt and are refused.
+all N are there, with equal weights. A card whose settings are not exactly train_dqn.py's
+(a key it does not have, or one it lacks) is refused by name: its network was made by
+another learner.
 """
 from __future__ import annotations
 
@@ -49,9 +49,9 @@ def fail(path: str, why: str):
 
 def read_card(card_path: str) -> tuple[str, list[dict]]:
     """What the rebuild needs of a card: the file's hash, and per network (an ensemble's
-    members in order) its settings, its steps and episodes and how it was selected. The card is
-    YAML that export_onnx.py writes one key per line (no YAML parser in the tools'
-    requirements)."""
+    members in order) its settings (train_dqn.Settings), its steps and episodes and how it was
+    selected. The card is YAML that export_onnx.py writes one key per line (no YAML parser in
+    the tools' requirements)."""
     try:
         with open(card_path) as f:
             text = f.read()
@@ -68,7 +68,7 @@ def read_card(card_path: str) -> tuple[str, list[dict]]:
     else:
         texts, indent = [text], "  "
     cards = []
-    for t in texts:
+    for member, t in enumerate(texts, 1):
         def top(key):  # a key of the training block (or of a member's)
             k = re.search(rf"^{indent}{key}: (.*?)(\s+#.*)?$", t, re.M)
             return k.group(1) if k else None
@@ -85,8 +85,9 @@ def read_card(card_path: str) -> tuple[str, list[dict]]:
         except ValueError as e:
             fail(card_path, f"unreadable training settings or steps ({e})")
         selected = top("selected")
-        cards.append(dict(settings=saved, steps=steps, episodes=episodes,
-                          selected=json.loads(selected) if selected else "",
+        where = f"import_onnx.py: {card_path}" + (f" (member_{member})" if len(texts) > 1 else "")
+        cards.append(dict(settings=settings_of(dict(settings=saved), where), steps=steps,
+                          episodes=episodes, selected=json.loads(selected) if selected else "",
                           distilled=top("distillation") is not None))
     return h.group(1), cards
 
@@ -152,15 +153,13 @@ def split_members(onnx_path: str, layers: list, settings: list) -> list[list]:
 def rebuild(onnx_path: str, data: bytes, cards: list[dict]) -> tuple[list, list, int]:
     """The networks (one, or an ensemble's members) with their settings, and the input size."""
     n_obs, layers = graph_layers(onnx_path, data)
-    ss = [settings_of(dict(settings=c["settings"])) for c in cards]
+    ss = [c["settings"] for c in cards]
     qs = [rebuild_one(onnx_path, n_obs, own, s)
           for s, own in zip(ss, split_members(onnx_path, layers, ss))]
     return qs, ss, n_obs
 
 
 def rebuild_one(onnx_path: str, n_obs: int, layers: list, s) -> torch.nn.Module:
-    if s.quantiles > 0:
-        fail(onnx_path, f"a network of {s.quantiles} quantiles: the export kept only their mean")
     convs = [(w, b) for k, w, b in layers if k == "Conv"]
     gemms = [(w, b) for k, w, b in layers if k == "Gemm"]
     want_obs = s.sectors * s.stack + (2 if s.reward == "goal" else 0)

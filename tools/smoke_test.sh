@@ -9,17 +9,19 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 export ACTIVESLAM_BUILD_DIR="$BUILD"
 for algo in dqn ddqn d3qn; do
-  # ddqn with prioritised replay, so that both replay buffers run; dqn with spaced-out frames;
-  # d3qn with the weights' moving average and replay of failed worlds, rewound, keeping every
-  # validated network; dqn also with a longer lidar clip
-  extra=(); [ $algo = ddqn ] && extra=(--prioritized); [ $algo = dqn ] && extra=(--frame-offsets 0,1,3 --clip-range-m 6)
-  [ $algo = d3qn ] && extra=(--ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10 --keep-validated)
+  # ddqn with tools/compare_algos.sh's settings; dqn with spaced-out frames and a longer lidar
+  # clip; d3qn with the weights' moving average and replay of failed worlds, keeping every
+  # validated network
+  extra=(--frame-offsets 0,1,3 --clip-range-m 6)
+  [ $algo = ddqn ] && extra=(--reward paper --people-min 0 --people-max 1 --reward-scale 1 \
+                             --lr-final-fraction 1 --sectors 24 --no-motion-compensated)
+  [ $algo = d3qn ] && extra=(--ema-decay 0.99 --replay-failures 0.5 --keep-validated)
   "$PY" "$ROOT/tools/train_dqn.py" --algo $algo "${extra[@]}" --total-steps 3000 --learning-starts 500 \
       --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
       --out "$T/$algo" --no-progress
 done
 # Resume: a longer budget continues from the checkpoint instead of starting over.
-"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --ema-decay 0.99 --replay-failures 0.5 --replay-rewind-max 10 --keep-validated --total-steps 4000 --learning-starts 500 \
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --ema-decay 0.99 --replay-failures 0.5 --keep-validated --total-steps 4000 --learning-starts 500 \
     --checkpoint-steps 1600 --num-envs 8 --log-every-updates 20 --validation-episodes 8 \
     --out "$T/d3qn" --resume --no-progress | tee "$T/resume.log"
 grep -q "resumed .* at step 3000" "$T/resume.log"
@@ -36,14 +38,13 @@ mkdir "$T/models"
 grep -q "frame_offsets: \[0, 1, 3\]" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 6.0" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
-# An ensemble: a second d3qn (seed 2, convolutional, learning quantiles, acting on the lower
-# half) beside the first, one network of the mean Q-values.
-"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --conv-channels 4 --quantiles 8 --act-quantiles 4 --total-steps 1500 --learning-starts 500 \
+# An ensemble: a second d3qn (seed 2, convolutional) beside the first, one network of the mean
+# Q-values.
+"$PY" "$ROOT/tools/train_dqn.py" --algo d3qn --seed 2 --conv-channels 4 --total-steps 1500 --learning-starts 500 \
     --num-envs 8 --validation-episodes 0 --out "$T/d3qn_s2" --no-progress
 "$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn_s2/q.pt" --name smoke_ens --out-dir "$T/models"
 grep -q "ensemble: 2" "$T/models/smoke_ens.yaml"
 grep -q "member_2:" "$T/models/smoke_ens.yaml"
-grep -q '\\"quantiles\\": 8' "$T/models/smoke_ens.yaml"
 grep -q '\\"conv_channels\\": 4' "$T/models/smoke_ens.yaml"
 # Re-scoring on more validation worlds: the kept snapshots one by one, and the ensemble.
 test -e "$T/d3qn/validated/online_3000.pt" -a -e "$T/d3qn/validated/ema_4000.pt"

@@ -91,14 +91,16 @@ def test_queued_seeds_replay_a_world_before_fresh_ones():
     i = int(np.flatnonzero(term | trunc)[0])
     fresh_next = 502 + int((term | trunc).sum())  # those resets took fresh seeds
     assert vec.final_seed(i) in (500, 501)
-    vec.queue_seeds([vec.final_seed(i), 7])
+    queued = [vec.final_seed(i), 7]
+    vec.queue_seeds(queued)
     assert vec.queued == 2
     fresh = [activeslam_py.Env(world="").reset(k) for k in (vec.final_seed(i), 7)]
-    seen = []
+    seen, seeds = [], []
     for _ in range(2000):
         obs, _, term, trunc, _ = vec.step([0, 9])
         for j in np.flatnonzero(term | trunc):
             seen.append(obs[j])
+            seeds.append(vec.seed(int(j)))  # the world the reset took
         if len(seen) >= 3:
             break
     assert vec.queued == 0
@@ -106,12 +108,18 @@ def test_queued_seeds_replay_a_world_before_fresh_ones():
     # then the fresh seeds go on where they left off.
     assert np.array_equal(seen[0], fresh[0]) and np.array_equal(seen[1], fresh[1])
     assert np.array_equal(seen[2], activeslam_py.Env(world="").reset(fresh_next))
+    assert seeds[:3] == queued + [fresh_next], (seeds, queued, fresh_next)
     assert not np.array_equal(first[0], first[1])
     try:
         activeslam_py.VecEnv(1, world="", seed=1).final_seed(0)
         raise AssertionError("a seed before any episode finished")
     except RuntimeError as e:
         assert "has not finished" in str(e)
+    try:
+        vec.seed(2)
+        raise AssertionError("an environment index out of range")
+    except IndexError as e:
+        assert "not in [0, 2)" in str(e), str(e)
 
 
 def test_frame_offsets_reach_back_that_many_steps():

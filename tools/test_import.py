@@ -1,7 +1,7 @@
 """Tests of import_onnx.py: a network exported by export_onnx.py and rebuilt from its ONNX
 graph and card gives the trained network's Q-values (an ensemble's members: their equal
-mean), and what cannot be rebuilt (a file that is not the card's, a card of another shape)
-is refused by name (ctest python.import)."""
+mean), and what cannot be rebuilt (a file that is not the card's, a card of another shape or
+of settings train_dqn.py does not have) is refused by name (ctest python.import)."""
 import dataclasses
 import os
 import subprocess
@@ -129,6 +129,12 @@ def test_what_cannot_be_rebuilt_is_refused_by_name():
             f.write(card.replace('\\"stack\\": 2', '\\"stack\\": 3'))
         r = rebuild(onnx_path, os.path.join(tmp, "x.pt"))
         assert r.returncode != 0 and "the card does not describe this network" in r.stderr, r.stderr
+        # A card of a learner with another setting: refused, naming the card and the key.
+        with open(card_path, "w") as f:
+            f.write(card.replace('settings: "{', 'settings: "{\\"quantiles\\": 8, '))
+        r = rebuild(onnx_path, os.path.join(tmp, "x.pt"))
+        assert r.returncode != 0 and "one.yaml: not a network of this train_dqn.py" in r.stderr \
+            and "does not have: quantiles)" in r.stderr and "Traceback" not in r.stderr, r.stderr
         with open(card_path, "w") as f:
             f.write(card.replace("onnx_fnv1a64:", "hash:"))
         r = rebuild(onnx_path, os.path.join(tmp, "x.pt"))

@@ -1,52 +1,12 @@
-"""Tests of train_dqn.py's replay machinery: the sum tree, prioritised replay, n-step
-returns, replay of failed worlds, and the quantile (--quantiles) learner (run by ctest as
-python.replay)."""
+"""Tests of train_dqn.py's learner: n-step returns, replay of failed worlds, the replay
+buffer's checkpoint, the settings a checkpoint is read with, the networks and the TD target
+(run by ctest as python.replay)."""
 import sys
 
 import numpy as np
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 import train_dqn as t  # noqa: E402
-
-
-def test_sum_tree_samples_in_proportion_to_priority():
-    tree = t.SumTree(10)
-    prio = np.arange(10, dtype=float)
-    tree.set(np.arange(10), prio)
-    assert abs(tree.total() - prio.sum()) < 1e-9
-    u = np.random.default_rng(0).random(200_000) * tree.total()
-    freq = np.bincount(tree.find(u), minlength=10) / len(u)
-    assert freq[0] == 0.0, "a zero priority was sampled"
-    assert np.abs(freq - prio / prio.sum()).max() < 0.005, freq
-
-
-def test_sum_tree_update_with_repeated_indices_keeps_sums_consistent():
-    tree = t.SumTree(6)
-    tree.set(np.arange(6), np.ones(6))
-    tree.set(np.array([2, 2, 5]), np.array([4.0, 4.0, 0.5]))
-    assert abs(tree.total() - (4 * 1 + 4.0 + 0.5)) < 1e-9, tree.total()
-    leaves = tree.tree[tree.cap:tree.cap + 6]
-    assert np.allclose(leaves, [1, 1, 4, 1, 1, 0.5])
-
-
-def test_prioritized_buffer_new_transitions_get_the_largest_priority_and_wrap():
-    rng = np.random.default_rng(1)
-    b = t.PrioritizedReplayBuffer(4, 2, alpha=0.5)
-    z = np.zeros((3, 2), np.float32)
-    b.add(z, z, np.arange(3), np.zeros(3), np.zeros(3))
-    idx, w, _ = b.sample_prioritized(rng, 3, beta=0.4)
-    assert set(idx) <= {0, 1, 2}
-    b.update(np.array([0, 1, 2]), np.array([0.0, 8.0, 0.0]))  # priority (8 + 1e-3)^0.5
-    b.add(z, z, np.arange(3), np.zeros(3), np.zeros(3))  # wraps: slots 3, 0, 1
-    assert len(b) == 4
-    leaves = b.tree.tree[b.tree.cap:b.tree.cap + 4]
-    assert np.allclose(leaves[[3, 0, 1]], b.max_prio) and b.max_prio > 2.8
-    assert abs(leaves[2] - 1e-3 ** 0.5) < 1e-9  # slot 2 kept its updated priority
-    idx, w, batch = b.sample_prioritized(rng, 64, beta=1.0)
-    assert np.all(idx < 4) and float(w.max()) == 1.0
-    # the rarely drawn low-priority slot carries the largest importance weight
-    if 2 in idx:
-        assert float(w[idx == 2].min()) == 1.0
 
 
 def test_n_step_returns_stop_at_termination_and_bootstrap_after_truncation():
@@ -72,16 +32,24 @@ def test_n_step_returns_stop_at_termination_and_bootstrap_after_truncation():
     assert list(buf.cols[4]) == [g ** 2, g]
 
 
-def test_checkpoints_from_before_a_setting_keep_the_value_they_were_trained_with():
+def test_a_checkpoints_settings_must_be_exactly_the_learners():
     import dataclasses
-    old = dataclasses.asdict(t.Settings(sectors=24))
-    for k in ("motion_compensated", "validation_people_max", "prioritized"):
-        del old[k]  # a run saved before these settings existed
-    s = t.settings_of({"settings": old})
-    assert s.sectors == 24 and s.motion_compensated is False and s.prioritized is False
-    assert s.validation_people_max == -1
-    new = dataclasses.asdict(t.Settings())
-    assert t.settings_of({"settings": new}).motion_compensated is True
+    saved = dataclasses.asdict(t.Settings(sectors=24, motion_compensated=False))
+    s = t.settings_of({"settings": saved}, "runs/x/best.pt")
+    assert s.sectors == 24 and s.motion_compensated is False
+    card = {k: v for k, v in saved.items() if k not in ("out", "resume", "progress")}
+    assert t.settings_of({"settings": card}) == dataclasses.replace(s, out="")  # a card's
+    # A setting the learner does not have, or one of its own the file lacks: refused by name.
+    lacking = {k: v for k, v in card.items() if k != "clip_range_m"}
+    for settings, want in [({**saved, "quantiles": 0, "prioritized": False},
+                            "does not have: prioritized, quantiles"),
+                           (lacking, "settings it lacks: clip_range_m")]:
+        try:
+            t.settings_of({"settings": settings}, "runs/x/best.pt")
+        except SystemExit as e:
+            assert str(e).startswith("runs/x/best.pt: ") and want in str(e), str(e)
+            continue
+        raise AssertionError(f"settings {sorted(set(settings) ^ set(saved))} were accepted")
 
 
 def test_failed_worlds_are_replayed_until_a_success_or_replay_max():
@@ -119,41 +87,6 @@ def test_failed_worlds_are_replayed_until_a_success_or_replay_max():
     assert list(pool) == [22]
 
 
-def test_a_rewound_replay_brings_back_the_moment_before_the_failure():
-    rng = np.random.default_rng(3)
-    s = t.Settings(reward="paper", replay_failures=1.0, replay_rewind_max=5)
-    lengths = {len(t.rewind_prefix(s, list(range(10)), rng)) for _ in range(200)}
-    assert lengths == {5, 6, 7, 8}, lengths  # the last 2..5 actions dropped
-    assert t.rewind_prefix(s, [4, 7, 1], rng) in ([4], []) and t.rewind_prefix(s, [4], rng) == []
-    # A failed episode in a seeded world, then a replay of it from a queued seed: the world's
-    # people walk as before, so re-driving the prefix gives the same observation.
-    env = t.activeslam_py.VecEnv(1, world="", reward="paper", seed=900, with_goal=False)
-    seen, acts = [env.reset()[0]], []
-    while True:
-        a = int(rng.integers(0, t.activeslam_py.num_actions)) if len(acts) % 7 == 0 else 2
-        obs, _, term, trunc, out = env.step([a])
-        acts.append(a)
-        if term[0] or trunc[0]:
-            break
-        seen.append(obs[0])
-    assert out[0] == "collision" and len(acts) > 10, (out, len(acts))
-    prefix = t.rewind_prefix(s, acts, rng)
-    again = t.activeslam_py.VecEnv(1, world="", reward="paper", seed=5000, with_goal=False)
-    again.queue_seeds([env.final_seed(0)])
-    obs = again.reset()
-    assert again.seed(0) == env.final_seed(0) == 900
-    for a in prefix:
-        obs, _, term, trunc, _ = again.step([a])
-        assert not (term[0] or trunc[0])
-    assert np.array_equal(obs[0], seen[len(prefix)])
-    assert not np.array_equal(obs[0], seen[len(prefix) - 1])
-    try:
-        again.seed(1)
-        raise AssertionError("an environment index out of range")
-    except IndexError as e:
-        assert "not in [0, 1)" in str(e)
-
-
 def test_a_checkpointed_buffer_comes_back_the_same_and_old_checkpoints_still_load():
     import io
     import torch
@@ -177,38 +110,23 @@ def test_a_checkpointed_buffer_comes_back_the_same_and_old_checkpoints_still_loa
             assert np.array_equal(getattr(again, k), getattr(buf, k)), k
 
 
-def test_quantile_loss_learns_the_targets_quantiles():
-    import torch
-    torch.manual_seed(0)
-    n = 8
-    z = torch.zeros(1, n, requires_grad=True)
-    opt = torch.optim.Adam([z], lr=0.5)
-    for _ in range(3000):
-        target = torch.rand(1, 64) * 100.0  # uniform on [0, 100]: quantile tau is 100 tau
-        loss = t.quantile_huber_loss(z, target)
-        opt.zero_grad(); loss.backward(); opt.step()
-    tau = (np.arange(n) + 0.5) / n
-    got = z.detach().numpy()[0]
-    assert np.all(np.diff(got) > 0), got
-    assert np.max(np.abs(got - 100.0 * tau)) < 4.0, got
-
-
-def test_quantile_networks_act_on_the_mean_and_fold_exactly():
+def test_the_networks_keep_their_layers_and_fold_exactly():
     import torch
     import export_onnx
     torch.manual_seed(1)
     x = torch.randn(32, 20)
-    for dueling in (True, False):
-        q = t.QNetwork(20, 10, 16, 8, dueling, quantiles=5)
-        z = q.quantile_values(x)
-        assert z.shape == (32, 10, 5)
-        assert torch.allclose(q(x), z.mean(dim=2))
+    body = {"body.0.weight": (16, 20), "body.0.bias": (16,), "body.2.weight": (16, 16),
+            "body.2.bias": (16,)}
+    shapes = {True: {**body, "value.0.weight": (8, 16), "value.0.bias": (8,), "value.2.weight": (1, 8),
+                     "value.2.bias": (1,), "advantage.0.weight": (8, 16), "advantage.0.bias": (8,),
+                     "advantage.2.weight": (10, 8), "advantage.2.bias": (10,)},
+              False: {**body, "head.weight": (10, 16), "head.bias": (10,)}}
+    for dueling in (True, False):  # the layers and names of the checkpoints the tools read
+        q = t.QNetwork(20, 10, 16, 8, dueling)
+        got = {k: tuple(v.shape) for k, v in q.state_dict().items()}
+        assert list(got) == list(shapes[dueling]) and got == shapes[dueling], got
         assert torch.allclose(export_onnx.fold(q)(x), q(x), atol=1e-5)
-        # Risk-averse: the mean of the lowest 2 of the 5, folded as exactly.
-        q = t.QNetwork(20, 10, 16, 8, dueling, quantiles=5, act_quantiles=2)
-        assert torch.allclose(q(x), q.quantile_values(x)[:, :, :2].mean(dim=2))
-        assert torch.allclose(export_onnx.fold(q)(x), q(x), atol=1e-5)
-    # Without quantiles the network is the papers' D3QN: Q = V + A - mean(A).
+    # The papers' D3QN: Q = V + A - mean(A).
     q = t.QNetwork(20, 10, 16, 8, True)
     h = q.body(x)
     a = q.advantage(h)
@@ -238,22 +156,23 @@ def test_conv_body_wraps_round_the_robot_and_folds_exactly():
     assert not torch.allclose(a, c, atol=1e-3)  # the check can fail: an odd turn is no shift
 
 
-def test_quantile_targets_take_the_online_networks_action_for_double_q():
+def test_targets_take_the_online_networks_action_for_double_q():
     import dataclasses
     import torch
     torch.manual_seed(2)
-    s = dataclasses.replace(t.Settings(), algo="d3qn", quantiles=4)
-    online, target = t.QNetwork(6, 10, 8, 4, True, 4), t.QNetwork(6, 10, 8, 4, True, 4)
+    s = dataclasses.replace(t.Settings(), algo="d3qn")
+    online, target = t.QNetwork(6, 10, 8, 4, True), t.QNetwork(6, 10, 8, 4, True)
     nxt = torch.randn(5, 6)
     rew, disc = torch.tensor([1.0, 0, 0, 2, 0]), torch.tensor([0.9, 0.9, 0, 0.9, 0.5])
     got = t.td_target(s, online, target, nxt, rew, disc)
     a = online(nxt).argmax(dim=1)
-    want = rew[:, None] + disc[:, None] * target.quantile_values(nxt)[torch.arange(5), a]
-    assert got.shape == (5, 4) and torch.allclose(got, want)
-    assert torch.allclose(got[2], torch.zeros(4))  # a termination: the reward alone
+    want = rew + disc * target(nxt)[torch.arange(5), a]
+    assert got.shape == (5,) and torch.allclose(got, want)
+    assert float(got[2]) == 0.0  # a termination: the reward alone
     s = dataclasses.replace(s, algo="dqn")
     a = target(nxt).argmax(dim=1)
-    want = rew[:, None] + disc[:, None] * target.quantile_values(nxt)[torch.arange(5), a]
+    assert not torch.equal(a, online(nxt).argmax(dim=1))  # the two choices differ here
+    want = rew + disc * target(nxt)[torch.arange(5), a]
     assert torch.allclose(t.td_target(s, online, target, nxt, rew, disc), want)
 
 

@@ -64,7 +64,6 @@ class Settings:
     person_speed_max_mps: float = 0.6  # training people walk 0.3..this (the test worlds: 0.6)
     person_route_half_min_m: float = 1.0  # training people's routes are 2 x (this..2.5) m long
                                           # (the test worlds: 2..5 m); shorter: more turns
-    init_from: str = ""             # start from this q.pt's weights (a fine-tuning stage)
     sectors: int = 72               # lidar sectors of 5 deg (observation)
     stack: int = 3                  # stacked frames (observation)
     frame_offsets: str = ""         # steps back of each stacked frame, e.g. "0,1,2,4,8" (sets
@@ -86,13 +85,6 @@ class Settings:
     learning_rate: float = 5e-4
     gamma: float = 0.99
     n_step: int = 3                 # n-step returns (1: the papers' one-step target)
-    quantiles: int = 0              # > 0: learn this many quantiles of the return per action
-                                    # (QR-DQN's quantile Huber loss, Dabney 2018) and act on their
-                                    # mean (or act_quantiles'), so the exported network is still 10
-                                    # Q-values (0: off, the expected return as the papers learn it)
-    act_quantiles: int = 0          # with quantiles: act (and pick the double-Q target's action)
-                                    # on the mean of the lowest this many, a risk-averse choice
-                                    # (CVaR at act_quantiles / quantiles; 0: all of them)
     reward_scale: float = 0.1       # the learner sees reward * this (logs show the reward);
                                     # 0.1 keeps the -10 of a collision inside Huber's quadratic part
     learning_starts: int = 5_000    # env steps of random play before the first update
@@ -117,13 +109,6 @@ class Settings:
                                     # replay, Jiang 2021; 0: off, every episode a fresh world)
     replay_pool: int = 2000         # failed worlds kept for replay, the newest
     replay_max: int = 3             # a world leaves the pool after this many replays, or a success
-    replay_rewind_max: int = 0      # > 0: a replay re-drives its world's failed episode up to
-                                    # 2..this steps (drawn uniformly) before the failure, and the
-                                    # agent takes over there (a backward curriculum, Salimans &
-                                    # Chen 2018); 0: the agent drives from the world's start
-    prioritized: bool = False       # proportional prioritised replay (Schaul 2016)
-    per_alpha: float = 0.6          # priority = |TD error|^alpha
-    per_beta_start: float = 0.4     # importance weights (N P)^-beta, beta rising linearly to 1
     keep_validated: bool = False    # also keep every validated network as
                                     # validated/<online|ema>_<step>.pt (best.pt's format), to be
                                     # re-scored on more worlds than training validates on
@@ -158,15 +143,6 @@ def parse_settings(argv=None) -> Settings:
         p.error(f"--replay-failures must be in [0, 1], got {s.replay_failures}")
     if s.replay_pool < 1 or s.replay_max < 1:
         p.error(f"--replay-pool and --replay-max must be at least 1, got {s.replay_pool} and {s.replay_max}")
-    if s.replay_rewind_max != 0 and (s.replay_rewind_max < 2 or s.replay_failures == 0):
-        p.error(f"--replay-rewind-max must be 0, or at least 2 with --replay-failures > 0, got "
-                f"{s.replay_rewind_max} (replay failures {s.replay_failures})")
-    if s.quantiles < 0 or s.quantiles > 256 or (s.quantiles > 0 and s.prioritized):
-        p.error(f"--quantiles must be 0 (off) or 1..256, and not with --prioritized (its "
-                f"priorities are scalar TD errors), got {s.quantiles}"
-                f"{' with --prioritized' if s.prioritized else ''}")
-    if s.act_quantiles < 0 or s.act_quantiles > s.quantiles:
-        p.error(f"--act-quantiles must be 0 (all) or 1..--quantiles ({s.quantiles}), got {s.act_quantiles}")
     if s.conv_channels < 0 or (s.conv_channels > 0 and (s.sensor != "lidar" or s.sectors % 2)):
         p.error(f"--conv-channels must be 0 (the MLP) or positive with the lidar (its sectors wrap "
                 f"round the robot) and an even number of sectors, got {s.conv_channels} with "
@@ -186,19 +162,24 @@ def offsets_of(s: "Settings") -> list[int]:
     return [int(v) for v in s.frame_offsets.split(",")] if s.frame_offsets else []
 
 
-# Settings added after runs were saved, with the value those runs had (the default since
-# differs): a checkpoint without the key was made that way.
-_BEFORE_THE_KEY = dict(motion_compensated=False, validation_people_max=-1, prioritized=False,
-                      collision_margin_m=0.0, sensor="lidar", person_speed_max_mps=0.6,
-                      frame_offsets="", ema_decay=0.0, person_margin_m=0.0,
-                      person_route_half_min_m=1.0, person_clearance_weight=0.0,
-                      person_clearance_safe_m=1.0, clip_range_m=3.5)
+# Settings of the run, not of the network: a model card leaves them out.
+_RUN_ONLY = ("out", "resume", "progress")
 
 
-def settings_of(checkpoint: dict) -> Settings:
-    """The settings a checkpoint (q.pt, best.pt, checkpoint.pt) was trained with."""
+def settings_of(checkpoint: dict, source: str = "the checkpoint") -> Settings:
+    """The settings a checkpoint (q.pt, best.pt, checkpoint.pt, or a card's settings) was
+    trained with. They must name exactly this file's settings (the run-only ones may be
+    missing): a key it does not have, or one it has and the checkpoint lacks, is refused by
+    name, since the network was made by another learner. `source` names the file."""
     saved = checkpoint["settings"]
-    return Settings(**{**{k: v for k, v in _BEFORE_THE_KEY.items() if k not in saved}, **saved})
+    known = {f.name for f in dataclasses.fields(Settings)}
+    unknown = sorted(set(saved) - known)
+    missing = sorted(known - set(saved) - set(_RUN_ONLY))
+    if unknown or missing:
+        what = "; ".join(([f"settings train_dqn.py does not have: {', '.join(unknown)}"] if unknown
+                          else []) + ([f"settings it lacks: {', '.join(missing)}"] if missing else []))
+        raise SystemExit(f"{source}: not a network of this train_dqn.py ({what}); retrain it")
+    return Settings(**saved)
 
 
 def seed_all(seed: int) -> np.random.Generator:
@@ -245,19 +226,12 @@ class ConvBody(nn.Module):
 
 class QNetwork(nn.Module):
     """A 2-layer MLP (or ConvBody, with `conv`); with `dueling`, a value and an advantage
-    stream on top (Wang 2016).
-    With `quantiles` N > 0 every output is N quantiles of the return (output a * N + j is
-    action a's quantile j, lowest first) and forward() gives the mean of the lowest
-    `act_quantiles` of them (0: all), the value the policy acts on. `conv` is
-    (sectors, frames, extra inputs, channels)."""
+    stream on top (Wang 2016). `conv` is (sectors, frames, extra inputs, channels)."""
 
     def __init__(self, n_obs: int, n_actions: int, hidden: int, stream_hidden: int, dueling: bool,
-                 quantiles: int = 0, act_quantiles: int = 0,
                  conv: tuple[int, int, int, int] | None = None):
         super().__init__()
-        self.dueling, self.n_actions, self.n_quantiles = dueling, n_actions, max(1, quantiles)
-        self.n_act_quantiles = act_quantiles or self.n_quantiles
-        k = self.n_quantiles
+        self.dueling = dueling
         if conv:
             if conv[0] * conv[1] + conv[2] != n_obs:
                 raise SystemExit(f"a conv body of {conv} does not take {n_obs} inputs")
@@ -267,26 +241,19 @@ class QNetwork(nn.Module):
                                       nn.Linear(hidden, hidden), nn.ReLU())
         if dueling:
             self.value = nn.Sequential(nn.Linear(hidden, stream_hidden), nn.ReLU(),
-                                       nn.Linear(stream_hidden, k))
+                                       nn.Linear(stream_hidden, 1))
             self.advantage = nn.Sequential(nn.Linear(hidden, stream_hidden), nn.ReLU(),
-                                           nn.Linear(stream_hidden, n_actions * k))
+                                           nn.Linear(stream_hidden, n_actions))
         else:
-            self.head = nn.Linear(hidden, n_actions * k)
-
-    def quantile_values(self, x: torch.Tensor) -> torch.Tensor:
-        """[batch, actions, quantiles]; the dueling aggregation per quantile."""
-        h = self.body(x)
-        if not self.dueling:
-            return self.head(h).view(-1, self.n_actions, self.n_quantiles)
-        a = self.advantage(h).view(-1, self.n_actions, self.n_quantiles)
-        return self.value(h).unsqueeze(1) + a - a.mean(dim=1, keepdim=True)
-
-    def acting_value(self, z: torch.Tensor) -> torch.Tensor:
-        """[batch, actions] from quantile_values()."""
-        return z[:, :, :self.n_act_quantiles].mean(dim=2)
+            self.head = nn.Linear(hidden, n_actions)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return self.acting_value(self.quantile_values(x))
+        """[batch, actions]: Q = V + A - mean(A) with the dueling streams."""
+        h = self.body(x)
+        if not self.dueling:
+            return self.head(h)
+        a = self.advantage(h)
+        return self.value(h) + a - a.mean(dim=1, keepdim=True)
 
 
 class ReplayBuffer:
@@ -333,73 +300,6 @@ class ReplayBuffer:
         self.pos, self.full = int(st["pos"]), bool(st["full"])
 
 
-class SumTree:
-    """Binary tree of priorities: O(log n) updates and prefix-sum sampling, numpy-vectorised
-    over a batch (one pass per tree level)."""
-
-    def __init__(self, size: int):
-        self.cap = 1 << max(1, (size - 1).bit_length())
-        self.tree = np.zeros(2 * self.cap, np.float64)
-
-    def total(self) -> float:
-        return float(self.tree[1])
-
-    def set(self, idx: np.ndarray, prio: np.ndarray):
-        i = np.asarray(idx, np.int64) + self.cap
-        self.tree[i] = prio
-        while i[0] > 1:
-            i = np.unique(i // 2)
-            self.tree[i] = self.tree[2 * i] + self.tree[2 * i + 1]
-
-    def find(self, u: np.ndarray) -> np.ndarray:
-        i = np.ones(len(u), np.int64)
-        u = u.copy()
-        while i[0] < self.cap:
-            left = self.tree[2 * i]
-            right = u >= left
-            u -= left * right
-            i = 2 * i + right
-        return i - self.cap
-
-
-class PrioritizedReplayBuffer(ReplayBuffer):
-    """Samples transition i with probability p_i / sum p, p_i = (|TD error| + 1e-3)^alpha;
-    new transitions get the largest priority so far, so each is replayed at least once soon."""
-
-    def __init__(self, size: int, n_obs: int, alpha: float):
-        super().__init__(size, n_obs)
-        self.alpha, self.tree, self.max_prio = alpha, SumTree(size), 1.0
-
-    def add(self, obs, next_obs, actions, rewards, dones):
-        first = self.pos
-        super().add(obs, next_obs, actions, rewards, dones)
-        idx = (first + np.arange(len(actions))) % self.size
-        self.tree.set(idx, np.full(len(idx), self.max_prio))
-
-    def sample_prioritized(self, rng: np.random.Generator, n: int, beta: float):
-        total = self.tree.total()
-        # stratified: one draw from each of n equal slices of the total
-        u = (np.arange(n) + rng.random(n)) * (total / n)
-        idx = np.minimum(self.tree.find(np.minimum(u, total * (1 - 1e-12))), len(self) - 1)
-        p = self.tree.tree[idx + self.tree.cap] / total
-        w = (len(self) * np.maximum(p, 1e-12)) ** (-beta)
-        w /= w.max()
-        return idx, torch.from_numpy(w.astype(np.float32)), (
-            torch.from_numpy(self.obs[idx]), torch.from_numpy(self.next_obs[idx]),
-            torch.from_numpy(self.actions[idx]), torch.from_numpy(self.rewards[idx]),
-            torch.from_numpy(self.dones[idx]))
-
-    def update(self, idx: np.ndarray, td_abs: np.ndarray):
-        prio = (td_abs + 1e-3) ** self.alpha
-        self.max_prio = max(self.max_prio, float(prio.max()))
-        self.tree.set(idx, prio)
-
-    def load(self, st):
-        super().load(st)
-        # priorities are not checkpointed: a resumed run starts them all at the maximum
-        self.tree.set(np.arange(len(self)), np.full(len(self), self.max_prio))
-
-
 class NStep:
     """Turns each environment's one-step transitions into n-step ones for the buffer."""
 
@@ -431,28 +331,15 @@ def epsilon(s: Settings, step: int) -> float:
 
 
 def td_target(s: Settings, q, q_target, next_obs, rewards, discounts):
-    """[batch], or [batch, quantiles] with s.quantiles: the target's quantiles of the chosen
-    next action."""
+    """[batch]: r + discount * Q_target(s', a*), a* the target's argmax (dqn) or the online
+    network's (double Q)."""
     with torch.no_grad():
-        z_next = q_target.quantile_values(next_obs)
+        q_next = q_target(next_obs)
         if s.algo == "dqn":
-            a_star = q_target.acting_value(z_next).argmax(dim=1)
+            a_star = q_next.argmax(dim=1)
         else:  # double Q: the online network picks, the target network values
             a_star = q(next_obs).argmax(dim=1)
-        best = z_next[torch.arange(len(a_star)), a_star]  # [batch, quantiles]
-        target = rewards.unsqueeze(1) + discounts.unsqueeze(1) * best
-        return target if s.quantiles > 0 else target.squeeze(1)
-
-
-def quantile_huber_loss(z: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    """QR-DQN's loss (Dabney 2018, kappa 1) between the predicted quantiles z [batch, N] at
-    the midpoints tau_i = (2i + 1) / 2N and the target's samples [batch, N]."""
-    n = z.shape[1]
-    tau = (torch.arange(n, dtype=z.dtype) + 0.5) / n
-    u = target.unsqueeze(1) - z.unsqueeze(2)  # [batch, predicted i, target j]
-    huber = F.smooth_l1_loss(z.unsqueeze(2).expand_as(u), target.unsqueeze(1).expand_as(u),
-                             reduction="none")
-    return ((tau.view(1, n, 1) - (u.detach() < 0).to(z.dtype)).abs() * huber).sum(1).mean(1).mean()
+        return rewards + discounts * q_next[torch.arange(len(a_star)), a_star]
 
 
 def reward_params(s: Settings, training: bool = True) -> dict:
@@ -528,23 +415,12 @@ def replay_failed_world(s: Settings, pool: "collections.OrderedDict[int, int]", 
             envs.queue_seeds([k])
 
 
-def rewind_prefix(s: Settings, failed_actions, rng: np.random.Generator) -> list:
-    """The actions a rewound replay re-drives before the agent takes over: the failed
-    episode's, less its last 2..replay_rewind_max (the world and its people are seeded, so the
-    same actions bring back the same moment)."""
-    n = len(failed_actions)
-    if n < 2:
-        return []
-    back = int(rng.integers(2, min(s.replay_rewind_max, n) + 1))
-    return [int(a) for a in failed_actions[:n - back]]
-
-
 def make_network(s: Settings, n_obs: int) -> QNetwork:
     conv = None
     if s.conv_channels > 0:  # the extra inputs after the frames: the goal's
         conv = (s.sectors, s.stack, n_obs - s.stack * s.sectors, s.conv_channels)
     return QNetwork(n_obs, activeslam_py.num_actions, s.hidden, s.stream_hidden, s.algo == "d3qn",
-                    s.quantiles, s.act_quantiles, conv)
+                    conv)
 
 
 def train(s: Settings) -> str:
@@ -555,8 +431,6 @@ def train(s: Settings) -> str:
     envs = make_envs(s, s.num_envs, s.seed * TRAIN_SEED_STRIDE)
     n_obs = s.sectors * s.stack + (2 if with_goal else 0)
     q, q_target = make_network(s, n_obs), make_network(s, n_obs)
-    if s.init_from:
-        q.load_state_dict(torch.load(s.init_from, weights_only=False)["q"])
     q_target.load_state_dict(q.state_dict())
     # The average of the online weights: DQN's greedy policy swings between validations (the
     # TD target moves), and an average over the last few thousand updates swings less.
@@ -564,20 +438,13 @@ def train(s: Settings) -> str:
     if q_ema is not None:
         q_ema.load_state_dict(q.state_dict())
     opt = torch.optim.Adam(q.parameters(), lr=s.learning_rate)
-    buf = (PrioritizedReplayBuffer(s.buffer_size, n_obs, s.per_alpha) if s.prioritized
-           else ReplayBuffer(s.buffer_size, n_obs))
+    buf = ReplayBuffer(s.buffer_size, n_obs)
     nstep = NStep(s.num_envs, s.n_step, s.gamma)
     step, updates, episodes, last_target = 0, 0, 0, 0
     best = dict(score=-1.0, step=0)
     # Worlds of failed episodes (world seed -> replays queued so far), oldest first.
     pool: collections.OrderedDict[int, int] = collections.OrderedDict()
     pending: set[int] = set()  # pool worlds queued or being replayed
-    # Rewound replays: each pool world's last failed episode's actions, and per environment
-    # the actions still to re-drive before the agent takes over.
-    failed_actions: dict[int, np.ndarray] = {}
-    forced = [collections.deque() for _ in range(s.num_envs)]
-    ep_actions = [[] for _ in range(s.num_envs)]
-    rewound = 0  # replays that started from a rewound moment
     ckpt_path = os.path.join(s.out, "checkpoint.pt")
     if s.resume and os.path.exists(ckpt_path):
         ck = torch.load(ckpt_path, weights_only=False)
@@ -588,7 +455,6 @@ def train(s: Settings) -> str:
         step, updates, episodes, last_target = ck["step"], ck["updates"], ck["episodes"], ck["last_target"]
         best = ck.get("best", best)
         pool = collections.OrderedDict((int(k), int(v)) for k, v in ck.get("replay_pool", []))
-        failed_actions = {int(k): np.asarray(v, np.int8) for k, v in ck.get("replay_actions", [])}
         rng.bit_generator.state = ck["rng"]
         torch.set_rng_state(ck["torch_rng"])
         # Episodes in flight at the checkpoint are not saved: the vector restarts on fresh
@@ -623,10 +489,6 @@ def train(s: Settings) -> str:
             greedy = q(torch.from_numpy(obs)).argmax(dim=1).numpy()
         explore = rng.random(s.num_envs) < eps
         actions = np.where(explore, rng.integers(0, activeslam_py.num_actions, s.num_envs), greedy)
-        for i in range(s.num_envs):
-            if forced[i]:
-                actions[i] = forced[i].popleft()
-            ep_actions[i].append(int(actions[i]))
         next_obs, rewards, term, trunc, outcome = envs.step(actions.tolist())
         # next_obs of a finished episode is the next episode's first: store the final one.
         final = next_obs.copy()
@@ -645,17 +507,6 @@ def train(s: Settings) -> str:
             ep_reward[i], ep_len[i] = 0.0, 0
             if s.replay_failures > 0:
                 replay_failed_world(s, pool, pending, envs, rng, world_seed, outcome[i])
-            if s.replay_rewind_max > 0:
-                if world_seed in pool:  # it failed (a success retires it)
-                    failed_actions[world_seed] = np.asarray(ep_actions[i], np.int8)
-                for k in [k for k in failed_actions if k not in pool]:
-                    del failed_actions[k]
-                # The reset already happened: which world did it take?
-                new_seed = envs.seed(int(i))
-                if new_seed in failed_actions:
-                    forced[i] = collections.deque(rewind_prefix(s, failed_actions[new_seed], rng))
-                    rewound += 1
-            ep_actions[i] = []
         obs = next_obs
         step += s.num_envs
         bar.update(s.num_envs)
@@ -665,23 +516,10 @@ def train(s: Settings) -> str:
             for g in opt.param_groups:
                 g["lr"] = s.learning_rate * (1.0 - (1.0 - s.lr_final_fraction) * frac)
             for _ in range(s.updates_per_vector_step):
-                if s.prioritized:
-                    beta = s.per_beta_start + frac * (1.0 - s.per_beta_start)
-                    idx, w, (b_obs, b_next, b_act, b_rew, b_done) = buf.sample_prioritized(
-                        rng, s.batch_size, beta)
-                else:
-                    b_obs, b_next, b_act, b_rew, b_done = buf.sample(rng, s.batch_size)
+                b_obs, b_next, b_act, b_rew, b_done = buf.sample(rng, s.batch_size)
                 target = td_target(s, q, q_target, b_next, b_rew, b_done)
-                if s.quantiles > 0:
-                    z_sa = q.quantile_values(b_obs)[torch.arange(len(b_act)), b_act]
-                    loss, q_sa = quantile_huber_loss(z_sa, target), z_sa.mean(dim=1)
-                else:
-                    q_sa = q(b_obs).gather(1, b_act.unsqueeze(1)).squeeze(1)
-                    if s.prioritized:
-                        loss = (w * F.smooth_l1_loss(q_sa, target, reduction="none")).mean()
-                        buf.update(idx, (q_sa - target).detach().abs().numpy())
-                    else:
-                        loss = F.smooth_l1_loss(q_sa, target)
+                q_sa = q(b_obs).gather(1, b_act.unsqueeze(1)).squeeze(1)
+                loss = F.smooth_l1_loss(q_sa, target)
                 opt.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(q.parameters(), s.max_grad_norm)
@@ -709,8 +547,6 @@ def train(s: Settings) -> str:
                             refresh=False)
             if s.replay_failures > 0:
                 tb.add_scalar("train/replay_pool", len(pool), step)
-            if s.replay_rewind_max > 0:
-                tb.add_scalar("train/rewound_replays", rewound, step)
         if s.validation_episodes > 0 and (step % s.validate_steps < s.num_envs or step >= s.total_steps):
             for name, net in [("online", q)] + ([("ema", q_ema)] if q_ema is not None else []):
                 v = validate(s, net)
@@ -738,7 +574,6 @@ def train(s: Settings) -> str:
                             last_target=last_target, rng=rng.bit_generator.state,
                             torch_rng=torch.get_rng_state(), settings=dataclasses.asdict(s),
                             best=best, replay_pool=list(pool.items()),
-                            replay_actions=[(k, v.tolist()) for k, v in failed_actions.items()],
                             **({"q_ema": q_ema.state_dict()} if q_ema is not None else {})),
                        ckpt_path + ".tmp")
             os.replace(ckpt_path + ".tmp", ckpt_path)  # a kill mid-write keeps the last one

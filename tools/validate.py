@@ -48,7 +48,7 @@ def load(path: str, tool: str = "validate.py") -> Member:
         path = os.path.join(path, "best.pt")
     try:
         ck = torch.load(path, weights_only=False)
-        s = settings_of(ck)
+        s = settings_of(ck, f"{tool}: {path}")
         q = make_network(s, ck["n_obs"])
         q.load_state_dict(ck["q"])
     except Exception as e:  # any unreadable file: name it, no traceback
