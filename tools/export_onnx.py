@@ -2,11 +2,12 @@
 with its model card and parity reference.
 
   .venv/bin/python tools/export_onnx.py runs/d3qn_goal_s1/q.pt [more.pt ...] --name d3qn_goal \
-      [--evaluation eval.json] [--out-dir models]
+      [--evaluation eval.json] [--out-dir models] [--built-by "bash tools/make_models.sh goal"]
 
 writes models/NAME.onnx, models/NAME.yaml (the card the C++ loader checks) and
 models/NAME.reference.csv (observations and PyTorch's Q-values, for the parity test that
-runs without torch).
+runs without torch). With --built-by the card's training section also names the command
+that built the network and the commit it was exported at.
 
 Why the network is rewritten before export: OpenCV 4.6 throws in forward() on the dueling
 aggregation as torch exports it (an [N,1] + [N,10] broadcast), and returns NaN for opset 18.
@@ -26,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import subprocess
 import sys
 
 import numpy as np
@@ -240,8 +242,29 @@ def settings_line(s: Settings, indent: str) -> str:
     return f"{indent}settings: {yaml_value(json.dumps(kept))}"
 
 
+def provenance_lines(built_by: str, out_dir: str) -> list[str]:
+    """The card's built_by and commit: the repository's HEAD, "-dirty" when the working tree
+    has changes outside runs/ and the export's own output folder (models/ for the shipped
+    models, which an export rewrites)."""
+    root = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    git = ["git", "-C", root]
+    head = subprocess.run(git + ["rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    if head.returncode != 0:
+        raise SystemExit(f"export_onnx.py --built-by: {root} is not a git checkout, so the card "
+                         f"cannot name the commit ({head.stderr.strip()})")
+    exclude = [":(exclude)runs"]
+    out = os.path.relpath(os.path.realpath(out_dir), root)
+    if out != "." and not out.startswith(".."):
+        exclude.append(f":(exclude){out}")
+    status = subprocess.run(git + ["status", "--porcelain", "--", ".", *exclude],
+                            capture_output=True, text=True)
+    commit = head.stdout.strip() + ("-dirty" if status.returncode != 0 or status.stdout.strip() else "")
+    return [f"  built_by: {yaml_value(built_by)}", f"  commit: {yaml_value(commit)}"]
+
+
 def write_card(path: str, name: str, members: list[tuple[Settings, dict]], n_obs: int,
-               onnx_file: str, onnx_hash: int, max_diff: float, evaluation: dict | None) -> None:
+               onnx_file: str, onnx_hash: int, max_diff: float, evaluation: dict | None,
+               provenance: list[str]) -> None:
     s, ck = members[0]
     lines = [
         f"# Model card of {name}: what the network expects and how it was made.",
@@ -297,7 +320,7 @@ def write_card(path: str, name: str, members: list[tuple[Settings, dict]], n_obs
     for i in range(activeslam_py.num_actions):
         v, w = activeslam_py.action(i)
         lines.append(f"  - [{yaml_value(float(v))}, {yaml_value(float(w))}]")
-    lines += [f"outputs: {activeslam_py.num_actions}", "training:"]
+    lines += [f"outputs: {activeslam_py.num_actions}", "training:", *provenance]
     if len(members) == 1:
         lines += training_lines(s, ck, "  ")
     else:
@@ -342,7 +365,11 @@ def main() -> None:
     p.add_argument("--out-dir", default=os.path.join(os.path.dirname(__file__), "..", "models"))
     p.add_argument("--evaluation", help="eval.json from activeslam_policy_eval, for the card")
     p.add_argument("--reference-count", type=int, default=64)
+    p.add_argument("--built-by", default="", help="the command that built the network (e.g. "
+                   "\"bash tools/make_models.sh goal\"), for the card's training.built_by, with the "
+                   "commit as training.commit (empty: neither)")
     a = p.parse_args()
+    provenance = provenance_lines(a.built_by, a.out_dir) if a.built_by else []
 
     members, nets = [], []
     for path in a.checkpoint:
@@ -389,7 +416,7 @@ def main() -> None:
         if evaluation.get("model") != a.name:
             raise SystemExit(f"{a.evaluation} evaluates '{evaluation.get('model')}', not '{a.name}'")
     write_card(os.path.join(a.out_dir, a.name + ".yaml"), a.name, members, n_obs, onnx_file,
-               onnx_hash, max_diff, evaluation)
+               onnx_hash, max_diff, evaluation, provenance)
     # The parity reference: the *trained* network's Q-values, not the folded copy's.
     ref_path = os.path.join(a.out_dir, a.name + ".reference.csv")
     with open(ref_path, "w") as f:

@@ -33,8 +33,12 @@ test "$(tail -n +2 "$T/dqn/episodes.csv" | cut -d, -f6 | sort | uniq -d | wc -l)
 ls "$T/d3qn/tb"/events.* >/dev/null
 test "$(wc -l < "$T/d3qn/validation_ema.csv")" -eq "$(wc -l < "$T/d3qn/validation.csv")"
 mkdir "$T/models"
-"$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" --name smoke_d3qn --out-dir "$T/models"
+"$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" --name smoke_d3qn --out-dir "$T/models" --built-by "bash tools/smoke_test.sh"
 "$PY" "$ROOT/tools/export_onnx.py" "$T/dqn/q.pt" --name smoke_dqn --out-dir "$T/models"
+# --built-by: the command and the commit in the card's training section (C++ loads it below).
+grep -q '^  built_by: "bash tools/smoke_test.sh"$' "$T/models/smoke_d3qn.yaml"
+grep -q "^  commit: \"$(git -C "$ROOT" rev-parse --short HEAD)\(-dirty\)\?\"$" "$T/models/smoke_d3qn.yaml"
+if grep -q "built_by\|commit:" "$T/models/smoke_dqn.yaml"; then echo "a card without --built-by names one"; exit 1; fi
 grep -q "frame_offsets: \[0, 1, 3\]" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 6.0" "$T/models/smoke_dqn.yaml"
 grep -q "clip_range_m: 3.5" "$T/models/smoke_d3qn.yaml"
@@ -83,7 +87,8 @@ grep -q "weighted mean Q-values (weights 3,1) of 2 networks" "$T/models/smoke_di
 grep -q "imported: .*smoke_distilled.onnx, fnv1a64 0x" "$T/models/smoke_distilled_w.yaml"
 # An ensemble rebuilt as its members teaches a narrower student; the student's card carries
 # its own widths, so it can be rebuilt in turn. One member alone is refused.
-"$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn/validated/online_3000.pt" --name smoke_ens2 --out-dir "$T/models"
+"$PY" "$ROOT/tools/export_onnx.py" "$T/d3qn/q.pt" "$T/d3qn/validated/online_3000.pt" --name smoke_ens2 --out-dir "$T/models" \
+    --built-by "bash tools/smoke_test.sh"
 "$PY" "$ROOT/tools/import_onnx.py" "$T/models/smoke_ens2.onnx" --out "$T/ens2.pt"
 "$PY" "$ROOT/tools/distill.py" --teachers "$T/ens2_member1.pt,$T/ens2_member2.pt" --student-hidden 16 \
     --student-stream-hidden 8 --rounds 1 --steps-per-round 400 --num-envs 8 --validation-episodes 4 \
