@@ -31,19 +31,54 @@
 # fcrn_depth: tools/train_fcrn.py's defaults (12,000 rendered frames, 5 epochs).
 # Each ships the network that scored best on the validation worlds (best.pt), which are
 # neither training worlds nor the evaluation's.
+# Resumable: a run with its final q.pt is done and kept; a run without one continues from
+# its last checkpoint (train_dqn.py --resume); a distillation with its q.pt is kept. Every
+# stage's wall time on this machine goes to results/make_models.json (tools/results.sh
+# renders it into docs/results.md); each card names the command and commit that built it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=.venv/bin/python
+TIMES=results/make_models.json
+mkdir -p runs results
+# One stage's record: model, stage, wall seconds, and how: run, resumed (from its checkpoint)
+# or kept (done before: the time it took then stays).
+record() {
+  "$PY" - "$TIMES" "$@" <<'PYEOF'
+import json, os, platform, subprocess, sys
+path, model, stage, wall_s, how = sys.argv[1:6]
+d = json.load(open(path)) if os.path.exists(path) else {"stages": []}
+new = {"model": model, "stage": stage, "wall_s": int(wall_s), "how": how}
+old = [i for i, x in enumerate(d["stages"]) if (x["model"], x["stage"]) == (model, stage)]
+if not old:
+    d["stages"].append(new)
+elif how != "kept":  # a stage done before keeps the time it took then
+    d["stages"][old[0]] = new
+cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
+d["machine"] = f"{cpu}, {os.cpu_count()} cores"
+d["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+json.dump(d, open(path + ".tmp", "w"), indent=2)
+os.replace(path + ".tmp", path)
+PYEOF
+}
+# timed MODEL STAGE CMD...: runs CMD and records its wall time.
+timed() {
+  local model=$1 stage=$2; shift 2
+  local t0=$SECONDS
+  "$@"
+  record "$model" "$stage" $((SECONDS - t0)) "${HOW:-run}"
+}
 for which in "${@:-goal paper avoid camera fcrn}"; do
   for r in $which; do
+    built_by="bash tools/make_models.sh $r"
     if [ "$r" = fcrn ]; then
-      # The depth network of camera mode: train (or reuse runs/fcrn_s1), export, check.
-      [ -f runs/fcrn_s1/fcrn.pt ] || $PY tools/train_fcrn.py --out runs/fcrn_s1
+      # The depth network of camera mode: train (or keep runs/fcrn_s1), export, check.
+      if [ -f runs/fcrn_s1/fcrn.pt ]; then record fcrn train 0 kept
+      else timed fcrn train $PY tools/train_fcrn.py --out runs/fcrn_s1 --no-progress > runs/fcrn_s1.log 2>&1; fi
       $PY tools/train_fcrn.py --epochs 0 --out runs/fcrn_s1 --export fcrn_depth
       build/activeslam_depth_eval --parity
       continue
     fi
-    # runs: the network's members, "folder|flags" each; missing ones are trained side by side.
+    # runs: the network's members, "folder|flags" each; unfinished ones train side by side.
     # stages: "student|teachers|flags" distillations (tools/distill.py) in order after the
     # training, each student may teach the next; set, the last student ships, not the members.
     stages=()
@@ -76,25 +111,43 @@ for which in "${@:-goal paper avoid camera fcrn}"; do
       camera) runs=("runs/d3qn_camera_s1|"); args=(--reward goal --sensor camera) ;;
       *) echo "make_models.sh: unknown model '$r' (goal, paper, avoid, camera, fcrn)"; exit 2 ;;
     esac
-    nets=(); pids=()
-    mkdir -p runs
+    nets=(); pids=(); names=()
+    t0=$SECONDS
     for m in "${runs[@]}"; do
       run=${m%%|*}; read -ra extra <<< "${m#*|}"
       nets+=("$run/best.pt")
-      [ -f "$run/best.pt" ] || $PY tools/train_dqn.py --algo d3qn --seed 1 "${args[@]}" "${extra[@]}" \
-          --out "$run" --no-progress > "$run.log" 2>&1 &
-      pids+=($!)
+      if [ -f "$run/q.pt" ]; then record "$r" "train $run" 0 kept; continue; fi
+      how=run; [ -f "$run/checkpoint.pt" ] && how=resumed
+      mkdir -p "$run"
+      $PY tools/train_dqn.py --algo d3qn --seed 1 "${args[@]}" "${extra[@]}" \
+          --out "$run" --resume --no-progress >> "$run.log" 2>&1 &
+      pids+=($!); names+=("$run|$how")
     done
-    for p in "${pids[@]}"; do wait "$p" || { echo "make_models.sh: a $r training failed, see runs/*.log"; exit 1; }; done
+    # Side by side: each run's time is the wall time to its end, taken as each one ends.
+    declare -A name_of=()
+    for k in "${!pids[@]}"; do name_of[${pids[$k]}]=${names[$k]}; done
+    while [ ${#name_of[@]} -gt 0 ]; do
+      rc=0; wait -n -p ended "${!name_of[@]}" || rc=$?
+      n=${name_of[$ended]}; unset "name_of[$ended]"
+      [ $rc -eq 0 ] || { echo "make_models.sh: training ${n%%|*} failed, see ${n%%|*}.log"; exit 1; }
+      record "$r" "train ${n%%|*}" $((SECONDS - t0)) "${n#*|}"
+    done
     for st in "${stages[@]}"; do
       student=${st%%|*}; rest=${st#*|}; read -ra flags <<< "${rest#*|}"
-      [ -f "$student/best.pt" ] || $PY tools/distill.py --teachers "${rest%%|*}" "${flags[@]}" --out "$student" \
-          --no-progress > "$student.log" 2>&1 || { echo "make_models.sh: distilling $student failed, see $student.log"; exit 1; }
+      if [ -f "$student/q.pt" ]; then record "$r" "distill $student" 0 kept
+      else
+        timed "$r" "distill $student" $PY tools/distill.py --teachers "${rest%%|*}" "${flags[@]}" \
+            --out "$student" --no-progress > "$student.log" 2>&1 \
+          || { echo "make_models.sh: distilling $student failed, see $student.log"; exit 1; }
+      fi
       nets=("$student/best.pt"); run=$student
     done
-    $PY tools/export_onnx.py "${nets[@]}" --name "d3qn_$r"
-    build/activeslam_policy_eval --model "models/d3qn_$r.onnx" --episodes 200 --out "$run/eval.json"
-    $PY tools/export_onnx.py "${nets[@]}" --name "d3qn_$r" --evaluation "$run/eval.json"
-    build/activeslam_policy_eval --model "models/d3qn_$r.onnx" --parity
+    timed "$r" "export and evaluate" bash -c '
+      set -e
+      "$0" tools/export_onnx.py "${@:4}" --name "d3qn_$1" --built-by "$3"
+      build/activeslam_policy_eval --model "models/d3qn_$1.onnx" --episodes 200 --out "$2/eval.json"
+      "$0" tools/export_onnx.py "${@:4}" --name "d3qn_$1" --built-by "$3" --evaluation "$2/eval.json"
+      build/activeslam_policy_eval --model "models/d3qn_$1.onnx" --parity' \
+      "$PY" "$r" "$run" "$built_by" "${nets[@]}"
   done
 done

@@ -526,6 +526,36 @@ def bench(root):
     ]
 
 
+def pipeline(root):
+    """The model pipeline's stages as timed by tools/make_models.sh (results/make_models.json);
+    nothing while no stage has been timed."""
+    rel = "results/make_models.json"
+    if not os.path.exists(os.path.join(root, rel)):
+        return ["## The model pipeline", "",
+                "`bash tools/make_models.sh` has not timed a stage on this tree yet "
+                f"(it writes `{rel}`).", ""]
+    d = need(read_json(root, rel), rel, "stages", "commit", "machine")
+    rows, total = [], {}
+    for st in d["stages"]:
+        need(st, rel, "model", "stage", "wall_s", "how")
+        rows.append(f"| `{st['model']}` | {st['stage']} | {minutes(st['wall_s'])} | {st['how']} |")
+        total[st["model"]] = total.get(st["model"], 0.0) + st["wall_s"]
+    sums = ", ".join(f"`{m}` {minutes(t)}" for m, t in total.items())
+    return [
+        "## The model pipeline",
+        "",
+        f"`bash tools/make_models.sh` (`{rel}`), commit `{d['commit']}`, {d['machine']}: each "
+        "stage's wall time (runs of one model train side by side, each timed to its end; "
+        "`kept`: done before, 0 s; `resumed`: continued from its checkpoint, the time of the "
+        f"last part). By model: {sums}.",
+        "",
+        "| model | stage | wall time | how |",
+        "|---|---|---|---|",
+        *rows,
+        "",
+    ]
+
+
 def footer():
     return [
         "## Elsewhere",
@@ -554,7 +584,7 @@ def wrap(lines, width=100):
 
 
 def render(root):
-    lines = stamp(root) + headline(root) + camera(root) + models(root) + bench(root) + footer()
+    lines = stamp(root) + headline(root) + camera(root) + models(root) + pipeline(root) + bench(root) + footer()
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
 
