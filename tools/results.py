@@ -279,12 +279,19 @@ def jitter_text(j):
             f"±{j['obstacle_m']:g} m per axis")
 
 
+def eval_section(title, text, table, notes, notes_lead):
+    """A heading, its paragraph, the table, and what the collisions were with (if any)."""
+    out = [title, "", text, "", *table, ""]
+    if notes:
+        out += [notes_lead + "; ".join(notes) + ".", ""]
+    return out
+
+
 def headline(root):
     rows = [r for r in evals() if r[3] == "lidar"]
     first, table, notes = eval_table(root, rows, lambda ev: ev["mode"])
-    out = [
+    return eval_section(
         "## Planner modes on the paper worlds",
-        "",
         f"`build/activeslam_eval --world W --mode M --episodes {first['episodes']} --seed "
         f"{first['seed']}` (`results/headline/W-M.json`): {first['episodes']} episodes per world "
         f"and mode, each with seeded jitter ({jitter_text(first['jitter'])}), the full stack "
@@ -295,33 +302,20 @@ def headline(root):
         "upper bound of SPL with the true geodesic); time is simulated time, path the length "
         "driven, ATE the RMSE of the SLAM trajectory against the truth, each the mean over "
         "all episodes.",
-        "",
-        *table,
-        "",
-    ]
-    if notes:
-        out += ["What the collisions were with (from `per_episode`): " + "; ".join(notes) + ".", ""]
-    return out
+        table, notes, "What the collisions were with (from `per_episode`): ")
 
 
 def camera(root):
     rows = [r for r in evals() if r[3] == "camera"]
     first, table, notes = eval_table(root, rows, lambda ev: f"{ev['mode']} (camera)")
-    out = [
+    return eval_section(
         "## Camera mode on the paper worlds",
-        "",
         f"`build/activeslam_eval --world W --mode {CAMERA_MODE} --sensor camera --episodes "
         f"{first['episodes']} --seed {first['seed']}` (`results/camera/W-{CAMERA_MODE}.json`): "
         "the same jittered episodes; FastSLAM keeps the lidar, the planner steers `d3qn_camera` "
         "on the pseudo-scan of the depth the FCRN predicts from the RGB image "
         "([camera.md](camera.md)).",
-        "",
-        *table,
-        "",
-    ]
-    if notes:
-        out += ["What the collisions were with: " + "; ".join(notes) + ".", ""]
-    return out
+        table, notes, "What the collisions were with: ")
 
 
 def worlds_text(s):

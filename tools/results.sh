@@ -77,32 +77,28 @@ case $cmd in
       cp "$out/eval.json" "$stage/$rel"
     done < <("$PY" tools/results.py --list-evals)
     echo "results.sh: parity" >&2
+    # parity FORMAT EXE FIELD SED: one json entry per card of FORMAT, '"NAME": {"FIELD": X}',
+    # X read by SED from EXE's --parity line (extra fields may come before it, as SED gives).
+    parity() {
+      local format=$1 exe=$2 sed_expr=$3 sep="" card line name fields
+      for card in models/*.yaml; do
+        grep -q "^format: $format" "$card" || continue
+        line=$("$BUILD/$exe" --model "$card" --parity)
+        name=${line%%:*}
+        fields=$(sed -n "$sed_expr" <<< "$line")
+        [ -n "$fields" ] || { echo "results.sh: cannot read '$line'" >&2; exit 1; }
+        printf '%s  "%s": {%s}' "$sep" "$name" "$fields"
+        sep=$',\n'
+      done
+    }
     {
       echo '{"policy": {'
-      sep=""
-      for card in models/*.yaml; do
-        grep -q '^format: activeslam-policy' "$card" || continue
-        line=$("$BUILD/activeslam_policy_eval" --model "$card" --parity)
-        # "NAME: 64 reference rows, max |Q_opencv - Q_torch| = X, within 1e-4"
-        name=${line%%:*}
-        rows=$(sed -n 's/^[^:]*: \([0-9]*\) reference rows.*/\1/p' <<< "$line")
-        diff=$(sed -n 's/.*= \([-0-9.eE+]*\),.*/\1/p' <<< "$line")
-        [ -n "$rows" ] && [ -n "$diff" ] || { echo "results.sh: cannot read '$line'" >&2; exit 1; }
-        printf '%s  "%s": {"reference_rows": %s, "max_abs_diff": %s}' "$sep" "$name" "$rows" "$diff"
-        sep=$',\n'
-      done
+      # "NAME: 64 reference rows, max |Q_opencv - Q_torch| = X, within 1e-4"
+      parity activeslam-policy activeslam_policy_eval \
+          's/^[^:]*: \([0-9]*\) reference rows.*= \([-0-9.eE+]*\),.*/"reference_rows": \1, "max_abs_diff": \2/p'
       printf '\n}, "depth": {\n'
-      sep=""
-      for card in models/*.yaml; do
-        grep -q '^format: activeslam-depth' "$card" || continue
-        line=$("$BUILD/activeslam_depth_eval" --model "$card" --parity)
-        # "NAME: OpenCV DNN vs PyTorch on FILE: max |difference| X m"
-        name=${line%%:*}
-        diff=$(sed -n 's/.*max |difference| \([-0-9.eE+]*\) m$/\1/p' <<< "$line")
-        [ -n "$diff" ] || { echo "results.sh: cannot read '$line'" >&2; exit 1; }
-        printf '%s  "%s": {"max_abs_diff_m": %s}' "$sep" "$name" "$diff"
-        sep=$',\n'
-      done
+      # "NAME: OpenCV DNN vs PyTorch on FILE: max |difference| X m"
+      parity activeslam-depth activeslam_depth_eval 's/.*max |difference| \([-0-9.eE+]*\) m$/"max_abs_diff_m": \1/p'
       printf '\n}}\n'
     } > "$stage/results/parity.json"
     "$PY" -m json.tool "$stage/results/parity.json" > /dev/null
