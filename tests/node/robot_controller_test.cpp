@@ -68,6 +68,11 @@ struct Rig {
     sense(ahead_m);
     cycle();
   }
+  /// A goal straight ahead, then `periods` live periods toward it.
+  void drive(double goal_x_m, int periods) {
+    ctl->send_goal(goal_x_m, 0.0);
+    for (int i = 0; i < periods; ++i) step();
+  }
   int count(std::int8_t type) const {
     return static_cast<int>(std::count_if(events.begin(), events.end(), [type](const Event& e) { return e.type == type; }));
   }
@@ -115,8 +120,7 @@ TEST(RobotController, AccelerationLimitRampsTheSpeedUp) {
 TEST(RobotController, EmergencyStopForAnObstacleInsideTheStopDistance) {
   Rig rig("estop");
   rig.start();
-  rig.ctl->send_goal(3.0, 0.0);
-  for (int i = 0; i < 4; ++i) rig.step();
+  rig.drive(3.0, 4);
   ASSERT_GT(rig.cmds.back().v_mps, 0.0);
   rig.step(0.25f);  // a return 0.25 m from the lidar: 0.07 m from the footprint
   EXPECT_LE(rig.cmds.back().v_mps, 0.0);
@@ -150,8 +154,7 @@ TEST(RobotController, StandsStillAtTheGoal) {
 TEST(RobotController, ShutdownStopsSavesTheMapAndSendsZeroLast) {
   Rig rig("shutdown");
   rig.start();
-  rig.ctl->send_goal(3.0, 0.0);
-  for (int i = 0; i < 6; ++i) rig.step();
+  rig.drive(3.0, 6);
   ASSERT_GT(rig.cmds.back().v_mps, 0.0);
   const size_t before = rig.cmds.size();
   rig.ctl->shutdown();
@@ -171,8 +174,7 @@ TEST(RobotController, SavesTheMapEveryPeriod) {
   Rig rig("periodic");
   rig.cfg.map_save_period_s = 0.5;
   rig.start();
-  rig.ctl->send_goal(3.0, 0.0);
-  for (int i = 0; i < 2; ++i) rig.step();
+  rig.drive(3.0, 2);
   EXPECT_FALSE(fs::exists(fs::path(rig.cfg.map_dir) / "trajectory.tum"));
   for (int i = 0; i < 2; ++i) rig.step();
   EXPECT_TRUE(fs::exists(fs::path(rig.cfg.map_dir) / "trajectory.tum"));
