@@ -244,15 +244,16 @@ def settings_line(s: Settings, indent: str) -> str:
 
 def provenance_lines(built_by: str, out_dir: str) -> list[str]:
     """The card's built_by and commit: the repository's HEAD, "-dirty" when the working tree
-    has changes outside runs/ and the export's own output folder (models/ for the shipped
-    models, which an export rewrites)."""
+    has changes outside what the model pipeline itself writes: runs/, the export's own output
+    folder (models/ for the shipped models, which an export rewrites) and
+    results/make_models.json (tools/make_models.sh's stage times)."""
     root = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
     git = ["git", "-C", root]
     head = subprocess.run(git + ["rev-parse", "--short", "HEAD"], capture_output=True, text=True)
     if head.returncode != 0:
         raise SystemExit(f"export_onnx.py --built-by: {root} is not a git checkout, so the card "
                          f"cannot name the commit ({head.stderr.strip()})")
-    exclude = [":(exclude)runs"]
+    exclude = [":(exclude)runs", ":(exclude)results/make_models.json"]
     out = os.path.relpath(os.path.realpath(out_dir), root)
     if out != "." and not out.startswith(".."):
         exclude.append(f":(exclude){out}")
