@@ -390,7 +390,10 @@ def models(root):
         else:
             what = f"{t.get('steps', 0):,} steps, {t.get('episodes', 0):,} episodes"
             wall = minutes(t["wall_time_s"]) if "wall_time_s" in t else "–"
-        train_rows.append(f"| `{name}` | {c.get('algo', '?')} | {what} | {wall} | {t.get('selected', '–')} |")
+        built = (f"`{t['built_by']}` at `{t.get('commit', '?')}`" if t.get("built_by")
+                 else "not by `make_models.sh` (the card names no command)")
+        train_rows.append(f"| `{name}` | {c.get('algo', '?')} | {what} | {wall} | {t.get('selected', '–')} "
+                          f"| {built} |")
         x = c.get("export", {}) or {}
         p = pol.get(name)
         if p is None:
@@ -416,8 +419,8 @@ def models(root):
         "How each was trained and chosen (the cards' `training`; the teachers of a distilled "
         "network are listed in its card):",
         "",
-        "| model | algorithm | training | wall time | selected |",
-        "|---|---|---|---|---|",
+        "| model | algorithm | training | wall time | selected | built by |",
+        "|---|---|---|---|---|---|",
         *train_rows,
         "",
         "Parity: the card's `export.max_abs_diff_folded_vs_trained` (the exported network against "
@@ -529,19 +532,26 @@ def pipeline(root):
                 "`bash tools/make_models.sh` has not timed a stage on this tree yet "
                 f"(it writes `{rel}`).", ""]
     d = need(read_json(root, rel), rel, "stages", "commit", "machine")
-    rows, total = [], {}
+    rows, train, rest = [], {}, {}
     for st in d["stages"]:
         need(st, rel, "model", "stage", "wall_s", "how")
         rows.append(f"| `{st['model']}` | {st['stage']} | {minutes(st['wall_s'])} | {st['how']} |")
-        total[st["model"]] = total.get(st["model"], 0.0) + st["wall_s"]
-    sums = ", ".join(f"`{m}` {minutes(t)}" for m, t in total.items())
+        # A model's runs train side by side (the longest counts), its later stages one by one.
+        m, t = st["model"], int(st["wall_s"])
+        if st["stage"].startswith("train"):
+            train[m] = max(train.get(m, 0), t)
+        else:
+            rest[m] = rest.get(m, 0) + t
+    models = list(dict.fromkeys(st["model"] for st in d["stages"]))
+    sums = ", ".join(f"`{m}` {minutes(train.get(m, 0) + rest.get(m, 0))}" for m in models)
+    sums += f"; all {minutes(sum(train.values()) + sum(rest.values()))}"
     return [
         "## The model pipeline",
         "",
         f"`bash tools/make_models.sh` (`{rel}`), commit `{d['commit']}`, {d['machine']}: each "
         "stage's wall time (runs of one model train side by side, each timed to its end; "
         "`kept`: done before, 0 s; `resumed`: continued from its checkpoint, the time of the "
-        f"last part). By model: {sums}.",
+        f"last part). Wall time by model: {sums}.",
         "",
         "| model | stage | wall time | how |",
         "|---|---|---|---|",
