@@ -10,8 +10,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
-
-#include <map>
+#include <vector>
 
 #include "activeslam/node/episode.hpp"
 #include "activeslam/node/nav_node.hpp"
@@ -45,14 +44,16 @@ inline std::optional<sim::WorldSpec> load_world_or_report(const std::string& arg
   }
 }
 
-/// An option's value read into an enum through its table of names (common::EnumNames).
+/// An option's value read into an enum through its table of names (common::EnumNames): only
+/// the names are accepted, and --help lists them.
 template <class E, std::size_t N>
 CLI::Option* add_enum_option(CLI::App& cli, const std::string& name, E& value,
                              const common::EnumNames<E, N>& names, const std::string& help) {
-  std::map<std::string, E> by_name;
-  for (const auto& [v, n] : names) by_name.emplace(n, v);
-  return cli.add_option(name, value, help)
-      ->transform(CLI::CheckedTransformer(by_name))
+  std::vector<std::string> choices;
+  for (const auto& [v, n] : names) choices.emplace_back(n);
+  return cli.add_option_function<std::string>(
+                name, [&value, &names](const std::string& s) { value = common::parse_enum(names, s, "value"); }, help)
+      ->check(CLI::IsMember(choices))
       ->default_str(common::enum_name(names, value));
 }
 
