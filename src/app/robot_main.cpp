@@ -64,9 +64,14 @@ int main(int argc, char** argv) {
   app::install_stop_handlers();
   try {
     bus::Bus bus(cfg.lcm_url);
-    node::RobotController controller(bus, cfg, params, app::wall_utime, quiet);
+    const auto steady_us = [] {
+      return std::chrono::duration_cast<std::chrono::microseconds>(
+                 std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+    };
+    node::RobotController controller(bus, cfg, params, app::wall_utime, steady_us, quiet);
     if (goal_xy.size() == 2) controller.send_goal(goal_xy[0], goal_xy[1]);
-    const std::int64_t t0 = app::wall_utime();
+    const std::int64_t t0 = steady_us();
     while (!app::g_stop_requested) {
       const std::int64_t wait_us = controller.until_next_cycle_us();
       if (wait_us > 0) {
@@ -74,7 +79,7 @@ int main(int argc, char** argv) {
         continue;
       }
       controller.cycle();
-      if (max_s > 0 && (app::wall_utime() - t0) * 1e-6 > max_s) break;
+      if (max_s > 0 && (steady_us() - t0) * 1e-6 > max_s) break;
     }
     controller.shutdown();
     std::cout << "activeslam_robot: " << controller.summary() << '\n';

@@ -36,25 +36,26 @@ NavParams robot_nav_params(const RobotConfig& cfg) {
 }
 
 RobotController::RobotController(bus::Bus& bus, const RobotConfig& cfg, const NavParams& params,
-                                 Clock clock, bool quiet)
+                                 Clock wall_utime, Clock monotonic_us, bool quiet)
     : bus_(bus),
       cfg_(cfg),
-      clock_(std::move(clock)),
+      wall_utime_(std::move(wall_utime)),
+      now_us_(std::move(monotonic_us)),
       quiet_(quiet),
       period_us_(static_cast<std::int64_t>(std::llround(1e6 / cfg.control_rate_hz))),
       safety_(cfg.safety) {
-  const std::int64_t t0 = clock_();
+  const std::int64_t t0 = now_us_();
   next_us_ = t0 + period_us_;
   last_cycle_us_ = last_save_us_ = t0;
   // Subscribed before the navigation stack, so a scan's arrival is seen before SLAM and the
   // planner run on it: the latency is from here to the planner's decision.
   bus_.subscribe<activeslam::laser_scan_t>(cfg_.channels.scan, [this](const activeslam::laser_scan_t&) {
-    scan_arrived_us_ = clock_();
+    scan_arrived_us_ = now_us_();
   });
-  nav_ = std::make_unique<NavNode>(bus_, params, clock_);
+  nav_ = std::make_unique<NavNode>(bus_, params, wall_utime_);
   nav_->planner().on_command = [this](const activeslam::velocity_command_t& c, const nav::Decision&) {
     wish_ = nav::Twist{c.v_mps, c.omega_radps};
-    wish_us_ = clock_();
+    wish_us_ = now_us_();
     if (scan_arrived_us_) {
       const double ms = (wish_us_ - *scan_arrived_us_) * 1e-3;
       stats_.latency_ms.push_back(ms);
@@ -68,18 +69,18 @@ RobotController::~RobotController() = default;
 
 void RobotController::send_goal(double x_m, double y_m) {
   activeslam::goal_t g;
-  g.utime = clock_();
+  g.utime = wall_utime_();
   g.x_m = x_m;
   g.y_m = y_m;
   g.tolerance_m = cfg_.goal_tolerance_m;
   bus_.publish(cfg_.channels.goal, g);
 }
 
-std::int64_t RobotController::until_next_cycle_us() const { return next_us_ - clock_(); }
+std::int64_t RobotController::until_next_cycle_us() const { return next_us_ - now_us_(); }
 
 void RobotController::publish_event(std::int8_t type, const std::string& detail) {
   activeslam::episode_event_t e;
-  e.utime = clock_();
+  e.utime = wall_utime_();
   e.step = static_cast<std::int32_t>(stats_.cycles);
   e.type = type;
   e.seed = 0;
@@ -90,14 +91,14 @@ void RobotController::publish_event(std::int8_t type, const std::string& detail)
 
 void RobotController::publish_cmd(const nav::Twist& t) {
   activeslam::velocity_command_t cmd;
-  cmd.utime = clock_();
+  cmd.utime = wall_utime_();
   cmd.v_mps = t.v_mps;
   cmd.omega_radps = t.omega_radps;
   bus_.publish(cfg_.channels.cmd_vel, cmd);
 }
 
 void RobotController::cycle() {
-  const std::int64_t now = clock_();
+  const std::int64_t now = now_us_();
   ++stats_.cycles;
   const double dt_s = (now - last_cycle_us_) * 1e-6;
   last_cycle_us_ = now;

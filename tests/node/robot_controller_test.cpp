@@ -46,7 +46,13 @@ struct Rig {
         cfg.channels.cmd_vel, [this](const activeslam::velocity_command_t& c) { cmds.push_back(c); });
     bus.subscribe<Event>(cfg.channels.event, [this](const Event& e) { events.push_back(e); });
   }
-  void start() { ctl = std::make_unique<RobotController>(bus, cfg, robot_nav_params(cfg), [this] { return now_us; }, true); }
+  /// Both clocks fake; the wall clock is µs since the epoch, `wall_offset_us` ahead of the
+  /// monotonic one (a test may step it).
+  std::int64_t wall_offset_us = 1'800'000'000'000'000;
+  void start() {
+    ctl = std::make_unique<RobotController>(
+        bus, cfg, robot_nav_params(cfg), [this] { return now_us + wall_offset_us; }, [this] { return now_us; }, true);
+  }
 
   /// The drivers' SCAN and ODOM at now, the robot standing at the origin.
   void sense(float ahead_m = std::numeric_limits<float>::infinity()) {
@@ -178,6 +184,20 @@ TEST(RobotController, SavesTheMapEveryPeriod) {
   EXPECT_FALSE(fs::exists(fs::path(rig.cfg.map_dir) / "trajectory.tum"));
   for (int i = 0; i < 2; ++i) rig.step();
   EXPECT_TRUE(fs::exists(fs::path(rig.cfg.map_dir) / "trajectory.tum"));
+}
+
+TEST(RobotController, AWallClockStepNeitherStallsNorBurstsTheLoop) {
+  Rig rig("wallstep");
+  rig.start();
+  rig.drive(3.0, 3);
+  rig.wall_offset_us -= 3600LL * 1000000;  // NTP sets the wall clock an hour back
+  EXPECT_GT(rig.ctl->until_next_cycle_us(), 0);
+  EXPECT_LE(rig.ctl->until_next_cycle_us(), kPeriodUs);
+  const size_t before = rig.cmds.size();
+  rig.cycle();
+  EXPECT_EQ(rig.cmds.size(), before + 1);
+  EXPECT_GT(rig.ctl->until_next_cycle_us(), 0);  // one cycle, then a period's wait again
+  EXPECT_EQ(rig.ctl->stats().late_wakeups, 0u);
 }
 
 TEST(RobotController, CountsLateWakeUps) {

@@ -4,7 +4,10 @@
 // planner asks: the watchdog (stale SCAN/ODOM or a stale plan: zero velocity), arrival (stand
 // still at the goal), the safety filter (emergency stop, velocity and acceleration limits),
 // the map saved periodically and at shutdown, and an EVENT for each transition.
-// All time comes from one clock (µs), so a test drives the controller with a fake one.
+// Time comes from two clocks (µs), so a test drives the controller with fake ones: a
+// monotonic one paces the cycles and measures ages and latencies (a wall-clock step from NTP
+// must not stall or burst the control loop), the wall clock stamps what is published and the
+// inputs' reception times.
 
 #include <cstdint>
 #include <functional>
@@ -40,16 +43,17 @@ class RobotController {
   using Clock = std::function<std::int64_t()>;  ///< now, µs
 
   /// Subscribes to the bus and starts the navigation stack; the first cycle is due one
-  /// period after construction. `quiet`: nothing on stderr but errors.
-  RobotController(bus::Bus& bus, const RobotConfig& cfg, const NavParams& params, Clock clock,
-                  bool quiet = false);
+  /// period after construction. `wall_utime`: µs since the Unix epoch; `monotonic_us`: any
+  /// clock that never steps back. `quiet`: nothing on stderr but errors.
+  RobotController(bus::Bus& bus, const RobotConfig& cfg, const NavParams& params, Clock wall_utime,
+                  Clock monotonic_us, bool quiet = false);
   ~RobotController();
 
   /// Publishes a goal in the map frame (as a GOAL message, like any other sender).
   void send_goal(double x_m, double y_m);
   /// µs left before the next cycle is due (≤ 0: due now).
   std::int64_t until_next_cycle_us() const;
-  /// One control cycle at the clock's now: watchdog, arrival, safety filter, CMD_VEL, events,
+  /// One control cycle at the monotonic clock's now: watchdog, arrival, safety filter, CMD_VEL, events,
   /// the periodic map save (a failed save is reported and the robot keeps running).
   void cycle();
   /// Zero velocity, the map and trajectory saved, a SHUTDOWN event, zero velocity last.
@@ -72,7 +76,8 @@ class RobotController {
 
   bus::Bus& bus_;
   RobotConfig cfg_;
-  Clock clock_;
+  Clock wall_utime_;
+  Clock now_us_;  // monotonic
   bool quiet_;
   std::int64_t period_us_;
   std::unique_ptr<NavNode> nav_;
