@@ -16,8 +16,7 @@
 
 namespace activeslam::node {
 
-NavParams nav_params_for(const sim::WorldSpec& world, NavParams chosen) {
-  NavParams& p = chosen;
+NavParams nav_params_for(const sim::WorldSpec& world, NavParams p) {
   p.planner.seeker.robot_radius_m = world.robot.radius_m;
   p.odometry_noise = world.odometry;
   p.X_RL = world.lidar.X_RL;
