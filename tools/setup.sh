@@ -5,7 +5,7 @@ set -euo pipefail
 
 PKGS=(
   build-essential cmake ninja-build pkg-config git ca-certificates
-  libbox2d-dev libeigen3-dev libopencv-dev libmrpt-dev mrpt-common
+  libbox2d-dev libeigen3-dev libopencv-dev libmrpt-dev mrpt-common mrpt-apps
   liblcm-dev liblcm-bin
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev nlohmann-json3-dev
