@@ -14,6 +14,9 @@ Lidar::Lidar(const LidarParams& params) : params_(params) {
     throw std::invalid_argument("lidar range_min_m must be in [0, range_max_m)");
   if (!(params.noise_std_m >= 0.0) || !(params.dropout_prob >= 0.0 && params.dropout_prob <= 1.0))
     throw std::invalid_argument("lidar noise_std_m must be >= 0 and dropout_prob in [0, 1]");
+  if (!(params.angle_noise_std_rad >= 0.0 && std::isfinite(params.angle_noise_std_rad)))
+    throw std::invalid_argument("lidar angle_noise_std_rad must be >= 0 and finite, got " +
+                                std::to_string(params.angle_noise_std_rad));
   angle_increment_rad_ = 2.0 * kPi / params.beams;
   angle_min_rad_ = -kPi;
   cos_.resize(params.beams);
@@ -45,11 +48,19 @@ void Lidar::scan_into(const Pose2& X_WR, const RayCaster& caster, Rng& rng, std:
   out.range_max_m = params_.range_max_m;
   out.ranges_m.resize(params_.beams);
   for (int i = 0; i < params_.beams; ++i) {
-    const double dx = c * cos_[i] - s * sin_[i];
-    const double dy = s * cos_[i] + c * sin_[i];
-    const double truth = caster.cast_ray(origin, dx, dy, params_.range_max_m);
     const double noise = rng.gaussian() * params_.noise_std_m;
     const bool dropped = rng.uniform() < params_.dropout_prob;
+    double bx = cos_[i], by = sin_[i];
+    if (params_.angle_noise_std_rad > 0.0) {
+      // The beam's true direction is off by da; the scan still reports the nominal angle.
+      const double da = rng.gaussian() * params_.angle_noise_std_rad;
+      const double cd = std::cos(da), sd = std::sin(da);
+      bx = cos_[i] * cd - sin_[i] * sd;
+      by = sin_[i] * cd + cos_[i] * sd;
+    }
+    const double dx = c * bx - s * by;
+    const double dy = s * bx + c * by;
+    const double truth = caster.cast_ray(origin, dx, dy, params_.range_max_m);
     if (dropped || !std::isfinite(truth)) {
       out.ranges_m[i] = kInf;
       continue;

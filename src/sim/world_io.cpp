@@ -67,7 +67,8 @@ void read_robot(MapReader r, RobotSpec& robot) {
 }
 
 void read_lidar(MapReader r, sensors::LidarParams& l) {
-  r.expect_keys({"beams", "range_min_m", "range_max_m", "noise_std_m", "dropout_prob", "mount"});
+  r.expect_keys({"beams", "range_min_m", "range_max_m", "noise_std_m", "angle_noise_std_rad",
+                 "dropout_prob", "mount"});
   l.beams = r.integer("beams", l.beams, 1, kMaxBeams);
   l.range_min_m = r.non_negative("range_min_m", l.range_min_m);
   l.range_max_m = r.positive("range_max_m", l.range_max_m);
@@ -76,6 +77,7 @@ void read_lidar(MapReader r, sensors::LidarParams& l) {
            "must be < range_max_m (" + std::to_string(l.range_max_m) + ")",
            r.has("range_min_m") ? r.get("range_min_m") : r.get("range_max_m"));
   l.noise_std_m = r.non_negative("noise_std_m", l.noise_std_m);
+  l.angle_noise_std_rad = r.non_negative("angle_noise_std_rad", l.angle_noise_std_rad);
   l.dropout_prob = r.non_negative("dropout_prob", l.dropout_prob);
   if (l.dropout_prob > 1.0) r.fail(r.field("dropout_prob"), "must be <= 1", r.get("dropout_prob"));
   l.X_RL = r.pose("mount", l.X_RL);
@@ -297,8 +299,10 @@ std::string world_to_yaml(const WorldSpec& w) {
     << YAML::Key << "beams" << YAML::Value << l.beams
     << YAML::Key << "range_min_m" << YAML::Value << l.range_min_m
     << YAML::Key << "range_max_m" << YAML::Value << l.range_max_m
-    << YAML::Key << "noise_std_m" << YAML::Value << l.noise_std_m
-    << YAML::Key << "dropout_prob" << YAML::Value << l.dropout_prob
+    << YAML::Key << "noise_std_m" << YAML::Value << l.noise_std_m;
+  if (l.angle_noise_std_rad > 0.0)  // absent means 0: worlds without it are written as read
+    e << YAML::Key << "angle_noise_std_rad" << YAML::Value << l.angle_noise_std_rad;
+  e << YAML::Key << "dropout_prob" << YAML::Value << l.dropout_prob
     << YAML::Key << "mount" << YAML::Value << YAML::Flow << YAML::BeginSeq << l.X_RL.x
     << l.X_RL.y << l.X_RL.yaw << YAML::EndSeq << YAML::EndMap;
   e << YAML::Key << "odometry" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key

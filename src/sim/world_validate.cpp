@@ -102,6 +102,8 @@ void validate_world(const WorldSpec& w) {
           "lidar.range_min_m", "must be >= 0 and < range_max_m (" + fmt(l.range_max_m) + ")",
           fmt(l.range_min_m));
   require(l.noise_std_m >= 0, "lidar.noise_std_m", "must be >= 0", fmt(l.noise_std_m));
+  require(l.angle_noise_std_rad >= 0 && std::isfinite(l.angle_noise_std_rad),
+          "lidar.angle_noise_std_rad", "must be finite and >= 0", fmt(l.angle_noise_std_rad));
   require(l.dropout_prob >= 0 && l.dropout_prob <= 1, "lidar.dropout_prob", "must be in [0, 1]",
           fmt(l.dropout_prob));
   for (int i = 0; i < 4; ++i)

@@ -79,6 +79,55 @@ TEST(Lidar, BeyondRangeMaxIsPlusInf) {
     EXPECT_EQ(r, std::numeric_limits<float>::infinity());
 }
 
+// Reports the direction it was cast along: range = 10 m + the ray's world angle.
+class AngleCaster : public RayCaster {
+ public:
+  double cast_ray(const Vec2&, double dx, double dy, double) const override {
+    return 10.0 + std::atan2(dy, dx);
+  }
+};
+
+TEST(Lidar, AngleNoiseTurnsTheTrueRayAndKeepsTheReportedAngles) {
+  LidarParams p;
+  p.noise_std_m = 0.0;
+  p.range_max_m = 20.0;
+  p.angle_noise_std_rad = 0.01;
+  Lidar l(p);
+  Rng rng(7);
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (int k = 0; k < 50; ++k) {
+    const LaserScan scan = l.scan({}, AngleCaster{}, rng, 0);
+    EXPECT_DOUBLE_EQ(scan.angle_min_rad, -kPi);
+    EXPECT_DOUBLE_EQ(scan.angle_increment_rad, 2 * kPi / p.beams);
+    for (int i = 10; i < p.beams - 10; ++i) {  // away from atan2's cut at +-pi
+      const double err = scan.ranges_m[i] - 10.0 - l.beam_angle_rad(i);
+      s += err;
+      s2 += err * err;
+      ++n;
+    }
+  }
+  const double mean = s / n, sd = std::sqrt(s2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 5 * 0.01 / std::sqrt(n) + 1e-5);  // + float rounding of ranges
+  EXPECT_NEAR(sd, 0.01, 0.01 * 0.03);
+}
+
+TEST(Lidar, WithoutAngleNoiseEachBeamDrawsTwoNumbersAndCastsAtItsNominalAngle) {
+  LidarParams p;
+  p.noise_std_m = 0.0;
+  p.range_max_m = 20.0;
+  Lidar l(p);
+  Rng rng(7), expected(7);
+  const LaserScan scan = l.scan({}, AngleCaster{}, rng, 0);
+  for (int i = 1; i < p.beams; ++i)
+    EXPECT_NEAR(scan.ranges_m[i], 10.0 + l.beam_angle_rad(i), 1e-5) << "beam " << i;
+  for (int i = 0; i < p.beams; ++i) {
+    expected.gaussian();
+    expected.uniform();
+  }
+  EXPECT_EQ(rng.uniform(), expected.uniform());  // the same place in the stream
+}
+
 TEST(Lidar, RejectsSettingsThatMakeNoSensor) {
   LidarParams p;
   p.beams = 0;
@@ -88,6 +137,9 @@ TEST(Lidar, RejectsSettingsThatMakeNoSensor) {
   EXPECT_THROW(Lidar{p}, std::invalid_argument);
   p = {};
   p.dropout_prob = 1.5;
+  EXPECT_THROW(Lidar{p}, std::invalid_argument);
+  p = {};
+  p.angle_noise_std_rad = -0.01;
   EXPECT_THROW(Lidar{p}, std::invalid_argument);
 }
 

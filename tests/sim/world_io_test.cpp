@@ -237,6 +237,18 @@ TEST(WorldFile, PaperWorldsBlockTheStraightLineToTheGoal) {
   }
 }
 
+TEST(WorldFile, LidarAngleNoiseIsReadAndCheckedAndZeroWithoutIt) {
+  EXPECT_EQ(load_text(kGood).lidar.angle_noise_std_rad, 0.0);
+  const std::string noisy =
+      replace(kGood, "noise_std_m: 0.01}", "noise_std_m: 0.01, angle_noise_std_rad: 0.002}");
+  EXPECT_DOUBLE_EQ(load_text(noisy).lidar.angle_noise_std_rad, 0.002);
+  const WorldSpec b = parse_world_yaml(world_to_yaml(load_text(noisy)), "round_trip.yaml");
+  EXPECT_DOUBLE_EQ(b.lidar.angle_noise_std_rad, 0.002);
+  EXPECT_EQ(world_to_yaml(load_text(kGood)).find("angle_noise"), std::string::npos);
+  expect_error(replace(kGood, "noise_std_m: 0.01}", "noise_std_m: 0.01, angle_noise_std_rad: -0.1}"),
+               "lidar.angle_noise_std_rad", "-0.1");
+}
+
 TEST(WorldFile, WriteThenReadGivesTheSameWorld) {
   const WorldSpec a = load_text(kGood);
   const std::string yaml = world_to_yaml(a);

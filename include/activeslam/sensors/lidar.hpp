@@ -19,6 +19,8 @@ struct LidarParams {
   double range_max_m = 12.0;       ///< farther or missing returns are +inf (REP-117)
   double noise_std_m = 0.01;       ///< std of additive Gaussian range noise
   double dropout_prob = 0.0;       ///< probability that a beam returns nothing (+inf)
+  double angle_noise_std_rad = 0.0;  ///< std of a Gaussian error in each beam's true direction
+                                   ///< (the reported angles stay nominal: an encoder error)
   Pose2 X_RL{};                    ///< lidar mount pose in the robot (base_link) frame
 };
 
@@ -53,7 +55,8 @@ class Lidar {
   double beam_angle_rad(int i) const { return angle_min_rad_ + i * angle_increment_rad_; }
 
   /// Scans from robot pose X_WR. Draws exactly two random numbers per beam, hit or miss,
-  /// so the noise sequence does not depend on the geometry.
+  /// so the noise sequence does not depend on the geometry, and a third, the angle error,
+  /// only when angle_noise_std_rad > 0.
   LaserScan scan(const Pose2& X_WR, const RayCaster& caster, Rng& rng,
                  std::int64_t utime) const;
 
