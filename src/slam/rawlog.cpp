@@ -1,6 +1,7 @@
 #include "activeslam/slam/rawlog.hpp"
 
 #include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/io/CFileGZOutputStream.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
@@ -10,8 +11,15 @@
 #include <mrpt/serialization/CArchive.h>
 #include <mrpt/system/datetime.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <sstream>
 
 #include "activeslam/common/config_error.hpp"
@@ -43,6 +51,18 @@ Pose2 mount_of(const CObservation2DRangeScan& o) {
   return {o.sensorPose.x(), o.sensorPose.y(), o.sensorPose.yaw()};
 }
 
+// MRPT's timestamps count 100 ns ticks; converting through double seconds (Clock::toDouble)
+// loses about a microsecond at today's dates, so times go through integer µs here.
+const mrpt::Clock::time_point kUnixEpoch = mrpt::Clock::fromDouble(0.0);
+
+std::int64_t to_utime(mrpt::Clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::microseconds>(t - kUnixEpoch).count();
+}
+
+mrpt::Clock::time_point from_utime(std::int64_t utime) {
+  return kUnixEpoch + std::chrono::microseconds(utime);
+}
+
 }  // namespace
 
 Rawlog read_rawlog(const std::string& path) {
@@ -59,8 +79,7 @@ Rawlog read_rawlog(const std::string& path) {
   bool have_mount = false, have_time = false;
   std::size_t objects = 0;
   auto add_scan = [&](const CObservation2DRangeScan& o) {
-    const std::int64_t t =
-        static_cast<std::int64_t>(mrpt::Clock::toDouble(o.timestamp) * 1e6);
+    const std::int64_t t = to_utime(o.timestamp);
     if (!have_time) {
       out.first_utime = t;
       have_time = true;
@@ -128,13 +147,124 @@ std::vector<std::pair<double, Pose2>> read_ground_truth_txt(const std::string& p
     if (line.empty() || line[0] == '#' || line[0] == '%') continue;
     std::istringstream ss(line);
     double t, x, y, yaw;
-    if (!(ss >> t >> x >> y >> yaw) || !std::isfinite(t + x + y + yaw))
+    std::string extra;
+    if (!(ss >> t >> x >> y >> yaw) || (ss >> extra) || !std::isfinite(t + x + y + yaw))
       throw ConfigError(path + ":" + std::to_string(n), "",
-                        "expected 'timestamp x y yaw', got '" + line.substr(0, 60) + "'");
+                        "expected the 4 numbers 'timestamp x y yaw', got '" + line.substr(0, 60) +
+                            "'");
     out.push_back({t, {x, y, yaw}});
   }
   if (out.empty()) throw ConfigError(path, "", "no ground-truth poses");
   return out;
+}
+
+void check_ground_truth_covers(const Rawlog& log, const std::vector<std::pair<double, Pose2>>& gt,
+                               const std::string& gt_path, double max_gap_s) {
+  if (gt.empty()) throw ConfigError(gt_path, "", "no ground-truth poses");
+  std::vector<double> stamps;
+  stamps.reserve(gt.size());
+  for (const auto& g : gt) stamps.push_back(g.first);
+  std::sort(stamps.begin(), stamps.end());
+  auto fmt = [](double t) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6f", t);
+    return std::string(b);
+  };
+  for (std::size_t k = 0; k < log.steps.size(); ++k) {
+    const double t = (log.first_utime + log.steps[k].scan.utime) * 1e-6;
+    const auto it = std::lower_bound(stamps.begin(), stamps.end(), t);
+    double gap = std::numeric_limits<double>::infinity();
+    if (it != stamps.end()) gap = *it - t;
+    if (it != stamps.begin()) gap = std::min(gap, t - *std::prev(it));
+    if (gap > max_gap_s)
+      throw ConfigError(gt_path, "",
+                        "does not cover the rawlog " + log.path + ": its poses span " +
+                            fmt(stamps.front()) + " to " + fmt(stamps.back()) + " s, but scan " +
+                            std::to_string(k) + " of " + std::to_string(log.steps.size()) +
+                            " at " + fmt(t) + " s has none within " + fmt(max_gap_s) + " s");
+  }
+}
+
+namespace {
+
+void write_steps(mrpt::io::CFileGZOutputStream& out, const Rawlog& log,
+                 const RawlogWriteParams& params, const std::string& path) {
+  using namespace mrpt::obs;
+  auto arch = mrpt::serialization::archiveFrom(out);
+  CActionRobotMovement2D::TMotionModelOptions motion;  // MRPT's default Gaussian model
+  Pose2 prev_odom;
+  for (std::size_t k = 0; k < log.steps.size(); ++k) {
+    const RawlogStep& st = log.steps[k];
+    const sensors::LaserScan& s = st.scan;
+    const std::size_t n = s.ranges_m.size();
+    if (n < 2 || !(std::fabs(s.angle_increment_rad) > 0.0))
+      throw ConfigError(path, "steps[" + std::to_string(k) + "]",
+                        "a scan needs two beams or more and an angle increment, got " +
+                            std::to_string(n) + " beams");
+    const auto stamp = from_utime(log.first_utime + s.utime);
+
+    const Pose2 d = k == 0 ? Pose2{} : prev_odom.inverse() * st.odom.X_OR;
+    prev_odom = st.odom.X_OR;
+    CActionRobotMovement2D move;
+    move.computeFromOdometry(mrpt::poses::CPose2D(d.x, d.y, d.yaw), motion);
+    move.timestamp = stamp;
+    CActionCollection acts;
+    acts.insert(move);
+    arch << acts;
+
+    auto o = CObservation2DRangeScan::Create();
+    o->sensorLabel = params.sensor_label;
+    o->timestamp = stamp;
+    const double inc = std::fabs(s.angle_increment_rad);
+    o->aperture = static_cast<float>((n - 1) * inc);
+    o->rightToLeft = s.angle_increment_rad > 0;
+    o->maxRange = static_cast<float>(s.range_max_m);
+    o->stdError = static_cast<float>(params.range_std_m);
+    o->beamAperture = static_cast<float>(inc);
+    const double middle = s.angle_min_rad + 0.5 * (n - 1) * s.angle_increment_rad;
+    o->sensorPose = mrpt::poses::CPose3D(log.X_RL.x, log.X_RL.y, 0.0,
+                                         wrap_angle(log.X_RL.yaw + middle), 0.0, 0.0);
+    o->resizeScan(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float r = s.ranges_m[i];
+      const bool valid = std::isfinite(r);
+      o->setScanRange(i, valid ? r : o->maxRange);
+      o->setScanRangeValidity(i, valid);
+    }
+    CSensoryFrame sf;
+    sf.insert(o);
+    arch << sf;
+  }
+}
+
+}  // namespace
+
+void write_rawlog(const std::string& path, const Rawlog& log, const RawlogWriteParams& params) {
+  if (log.first_utime <= 0)
+    throw ConfigError(path, "first_utime",
+                      "must be > 0 (MRPT reads a zero timestamp as none), got " +
+                          std::to_string(log.first_utime));
+  mrpt::io::CFileGZOutputStream out;
+  if (!out.open(path)) throw ConfigError(path, "", "cannot write the rawlog");
+  try {
+    write_steps(out, log, params, path);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    throw ConfigError(path, "", "cannot write the rawlog (" + what.substr(0, what.find('\n')) + ")");
+  }
+  out.close();
+}
+
+void write_ground_truth_txt(const std::string& path,
+                            const std::vector<std::pair<std::int64_t, Pose2>>& poses) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw ConfigError(path, "", "cannot write the ground-truth file");
+  for (const auto& [utime, p] : poses)
+    std::fprintf(f, "%" PRId64 ".%06" PRId64 " %.6f %.6f %.6f\n", utime / 1000000,
+                 utime % 1000000, p.x, p.y, p.yaw);
+  if (std::fclose(f) != 0) throw ConfigError(path, "", "cannot write the ground-truth file");
 }
 
 }  // namespace activeslam::slam

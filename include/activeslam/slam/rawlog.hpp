@@ -30,8 +30,37 @@ struct Rawlog {
 /// truncated, holds no 2D laser scans, or is not a rawlog.
 Rawlog read_rawlog(const std::string& path);
 
-/// Reads a ground-truth file of "timestamp_s x y yaw" lines (MRPT's *.GT.txt).
-/// Throws ConfigError naming the file and line.
+/// Reads a ground-truth file of "timestamp_s x y yaw" lines (MRPT's *.GT.txt; '#' and '%'
+/// lines are comments). Throws ConfigError naming the file and line for a missing file, a
+/// line of other than four numbers, or a file without poses.
 std::vector<std::pair<double, Pose2>> read_ground_truth_txt(const std::string& path);
+
+/// Throws ConfigError naming `gt_path` unless the ground truth covers the log: every scan has a
+/// ground-truth pose within max_gap_s of its time (the harness matches them by nearest stamp).
+void check_ground_truth_covers(const Rawlog& log, const std::vector<std::pair<double, Pose2>>& gt,
+                               const std::string& gt_path, double max_gap_s = 0.5);
+
+/// What write_rawlog puts into each scan beyond its ranges.
+struct RawlogWriteParams {
+  std::string sensor_label = "LIDAR";  ///< CObservation::sensorLabel
+  double range_std_m = 0.01;           ///< CObservation2DRangeScan::stdError: the range noise
+};
+
+/// Writes `log` as a gzip actions-observations rawlog through MRPT's own serialization: per
+/// step a CActionCollection holding a CActionRobotMovement2D (the odometry increment since the
+/// previous step, MRPT's default Gaussian motion model; the identity before the first scan)
+/// and a CSensoryFrame holding a CObservation2DRangeScan. Timestamps are log.first_utime +
+/// step utime (µs since the Unix epoch, first_utime > 0). The beams are laid out in MRPT's
+/// convention (aperture/(N-1) apart, centred on the sensor's x axis): aperture = (N-1)·|Δ|,
+/// and sensorPose is the mount log.X_RL turned to the middle beam, so that read_rawlog gives
+/// back the same ranges along the same directions in the robot frame. Invalid beams (±inf,
+/// NaN) are written as invalid at maxRange = the scan's range_max_m. Throws ConfigError naming
+/// the file when it cannot be written.
+void write_rawlog(const std::string& path, const Rawlog& log, const RawlogWriteParams& params);
+
+/// Writes MRPT's ground-truth format, "timestamp_s x y yaw" per line, the stamp with all six
+/// decimals of its µs (utime: µs since the Unix epoch).
+void write_ground_truth_txt(const std::string& path,
+                            const std::vector<std::pair<std::int64_t, Pose2>>& poses);
 
 }  // namespace activeslam::slam
