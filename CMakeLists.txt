@@ -89,7 +89,7 @@ activeslam_module(sensors DEPS common
 activeslam_module(sim DEPS sensors common
   SOURCES src/sim/shapes.cpp src/sim/world_io.cpp src/sim/world_validate.cpp src/sim/simulator.cpp
           src/sim/random_world.cpp src/sim/random_layouts.cpp src/sim/disc_grid.cpp
-          src/sim/static_geometry.cpp src/sim/oracle.cpp src/sim/social_force.cpp
+          src/sim/static_geometry.cpp src/sim/oracle.cpp src/sim/social_force.cpp src/sim/route.cpp
   PRIVATE box2d::box2d yaml-cpp)
 activeslam_module(slam DEPS sensors common
   SOURCES src/slam/dead_reckoning.cpp src/slam/rbpf_slam.cpp src/slam/rawlog.cpp
@@ -139,6 +139,9 @@ target_link_libraries(activeslam_robot PRIVATE activeslam_app)
 
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
 target_link_libraries(activeslam_rawlog PRIVATE activeslam_app nlohmann_json::nlohmann_json)
+
+add_executable(activeslam_simlog src/app/simlog_main.cpp)
+target_link_libraries(activeslam_simlog PRIVATE activeslam_app)
 
 add_executable(activeslam_policy_eval src/app/policy_eval_main.cpp)
 target_link_libraries(activeslam_policy_eval PRIVATE activeslam_app nlohmann_json::nlohmann_json Threads::Threads)

@@ -32,6 +32,7 @@ add_executable(activeslam_tests
   bus/bus_test.cpp
   slam/dead_reckoning_test.cpp
   slam/rbpf_slam_test.cpp
+  slam/simlog_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main)
 target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -96,6 +97,9 @@ set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.l
 # FastSLAM on MRPT's real-robot dataset.
 add_test(NAME slam.rawlog.telecom COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/rawlog_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 300)
+# A short simulated rawlog read back by activeslam_rawlog and by MRPT's rawlog-edit.
+add_test(NAME slam.simlog COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/simlog_cli_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(slam.simlog PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL")
 
 # The Python binding under Gymnasium's env checker, with the venv tools/setup.sh makes.
 if(ACTIVESLAM_BUILD_PYTHON)
