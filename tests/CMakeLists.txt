@@ -47,6 +47,7 @@ gtest_discover_tests(activeslam_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS uni
 foreach(w two_static four_static dynamic)
   add_test(NAME cli.validate.${w} COMMAND activeslam_run --world ${w}.yaml --validate)
 endforeach()
+add_test(NAME cli.validate.loop_office COMMAND activeslam_run --world ${PROJECT_SOURCE_DIR}/worlds/slam/loop_office.yaml --validate)
 add_test(NAME cli.run.four_static
   COMMAND activeslam_run --world four_static.yaml --seed 3 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
 # End to end on each paper world in every mode: the outcome where the evaluation supports one
@@ -100,6 +101,9 @@ set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 300)
 # A short simulated rawlog read back by activeslam_rawlog and by MRPT's rawlog-edit.
 add_test(NAME slam.simlog COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/simlog_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(slam.simlog PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL")
+# Every route of the simulated log set drives to its end without touching anything.
+add_test(NAME slam.make_logs COMMAND bash -c "d=$(mktemp -d) && tools/make_slam_logs.sh $d ${CMAKE_BINARY_DIR} && [ $(ls $d/*.rawlog.GT.txt | wc -l) -eq 9 ]; rc=$?; rm -rf $d; exit $rc"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The Python binding under Gymnasium's env checker, with the venv tools/setup.sh makes.
 if(ACTIVESLAM_BUILD_PYTHON)
