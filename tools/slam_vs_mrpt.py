@@ -9,7 +9,7 @@ DIR holds one folder per log, as the harness leaves it:
   DIR/<log>/gt.txt          the ground truth, "timestamp_s x y yaw" (MRPT's *.GT.txt)
   DIR/<log>/stamps.txt      the scans' timestamps (rawlog-edit --list-timestamps), one a line
   DIR/<log>/ours/           activeslam_rawlog --out: trajectory_slam.tum, trajectory_odom.tum
-                            (one pose per scan, in order), metrics.json
+                            (one pose per scan, times from the first scan), metrics.json
   DIR/<log>/mrpt/           rbpf-slam's logOutput_dir: log_estimated_path.txt
                             ("step x y z yaw pitch roll timestamp", one line per scan)
   DIR/<log>/{ours,mrpt}.wall_s   the process's wall time, s;  .rc  its exit status
@@ -71,11 +71,21 @@ def read_stamps(path):
 
 
 def read_tum(path, stamps):
-    """activeslam's TUM file, one pose per scan: [(t_abs, x, y, yaw)] with the scans' stamps."""
+    """activeslam's TUM file, one pose per scan it read, its time counted from its first scan:
+    [(t_abs, x, y, yaw)], placed on the clock of the scans' stamps by the last scan (MRPT's
+    reader can skip a first frame that activeslam's reads). Every stamp must have its pose."""
     rows = read_rows(path, 8)
-    if len(rows) != len(stamps):
-        raise ValueError(f"{path}: {len(rows)} poses for {len(stamps)} scans")
-    return [(t, r[1], r[2], 2 * math.atan2(r[6], r[7])) for t, r in zip(stamps, rows)]
+    if not rows:
+        raise ValueError(f"{path}: no poses")
+    t0 = stamps[-1] - rows[-1][0]
+    out = [(t0 + r[0], r[1], r[2], 2 * math.atan2(r[6], r[7])) for r in rows]
+    times = [o[0] for o in out]
+    for t in stamps:
+        i = bisect.bisect_left(times, t - 1e-3)
+        if i == len(times) or abs(times[i] - t) > 1e-3:
+            raise ValueError(f"{path}: no pose at the scan stamped {t:.6f} "
+                             f"({len(rows)} poses for {len(stamps)} scans)")
+    return out
 
 
 def read_mrpt_path(path):
