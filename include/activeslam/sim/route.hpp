@@ -57,9 +57,9 @@ class RouteFollower {
 };
 
 /// Drives `sim` from its current state along `route`, calling `on_step` after every control
-/// step (the simulator holds that step's scan, odometry and ground truth) until the last
-/// waypoint is reached. The episode's own ends are switched off (goal, max_steps is the
-/// caller's: the world's max_steps must cover the route). Throws std::runtime_error naming the
+/// step (the simulator holds that step's scan, odometry and ground truth), and returns once
+/// the last waypoint is reached. Reaching the world's goal does not end the drive; its
+/// max_steps does (an error), so the caller sets it to cover the route. Throws std::runtime_error naming the
 /// route file and waypoint when the robot collides or does not reach a waypoint within
 /// waypoint_timeout_s. Returns the number of control steps driven.
 int drive_route(Simulator& sim, const Route& route, const std::function<void()>& on_step);
