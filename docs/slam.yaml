@@ -33,3 +33,17 @@ min_valid_fraction: 0.1        # scans with fewer valid beams (overall, or among
                                # likelihood reads) are not used
 max_step_translation_m: 0.5    # a larger odometry step between two scans is a jump: ignored
 max_step_rotation_rad: 1.5
+noise_from_scans: true         # raise lf_std_hit_m, lf_max_corr_m, icp_smallest_threshold_dist_m
+                               # to 1, 4 and 2 x the range noise measured on the scans (median
+                               # over the first 200 usable scans), never lower them
+insert_lin_per_noise: 0.0      # ... and insert_lin_m to this many times it (0: no change)
+gate_sigmas: 5.0               # motion gate: a scan-matched pose may differ from the odometry
+gate_min_xy_m: 0.5             # prediction by gate_min + gate_sigmas x the motion model's std;
+gate_min_phi_rad: 0.3          # beyond, the particle keeps the prediction (gate_sigmas 0: off)
+max_map_side_m: 400.0          # a grid never grows past this, m
+fit_distance_m: 0.1            # a beam fits when it ends this close to an occupied cell (at
+                               # least 2 cells and 2 x lf_std_hit_m); beams into unknown space
+                               # do not count
+divergence_fit: 0.8            # a filter update whose fitting share is below this is bad, and
+                               # its scan is not inserted into the maps
+divergence_updates: 10         # this many bad updates in a row: diverged (metrics, EVENT)

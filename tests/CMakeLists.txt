@@ -32,6 +32,7 @@ add_executable(activeslam_tests
   bus/bus_test.cpp
   slam/dead_reckoning_test.cpp
   slam/rbpf_slam_test.cpp
+  slam/rbpf_robustness_test.cpp
   slam/simlog_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main)

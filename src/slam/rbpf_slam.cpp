@@ -11,12 +11,15 @@
 #include <mrpt/random/RandomGenerators.h>
 #include <mrpt/slam/CMetricMapBuilderRBPF.h>
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "../common/yaml_reader.hpp"
+#include "activeslam/slam/scan_noise.hpp"
 
 namespace activeslam::slam {
 
@@ -86,6 +89,12 @@ mrpt::bayes::CParticleFilter::TParticleResamplingAlgorithm resampling_of(const s
 
 Pose2 to_pose2(const mrpt::math::TPose3D& p) { return {p.x, p.y, wrap_angle(p.yaw)}; }
 
+// MRPT's builder fixes its insertion distance at construction; noise_from_scans moves it.
+struct Builder : mrpt::slam::CMetricMapBuilderRBPF {
+  using CMetricMapBuilderRBPF::CMetricMapBuilderRBPF;
+  void set_insertion_distance(float lin_m) { insertionLinDistance = lin_m; }
+};
+
 }  // namespace
 
 RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source,
@@ -102,7 +111,9 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
                  "motion_min_phi_rad", "min_valid_fraction", "max_step_translation_m",
                  "max_step_rotation_rad", "icp_max_iterations", "icp_threshold_dist_m",
                  "icp_threshold_ang_rad", "icp_smallest_threshold_dist_m", "icp_decimation",
-                 "icp_skip_covariance"});
+                 "icp_skip_covariance", "noise_from_scans", "gate_sigmas", "gate_min_xy_m",
+                 "gate_min_phi_rad", "max_map_side_m", "insert_lin_per_noise", "fit_distance_m", "divergence_fit",
+                 "divergence_updates"});
   p.particles = r.integer("particles", p.particles, 1, 10000);
   p.algorithm = r.string("algorithm", p.algorithm);
   if (p.algorithm != "optimal" && p.algorithm != "standard" && p.algorithm != "auxiliary")
@@ -140,6 +151,17 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
       r.positive("icp_smallest_threshold_dist_m", p.icp_smallest_threshold_dist_m);
   p.icp_decimation = r.integer("icp_decimation", p.icp_decimation, 1, 1000);
   p.icp_skip_covariance = r.boolean("icp_skip_covariance", p.icp_skip_covariance);
+  p.noise_from_scans = r.boolean("noise_from_scans", p.noise_from_scans);
+  p.insert_lin_per_noise = r.non_negative("insert_lin_per_noise", p.insert_lin_per_noise);
+  p.gate_sigmas = r.non_negative("gate_sigmas", p.gate_sigmas);
+  p.gate_min_xy_m = r.non_negative("gate_min_xy_m", p.gate_min_xy_m);
+  p.gate_min_phi_rad = r.non_negative("gate_min_phi_rad", p.gate_min_phi_rad);
+  p.max_map_side_m = r.positive("max_map_side_m", p.max_map_side_m);
+  p.fit_distance_m = r.positive("fit_distance_m", p.fit_distance_m);
+  p.divergence_fit = r.non_negative("divergence_fit", p.divergence_fit);
+  p.divergence_updates = r.integer("divergence_updates", p.divergence_updates, 1, 1000000);
+  if (p.divergence_fit > 1.0)
+    r.fail(r.field("divergence_fit"), "must be <= 1", r.get("divergence_fit"));
   if (p.resample_ess > 1.0) r.fail(r.field("resample_ess"), "must be <= 1", r.get("resample_ess"));
   if (p.min_valid_fraction > 1.0)
     r.fail(r.field("min_valid_fraction"), "must be <= 1", r.get("min_valid_fraction"));
@@ -158,11 +180,12 @@ RbpfParams load_rbpf_params(const std::string& path, const RbpfParams& base) {
 }
 
 struct RbpfSlam::Impl {
-  RbpfParams p;
+  RbpfParams p;                    // the settings in use (noise_from_scans may raise some)
   std::uint64_t seed;
-  std::unique_ptr<mrpt::slam::CMetricMapBuilderRBPF> builder;
+  std::unique_ptr<Builder> builder;
   mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motion;
   bool initialized = false;
+  Pose2 X_FR0;                     // the start, in the filter's frame
   std::optional<Pose2> last_odom;  // the odometry reading of the previous step
   Pose2 acc;                       // odometry as the filter saw it (jumps removed)
   Pose2 pending;                   // motion of steps whose scans were not used, not yet filtered
@@ -186,24 +209,20 @@ struct RbpfSlam::Impl {
       if (pdf.getW(i) > pdf.getW(best)) best = i;
     return best;
   }
+  void build_filter();
+  // noise_from_scans: the running median of the scans' noise, and the settings it implies.
+  std::vector<double> noise_samples;
+  void apply_noise(double scan_sigma, const RbpfParams& base, Stats& stats);
+  // The motion gate: a particle whose scan match took it farther from its odometry
+  // prediction than the motion model allows keeps the prediction. Returns how many did.
+  std::uint64_t gate(const Pose2& motion);
+  // The fitting share of the beams of `obs` seen from `X_FR` in grid `g` (NaN: too few
+  // beams end in known space).
+  double fit(const COccupancyGridMap2D& g, const CObservation2DRangeScan& obs,
+             const CPose2D& X_FR) const;
 };
 
-RbpfSlam::RbpfSlam(const RbpfParams& params, std::uint64_t seed)
-    : impl_(std::make_unique<Impl>()), params_(params) {
-  impl_->p = params;
-  impl_->seed = seed;
-  // Fail early on names the filter would not know.
-  (void)algorithm_of(params.algorithm);
-  (void)resampling_of(params.resampling);
-}
-
-RbpfSlam::~RbpfSlam() = default;
-
-bool RbpfSlam::initialized() const { return impl_->initialized; }
-
-void RbpfSlam::initialize(const Pose2& X_MR) {
-  auto& I = *impl_;
-  const RbpfParams& p = I.p;
+void RbpfSlam::Impl::build_filter() {
   mrpt::slam::CMetricMapBuilderRBPF::TConstructionOptions o;
   o.insertionLinDistance = static_cast<float>(p.insert_lin_m);
   o.insertionAngDistance = static_cast<float>(p.insert_ang_rad);
@@ -218,16 +237,10 @@ void RbpfSlam::initialize(const Pose2& X_MR) {
 
   COccupancyGridMap2D::TMapDefinition g;
   g.resolution = static_cast<float>(p.resolution_m);
-  // MRPT puts cell borders on multiples of the resolution. A wall at a round coordinate
-  // would then lie on a border, every hit on it would be quantised half a cell to one side,
-  // and the map - and the poses matched against it - would shift by half a cell. The filter
-  // works in a frame shifted by half a cell, which puts such walls on cell centres.
-  I.shift = {p.resolution_m / 2, p.resolution_m / 2};
-  const Pose2 X_FR{X_MR.x + I.shift.x, X_MR.y + I.shift.y, X_MR.yaw};
-  g.min_x = static_cast<float>(X_FR.x - 5.0);
-  g.max_x = static_cast<float>(X_FR.x + 5.0);
-  g.min_y = static_cast<float>(X_FR.y - 5.0);
-  g.max_y = static_cast<float>(X_FR.y + 5.0);
+  g.min_x = static_cast<float>(X_FR0.x - 5.0);
+  g.max_x = static_cast<float>(X_FR0.x + 5.0);
+  g.min_y = static_cast<float>(X_FR0.y - 5.0);
+  g.max_y = static_cast<float>(X_FR0.y + 5.0);
   g.insertionOpts.maxDistanceInsertion = 0.0f;  // the filter's own insertion: off (see above)
   g.insertionOpts.maxOccupancyUpdateCertainty = static_cast<float>(p.max_occupancy_certainty);
   g.insertionOpts.considerInvalidRangesAsFreeSpace = false;
@@ -251,24 +264,133 @@ void RbpfSlam::initialize(const Pose2& X_MR) {
   icp.corresponding_points_decimation = static_cast<uint32_t>(p.icp_decimation);
   icp.skip_cov_calculation = p.icp_skip_covariance;
 
-  I.motion.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
-  I.motion.gaussianModel.a1 = p.motion_xy_per_m;
-  I.motion.gaussianModel.a3 = p.motion_phi_per_m_rad;
-  I.motion.gaussianModel.a4 = p.motion_phi_per_rad;
-  I.motion.gaussianModel.minStdXY = p.motion_min_xy_m;
-  I.motion.gaussianModel.minStdPHI = p.motion_min_phi_rad;
+  motion.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
+  motion.gaussianModel.a1 = p.motion_xy_per_m;
+  motion.gaussianModel.a3 = p.motion_phi_per_m_rad;
+  motion.gaussianModel.a4 = p.motion_phi_per_rad;
+  motion.gaussianModel.minStdXY = p.motion_min_xy_m;
+  motion.gaussianModel.minStdPHI = p.motion_min_phi_rad;
 
   // MRPT draws from one global generator: seed it from the run's seed.
-  mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(I.seed, 5)));
-  I.builder = std::make_unique<mrpt::slam::CMetricMapBuilderRBPF>(o);
+  mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(seed, 5)));
+  builder = std::make_unique<Builder>(o);
   // MRPT's particle filter logs every fallback to odometry on the console; keep it quiet.
-  I.builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
-  mrpt::poses::CPosePDFGaussian x0(CPose2D(X_FR.x, X_FR.y, X_FR.yaw));
-  I.builder->initialize(mrpt::maps::CSimpleMap(), &x0);  // else it starts at the origin
+  builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
+  mrpt::poses::CPosePDFGaussian x0(CPose2D(X_FR0.x, X_FR0.y, X_FR0.yaw));
+  builder->initialize(mrpt::maps::CSimpleMap(), &x0);  // else it starts at the origin
   // Clearing the maps resets every grid to [-10, 10] m whatever the definition said; lay
   // them out again.
-  for (size_t i = 0; i < I.builder->mapPDF.particlesCount(); ++i)
-    I.grid_of(i)->setSize(g.min_x, g.max_x, g.min_y, g.max_y, g.resolution, 0.5f);
+  for (size_t i = 0; i < builder->mapPDF.particlesCount(); ++i)
+    grid_of(i)->setSize(g.min_x, g.max_x, g.min_y, g.max_y, g.resolution, 0.5f);
+}
+
+void RbpfSlam::Impl::apply_noise(double scan_sigma, const RbpfParams& base, Stats& stats) {
+  noise_samples.push_back(scan_sigma);
+  std::vector<double> v = noise_samples;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  const double sigma = *mid;
+  stats.range_noise_std_m = sigma;
+  p.lf_std_hit_m = std::max(base.lf_std_hit_m, sigma);
+  p.lf_max_corr_m = std::max(base.lf_max_corr_m, 4 * sigma);
+  p.icp_smallest_threshold_dist_m = std::max(base.icp_smallest_threshold_dist_m, 2 * sigma);
+  p.icp_threshold_dist_m = std::max(base.icp_threshold_dist_m, p.icp_smallest_threshold_dist_m);
+  p.insert_lin_m = std::max(base.insert_lin_m, base.insert_lin_per_noise * sigma);
+  builder->set_insertion_distance(static_cast<float>(p.insert_lin_m));
+  auto& icp = builder->mapPDF.options.icp_params;
+  icp.smallestThresholdDist = p.icp_smallest_threshold_dist_m;
+  icp.thresholdDist = p.icp_threshold_dist_m;
+  for (size_t i = 0; i < builder->mapPDF.particlesCount(); ++i) {
+    auto& lo = grid_of(i)->likelihoodOptions;
+    lo.LF_stdHit = static_cast<float>(p.lf_std_hit_m);
+    lo.LF_maxCorrsDistance = static_cast<float>(p.lf_max_corr_m);
+  }
+}
+
+std::uint64_t RbpfSlam::Impl::gate(const Pose2& motion) {
+  if (p.gate_sigmas <= 0.0) return 0;
+  const double dist = std::hypot(motion.x, motion.y);
+  const double max_xy =
+      p.gate_min_xy_m + p.gate_sigmas * (p.motion_min_xy_m + p.motion_xy_per_m * dist);
+  const double max_phi =
+      p.gate_min_phi_rad + p.gate_sigmas * (p.motion_min_phi_rad + p.motion_phi_per_m_rad * dist +
+                                            p.motion_phi_per_rad * std::fabs(motion.yaw));
+  std::uint64_t held = 0;
+  for (auto& particle : builder->mapPDF.m_particles) {
+    auto& path = particle.d->robotPath;
+    if (path.size() < 2) continue;
+    const Pose2 prev = to_pose2(path[path.size() - 2]);
+    const Pose2 predicted = prev * motion;
+    const Pose2 matched = to_pose2(path.back());
+    const Pose2 d = predicted.inverse() * matched;
+    if (std::hypot(d.x, d.y) <= max_xy && std::fabs(wrap_angle(d.yaw)) <= max_phi) continue;
+    path.back() = mrpt::math::TPose3D(predicted.x, predicted.y, 0.0, predicted.yaw, 0.0, 0.0);
+    ++held;
+  }
+  return held;
+}
+
+double RbpfSlam::Impl::fit(const COccupancyGridMap2D& g, const CObservation2DRangeScan& obs,
+                           const CPose2D& X_FR) const {
+  const double res = g.getResolution();
+  const double reach = std::max({p.fit_distance_m, 2.0 * res, 2.0 * p.lf_std_hit_m});
+  const int w = static_cast<int>(std::ceil(reach / res));
+  const CPose2D X_FL = X_FR + CPose2D(obs.sensorPose);
+  const size_t n = obs.getScanSize();
+  const double step = n > 1 ? obs.aperture / (n - 1) : 0.0;
+  int fits = 0, misses = 0;
+  for (size_t i = 0; i < n; i += static_cast<size_t>(p.lf_decimation)) {
+    if (!obs.getScanRangeValidity(i)) continue;
+    const double a = -obs.aperture / 2 + step * static_cast<double>(i);
+    const double r = obs.getScanRange(i);
+    double x, y;
+    X_FL.composePoint(r * std::cos(a), r * std::sin(a), x, y);
+    const int cx = g.x2idx(x), cy = g.y2idx(y);
+    bool known = false, occupied = false;
+    for (int dy = -w; dy <= w && !occupied; ++dy)
+      for (int dx = -w; dx <= w && !occupied; ++dx) {
+        const int ix = cx + dx, iy = cy + dy;
+        if (ix < 0 || iy < 0 || ix >= static_cast<int>(g.getSizeX()) ||
+            iy >= static_cast<int>(g.getSizeY()))
+          continue;
+        const float pf = g.getCell(ix, iy);
+        if (std::fabs(pf - 0.5f) < 0.05f) continue;
+        known = true;
+        occupied = pf < 0.4f;
+      }
+    if (occupied) ++fits;
+    else if (known) ++misses;
+  }
+  if (fits + misses < 20) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(fits) / (fits + misses);
+}
+
+RbpfSlam::RbpfSlam(const RbpfParams& params, std::uint64_t seed)
+    : impl_(std::make_unique<Impl>()), params_(params) {
+  impl_->p = params;
+  impl_->seed = seed;
+  // Fail early on names the filter would not know.
+  (void)algorithm_of(params.algorithm);
+  (void)resampling_of(params.resampling);
+}
+
+RbpfSlam::~RbpfSlam() = default;
+
+bool RbpfSlam::initialized() const { return impl_->initialized; }
+
+const RbpfParams& RbpfSlam::effective_params() const { return impl_->p; }
+
+void RbpfSlam::initialize(const Pose2& X_MR) {
+  auto& I = *impl_;
+  I.p = params_;
+  // MRPT puts cell borders on multiples of the resolution. A wall at a round coordinate
+  // would then lie on a border, every hit on it would be quantised half a cell to one side,
+  // and the map - and the poses matched against it - would shift by half a cell. The filter
+  // works in a frame shifted by half a cell, which puts such walls on cell centres.
+  I.shift = {I.p.resolution_m / 2, I.p.resolution_m / 2};
+  I.X_FR0 = {X_MR.x + I.shift.x, X_MR.y + I.shift.y, X_MR.yaw};
+  I.build_filter();
+  I.noise_samples.clear();
   I.initialized = true;
   I.last_odom.reset();
   I.acc = {};
@@ -330,6 +452,12 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
     bad = "only " + std::to_string(valid_sampled) + " of the " + std::to_string(sampled) +
           " beams the likelihood uses are valid";
 
+  // Two hundred scans pin the median down; the settings stay where they are after that.
+  if (bad.empty() && I.p.noise_from_scans && I.noise_samples.size() < 200) {
+    const double sigma = estimate_range_noise_std_m(scan);
+    if (std::isfinite(sigma)) I.apply_noise(sigma, params_, stats_);
+  }
+
   mrpt::obs::CSensoryFrame sf;
   if (!bad.empty()) {
     ++stats_.rejected_scans;
@@ -356,18 +484,66 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const size_t path_after = pdf.m_particles[0].d->robotPath.size();
+  bool unfit = false;  // a scan that does not fit the map is not inserted into it
   if (path_after > path_before) {
     ++stats_.filter_updates;
     stats_.last_update_ms = ms;
     stats_.update_ms.push_back(ms);
     I.path_step.resize(path_after, I.step_acc.size() - 1);
+    // The filter runs only once the robot has moved far enough: the particles' prediction
+    // is the odometry since its previous update.
+    const size_t prev = path_after - 2;
+    const Pose2 acc_prev = prev == 0 ? Pose2{} : I.step_acc[I.path_step[prev]];
+    stats_.gated_particles += I.gate(acc_prev.inverse() * I.acc);
+    // Does the scan fit the map it was matched against (before it is inserted)?
+    const size_t best = I.most_likely();
+    const double f = I.fit(*I.grid_of(best), *sf.getObservationByClass<CObservation2DRangeScan>(),
+                           CPose2D(CPose3D(pdf.m_particles[best].d->robotPath.back())));
+    stats_.scan_fit.push_back(f);
+    unfit = std::isfinite(f) && f < I.p.divergence_fit;
+    if (std::isfinite(f)) {
+      if (f < I.p.divergence_fit) {
+        if (++stats_.bad_fit_streak >= I.p.divergence_updates && !stats_.diverged) {
+          stats_.diverged = true;
+          ++stats_.divergences;
+          if (stats_.first_divergence_utime < 0) stats_.first_divergence_utime = odom.utime;
+          stats_.last_warning = "the scans have not fitted the map for " +
+                                std::to_string(stats_.bad_fit_streak) + " filter updates";
+        }
+      } else {
+        stats_.bad_fit_streak = 0;
+        stats_.diverged = false;
+      }
+    }
   }
-  if (I.builder->m_statsLastIteration.observationsInserted && sf.size() > 0) {
+  if (unfit && I.builder->m_statsLastIteration.observationsInserted) ++stats_.unfit_scans;
+  if (I.builder->m_statsLastIteration.observationsInserted && sf.size() > 0 && !unfit) {
     // Our insertion, with the beams where they really are.
     const auto ins = to_mrpt(scan, I.p.X_RL, Layout::kInsertion, I.p.max_insert_distance_m);
+    // How far this scan reaches from the robot: its farthest inserted return and the mount.
+    float far = 0.0f;
+    for (float r : scan.ranges_m)
+      if (std::isfinite(r) && r >= scan.range_min_m && r <= scan.range_max_m &&
+          r <= I.p.max_insert_distance_m)
+        far = std::max(far, r);
+    const double reach = far + std::hypot(I.p.X_RL.x, I.p.X_RL.y);
     for (size_t i = 0; i < pdf.particlesCount(); ++i) {
       auto grid = I.grid_of(i);
       const auto& pose = pdf.m_particles[i].d->robotPath.back();
+      // Insertion grows the grid to take in the scan, and MRPT adds 4 m (rounded out to whole
+      // metres) on each side it grows: a particle gone astray must not make it grow without
+      // bound.
+      auto grown = [](double lo, double hi, double need_lo, double need_hi) {
+        if (need_lo < lo) lo = std::floor(need_lo - 4.0);
+        if (need_hi > hi) hi = std::ceil(need_hi + 4.0);
+        return hi - lo;
+      };
+      const double side_x = grown(grid->getXMin(), grid->getXMax(), pose.x - reach, pose.x + reach);
+      const double side_y = grown(grid->getYMin(), grid->getYMax(), pose.y - reach, pose.y + reach);
+      if (side_x > I.p.max_map_side_m || side_y > I.p.max_map_side_m) {
+        ++stats_.grid_limit_skips;
+        continue;
+      }
       grid->insertionOptions.maxDistanceInsertion = static_cast<float>(I.p.max_insert_distance_m);
       grid->insertObservation(*ins, CPose3D(pose));
       grid->insertionOptions.maxDistanceInsertion = 0.0f;
@@ -387,6 +563,14 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   e.num_particles = static_cast<int>(pdf.particlesCount());
   e.effective_sample_size = pdf.ESS() * pdf.particlesCount();
   return e;
+}
+
+std::vector<Pose2> RbpfSlam::particle_poses() const {
+  std::vector<Pose2> out;
+  if (!impl_->initialized) return out;
+  for (const auto& particle : impl_->builder->mapPDF.m_particles)
+    out.push_back(impl_->to_map(to_pose2(particle.d->robotPath.back())));
+  return out;
 }
 
 std::optional<OccupancyGrid> RbpfSlam::map() const {

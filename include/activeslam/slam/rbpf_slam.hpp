@@ -48,6 +48,30 @@ struct RbpfParams {
   double min_valid_fraction = 0.1;           ///< scans with fewer valid beams are not used
   double max_step_translation_m = 0.5;       ///< a larger odometry step is a jump: ignored
   double max_step_rotation_rad = 1.5;
+  // Settings taken from the data.
+  /// Raise lf_std_hit_m, lf_max_corr_m and icp_smallest_threshold_dist_m to sigma, 4 sigma
+  /// and 2 sigma, where sigma is the median over the scans so far of each scan's measured
+  /// range noise (scan_noise.hpp); a lidar as quiet as the defaults assume changes nothing.
+  bool noise_from_scans = true;
+  /// ... and insert_lin_m to this many sigma: a noisy scan inserted at every short step
+  /// paints the map with the pose errors it is then matched against. 0: no change.
+  double insert_lin_per_noise = 0.0;
+  // Bounds on what the filter may do.
+  /// A particle's scan-matched pose may differ from its odometry prediction by
+  /// gate_min + gate_sigmas x the motion model's std; beyond that the match is a jump and
+  /// the particle keeps the prediction. 0: no gate.
+  double gate_sigmas = 5.0;
+  double gate_min_xy_m = 0.5;
+  double gate_min_phi_rad = 0.3;
+  double max_map_side_m = 400.0;  ///< a grid never grows beyond this (a scan that would make
+                                  ///< it is not inserted into that particle's grid)
+  // Divergence: the scan does not fit the map it is matched to.
+  /// A beam fits when it ends within this of an occupied cell (at least 2 cells, and 2
+  /// sigma of the measured noise); beams ending in unknown space do not count.
+  double fit_distance_m = 0.1;
+  double divergence_fit = 0.8;    ///< fitting share of the beams below which an update is bad
+                                  ///< (and its scan is not inserted into the maps)
+  int divergence_updates = 10;    ///< this many bad updates in a row: diverged
   /// The laser's mount in base_link. Not read from the YAML file: it is the robot's
   /// (world file, robot config or rawlog), set by whoever builds the filter.
   Pose2 X_RL;
@@ -85,8 +109,22 @@ class RbpfSlam : public PoseEstimator {
     std::uint64_t odometry_jumps = 0;
     double last_update_ms = 0.0;     ///< wall time of the last processActionObservation
     std::vector<double> update_ms;   ///< of every call that ran the filter
+    std::uint64_t gated_particles = 0;  ///< particle moves the motion gate held back
+    std::uint64_t grid_limit_skips = 0; ///< insertions skipped to keep a grid within bounds
+    std::uint64_t unfit_scans = 0;      ///< scans due for insertion that did not fit the map
+    double range_noise_std_m = 0.0;     ///< what noise_from_scans measured (0: nothing)
+    std::vector<double> scan_fit;       ///< per filter update: fitting share of the best
+                                        ///< particle's beams (NaN: too few in known space)
+    int bad_fit_streak = 0;
+    bool diverged = false;              ///< the fit has stayed bad; cleared when it is good
+    std::uint64_t divergences = 0;      ///< times it became diverged
+    std::int64_t first_divergence_utime = -1;
     std::string last_warning;
   };
+  /// The particles' current poses (map frame), for tests and diagnostics.
+  std::vector<Pose2> particle_poses() const;
+  /// The settings in use: params() with what noise_from_scans derived.
+  const RbpfParams& effective_params() const;
   const Stats& stats() const { return stats_; }
   const RbpfParams& params() const { return params_; }
 

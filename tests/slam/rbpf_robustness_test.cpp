@@ -1,0 +1,185 @@
+// The filter's bounds and what it takes from the data: the range noise measured from the
+// scans, the motion gate, the grid's size limit and divergence detection.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "activeslam/sim/simulator.hpp"
+#include "activeslam/sim/world_io.hpp"
+#include "activeslam/slam/rbpf_slam.hpp"
+#include "activeslam/slam/scan_noise.hpp"
+
+namespace activeslam::slam {
+namespace {
+
+sim::WorldSpec world(const char* name) {
+  return sim::load_world_file(sim::resolve_world_path(name));
+}
+
+TEST(ScanNoise, MeasuresTheRangeNoiseOfASimulatedLidar) {
+  for (double sigma : {0.03, 0.1, 0.3}) {
+    sim::WorldSpec w = world("four_static");
+    w.lidar.noise_std_m = sigma;
+    sim::Simulator sim(w, 3);
+    const double est = estimate_range_noise_std_m(sim.scan());
+    EXPECT_NEAR(est, sigma, 0.25 * sigma) << sigma;
+  }
+  // A quiet lidar reads as quiet: below what the filter's defaults assume.
+  sim::Simulator quiet(world("four_static"), 3);
+  EXPECT_LT(estimate_range_noise_std_m(quiet.scan()), 0.03);
+}
+
+TEST(ScanNoise, TooFewNeighbouringReturnsMeasureNothing) {
+  sensors::LaserScan s;
+  s.angle_increment_rad = 0.01;
+  s.range_min_m = 0.1;
+  s.range_max_m = 10.0;
+  s.ranges_m.assign(100, std::numeric_limits<float>::infinity());
+  for (int i = 0; i < 100; i += 2) s.ranges_m[static_cast<size_t>(i)] = 2.0f;  // no runs of 3
+  EXPECT_TRUE(std::isnan(estimate_range_noise_std_m(s)));
+}
+
+// Runs `steps` control steps, the robot circling on a 0.1 m radius where it stands.
+void drive(RbpfSlam& slam, sim::Simulator& sim, int steps) {
+  for (int k = 0; k < steps; ++k) {
+    slam.update(sim.scan(), sim.odometry());
+    sim.step({0.05, 0.5});
+  }
+}
+
+TEST(RbpfSlam, TheLikelihoodAndScanMatchingWidenForANoisyLidarOnly) {
+  const RbpfParams d;
+  for (double sigma : {0.01, 0.2}) {
+    sim::WorldSpec w = world("four_static");
+    w.lidar.noise_std_m = sigma;
+    for (bool derive : {true, false}) {
+      RbpfParams p;
+      p.noise_from_scans = derive;
+      RbpfSlam slam(p, 1);
+      slam.initialize(w.robot.start);
+      sim::Simulator sim(w, 1);
+      drive(slam, sim, 15);
+      const RbpfParams& e = slam.effective_params();
+      if (derive && sigma > d.lf_std_hit_m) {
+        EXPECT_NEAR(slam.stats().range_noise_std_m, sigma, 0.25 * sigma);
+        EXPECT_NEAR(e.lf_std_hit_m, sigma, 0.25 * sigma);
+        EXPECT_NEAR(e.lf_max_corr_m, 4 * sigma, sigma);
+        EXPECT_NEAR(e.icp_smallest_threshold_dist_m, 2 * sigma, 0.5 * sigma);
+      } else {
+        EXPECT_DOUBLE_EQ(e.lf_std_hit_m, d.lf_std_hit_m) << sigma << derive;
+        EXPECT_DOUBLE_EQ(e.lf_max_corr_m, d.lf_max_corr_m) << sigma << derive;
+        EXPECT_DOUBLE_EQ(e.icp_smallest_threshold_dist_m, d.icp_smallest_threshold_dist_m);
+      }
+    }
+  }
+}
+
+// The robot is carried 0.9 m ahead while its odometry restarts (a jump, ignored): the
+// scans now match the map 0.9 m from where the odometry says the robot is. A scan matcher
+// with a window that wide follows them; the gate must not let any particle do so.
+struct Jump {
+  double worst_from_prediction_m = 0.0;  // over the particles, after the carry
+  std::uint64_t gated = 0;
+};
+Jump carried(double gate_sigmas) {
+  sim::WorldSpec w = world("four_static");
+  w.robot.start = {0.8, 0.8, 0.0};  // along y = 0.8, clear of every obstacle
+  RbpfParams p;
+  p.icp_threshold_dist_m = 1.2;
+  p.gate_sigmas = gate_sigmas;
+  RbpfSlam slam(p, 1);
+  slam.initialize(w.robot.start);
+  sim::Simulator sim(w, 1);
+  for (int k = 0; k < 20; ++k) {
+    slam.update(sim.scan(), sim.odometry());
+    sim.step({0.3, 0.0});
+  }
+  std::vector<Pose2> before = slam.particle_poses();
+  double mean_x = 0, mean_y = 0;
+  for (const auto& q : before) mean_x += q.x / before.size(), mean_y += q.y / before.size();
+  sim::WorldSpec moved = w;
+  const Pose2 t = sim.ground_truth().X_WR;
+  moved.robot.start = {t.x + 0.9 * std::cos(t.yaw), t.y + 0.9 * std::sin(t.yaw), t.yaw};
+  sim::Simulator sim2(moved, 2);
+  Jump j;
+  Pose2 odom_since{};  // what the odometry says the robot did after the carry
+  std::optional<Pose2> last;
+  for (int k = 0; k < 12; ++k) {
+    const auto o = sim2.odometry();
+    if (last) odom_since = odom_since * (last->inverse() * o.X_OR);
+    last = o.X_OR;
+    slam.update(sim2.scan(), o);
+    for (const auto& q : slam.particle_poses())
+      j.worst_from_prediction_m =
+          std::max(j.worst_from_prediction_m,
+                   std::hypot(q.x - (mean_x + std::cos(t.yaw) * odom_since.x),
+                              q.y - (mean_y + std::sin(t.yaw) * odom_since.x)));
+    sim2.step({0.3, 0.0});
+  }
+  j.gated = slam.stats().gated_particles;
+  EXPECT_GE(slam.stats().odometry_jumps, 1u);
+  return j;
+}
+
+TEST(RbpfSlam, TheMotionGateHoldsBackAParticleThatJumpsWithTheScans) {
+  const Jump ungated = carried(0.0);
+  const Jump gated = carried(RbpfParams{}.gate_sigmas);
+  EXPECT_GT(ungated.worst_from_prediction_m, 0.75);  // the scan matcher does follow the scans
+  EXPECT_EQ(ungated.gated, 0u);
+  EXPECT_GT(gated.gated, 0u);
+  // Held within the gate: its minimum (0.5 m) plus 5 sigma of the motion over the steps.
+  EXPECT_LT(gated.worst_from_prediction_m, 0.7);
+}
+
+// The robot is carried out of the room into a 12 x 2 m corridor, and its odometry restarts
+// (a jump, ignored): its scans fit the room's map nowhere.
+TEST(RbpfSlam, ScansThatStopFittingTheMapAreADivergence) {
+  const sim::WorldSpec w = world("four_static");
+  RbpfSlam slam(RbpfParams{}, 1);
+  slam.initialize(w.robot.start);
+  sim::Simulator sim(w, 1);
+  drive(slam, sim, 60);
+  EXPECT_EQ(slam.stats().divergences, 0u);
+  EXPECT_FALSE(slam.stats().diverged);
+  ASSERT_FALSE(slam.stats().scan_fit.empty());
+  for (double f : slam.stats().scan_fit)
+    if (std::isfinite(f)) EXPECT_GT(f, RbpfParams{}.divergence_fit);
+  sim::WorldSpec corridor = w;
+  corridor.room = {12.0, 2.0, 0.1};
+  corridor.obstacles.clear();
+  corridor.robot.start = {6.0, 1.0, 0.3};
+  corridor.goal.position = {11.0, 1.0};
+  sim::Simulator sim2(corridor, 2);
+  drive(slam, sim2, 80);
+  EXPECT_GE(slam.stats().divergences, 1u);
+  EXPECT_GT(slam.stats().first_divergence_utime, 0);
+  EXPECT_TRUE(slam.stats().diverged);
+  EXPECT_GT(slam.stats().unfit_scans, 0u);  // the room's map was not painted over
+}
+
+TEST(RbpfSlam, AGridNeverGrowsPastItsLimit) {
+  sim::WorldSpec w = world("four_static");
+  for (double limit : {400.0, 14.0}) {
+    RbpfParams p;
+    p.max_map_side_m = limit;
+    p.max_insert_distance_m = w.lidar.range_max_m;
+    RbpfSlam slam(p, 1);
+    slam.initialize(w.robot.start);
+    sim::Simulator sim(w, 1);
+    drive(slam, sim, 30);
+    const auto m = slam.map();
+    ASSERT_TRUE(m.has_value());
+    if (limit < 100) {
+      EXPECT_GT(slam.stats().grid_limit_skips, 0u);
+      EXPECT_LE(m->width * m->resolution_m, limit + 1e-6);
+      EXPECT_LE(m->height * m->resolution_m, limit + 1e-6);
+    } else {
+      EXPECT_EQ(slam.stats().grid_limit_skips, 0u);
+      EXPECT_GT(m->width * m->resolution_m, 14.0);  // the 12 m lidar grows it past 14 m
+    }
+  }
+}
+
+}  // namespace
+}  // namespace activeslam::slam
