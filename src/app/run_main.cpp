@@ -224,6 +224,8 @@ int main(int argc, char** argv) {
         {"ate_online_rmse_m", rec.ate_online_rmse_m},
         {"odom_ate_rmse_m", rec.odom_ate_rmse_m},
         {"slam_update_ms_median", rec.slam_update_ms_median},
+        {"slam_divergences", rec.slam_divergences},
+        {"slam_gated_particles", rec.slam_gated_particles},
         {"policy_forward_us_median", rec.policy_forward_us_median},
         {"final_pose_error_m", rec.final_pose_error_m},
         {"map_precision", mq.precision},

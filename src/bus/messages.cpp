@@ -154,7 +154,7 @@ std::string check_message(const activeslam::policy_decision_t& m) {
 
 std::string check_message(const activeslam::episode_event_t& m) {
   RETURN_IF(check_utime(m.utime));
-  if (m.type < activeslam::episode_event_t::START || m.type > activeslam::episode_event_t::SHUTDOWN)
+  if (m.type < activeslam::episode_event_t::START || m.type > activeslam::episode_event_t::SLAM_RECOVERED)
     return "type " + std::to_string(m.type) + " is not a known event";
   if (m.step < 0) return "step is negative";
   return "";

@@ -119,6 +119,8 @@ void add_estimates(EpisodeRecord& rec, const std::vector<slam::PoseEstimate>& es
     for (const auto& [t, p] : rbpf->most_likely_trajectory()) rec.X_WR_slam.push_back(p);
     rec.ate_rmse_m = report::position_rmse_m(rec.X_WR_slam, truth);
     rec.slam_update_ms_median = report::median(rbpf->stats().update_ms);
+    rec.slam_divergences = rbpf->stats().divergences;
+    rec.slam_gated_particles = rbpf->stats().gated_particles;
   } else {
     rec.X_WR_slam = rec.X_WR_est;
     rec.ate_rmse_m = rec.ate_online_rmse_m;

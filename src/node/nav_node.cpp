@@ -83,6 +83,21 @@ void SlamNode::maybe_tick() {
   last_pose_msg_ = bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
                                   est.effective_sample_size);
   bus_.publish(params_.channels.pose, *last_pose_msg_);
+  if (const auto* rbpf = dynamic_cast<const slam::RbpfSlam*>(estimator_.get())) {
+    const auto& st = rbpf->stats();
+    if (st.diverged != slam_diverged_) {
+      slam_diverged_ = st.diverged;
+      activeslam::episode_event_t e;
+      e.utime = utime;
+      e.step = static_cast<std::int32_t>(estimates_.size());
+      e.type = st.diverged ? activeslam::episode_event_t::SLAM_DIVERGED
+                           : activeslam::episode_event_t::SLAM_RECOVERED;
+      e.seed = static_cast<std::int64_t>(params_.seed);
+      e.world = "";
+      e.detail = st.diverged ? st.last_warning : "the scans fit the map again";
+      bus_.publish(params_.channels.event, e);
+    }
+  }
   if (params_.map_rate_hz > 0 &&
       (last_map_utime_ < 0 || utime - last_map_utime_ >= 1e6 / params_.map_rate_hz)) {
     if (auto grid = estimator_->map()) {

@@ -210,7 +210,7 @@ TEST(Messages, ChecksNameWhatIsWrong) {
   pol.q_values[4] = std::numeric_limits<float>::infinity();
   EXPECT_NE(check_message(pol).find("q_values[4]"), std::string::npos);
   auto ev = sample_event();
-  ev.type = 9;
+  ev.type = activeslam::episode_event_t::SLAM_RECOVERED + 1;
   EXPECT_NE(check_message(ev).find("type"), std::string::npos);
   auto cam = sample_camera();
   cam.width_px = 5;  // 5 x 3 x 3 is not the 36 bytes it holds

@@ -5,6 +5,8 @@
 #include "common/scans.hpp"
 #include "activeslam/node/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
+#include "activeslam/sim/simulator.hpp"
+#include "activeslam/sim/world_io.hpp"
 
 namespace activeslam::node {
 namespace {
@@ -284,6 +286,46 @@ TEST(SlamNode, PublishesAPoseForEveryStepAndAMapOncePerSecond) {
     b2.handle_pending();
   }
   EXPECT_EQ(maps2, 3);  // at 0, 1 and 2 s
+}
+
+// The robot is carried out of its room into a corridor: the SLAM node says on EVENT that
+// the scans have stopped fitting the map, once.
+TEST(SlamNode, AnnouncesADivergenceOnEvent) {
+  sim::WorldSpec w = sim::load_world_file(sim::resolve_world_path("four_static"));
+  bus::Bus b(bus::kInProcessUrl);
+  NavParams p;
+  p.X_RL = w.lidar.X_RL;
+  SlamNode slam(b, p);
+  std::vector<activeslam::episode_event_t> events;
+  b.subscribe<activeslam::episode_event_t>(ch::kEvent, [&](const auto& e) { events.push_back(e); });
+  b.publish(ch::kInitialPose, bus::make_pose(0, w.robot.start, {}, 0, 0));
+  std::int64_t utime = 0;
+  auto drive = [&](sim::Simulator& sim, int steps) {
+    for (int k = 0; k < steps; ++k, utime += 200000) {
+      sensors::LaserScan s = sim.scan();
+      s.utime = utime;
+      sensors::OdometryReading o = sim.odometry();
+      o.utime = utime;
+      b.publish(ch::kScan, bus::to_lcm(s, w.dt_s));
+      b.publish(ch::kOdom, bus::to_lcm(o));
+      b.handle_pending();
+      sim.step({0.05, 0.5});
+    }
+  };
+  sim::Simulator room(w, 1);
+  drive(room, 60);
+  EXPECT_TRUE(events.empty());
+  sim::WorldSpec corridor = w;
+  corridor.room = {12.0, 2.0, 0.1};
+  corridor.obstacles.clear();
+  corridor.robot.start = {6.0, 1.0, 0.3};
+  corridor.goal.position = {11.0, 1.0};
+  sim::Simulator away(corridor, 2);
+  drive(away, 80);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].type, activeslam::episode_event_t::SLAM_DIVERGED);
+  EXPECT_EQ(bus::check_message(events[0]), "");
+  EXPECT_NE(events[0].detail.find("fitted the map"), std::string::npos) << events[0].detail;
 }
 
 }  // namespace

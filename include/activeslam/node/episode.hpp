@@ -38,6 +38,8 @@ struct EpisodeRecord {
   double ate_online_rmse_m = 0.0;    ///< X_WR_est vs truth
   double odom_ate_rmse_m = 0.0;      ///< odometry alone vs truth
   double slam_update_ms_median = 0.0;
+  std::uint64_t slam_divergences = 0;      ///< RbpfSlam::Stats::divergences
+  std::uint64_t slam_gated_particles = 0;  ///< RbpfSlam::Stats::gated_particles
   std::optional<slam::OccupancyGrid> map;
   std::uint64_t trajectory_hash = 0; ///< FNV-1a over poses, odometry and scans of every step
   std::string mode;                  ///< the planner's mode(s) over the run, e.g. "d3qn"

@@ -74,6 +74,7 @@ class SlamNode {
   std::optional<sensors::OdometryReading> odom_;
   std::optional<std::int64_t> initial_pose_utime_;
   std::optional<activeslam::pose_estimate_t> last_pose_msg_;
+  bool slam_diverged_ = false;  // as last announced on EVENT
   std::int64_t last_map_utime_ = -1;
   std::uint64_t initial_poses_ignored_ = 0;
 };
