@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Writes the simulated SLAM datasets: MRPT rawlogs with ground truth (activeslam_simlog), the
 # same files on every run. docs/slam.md describes them; tools/slam_vs_mrpt.sh runs them.
-# usage: tools/make_slam_logs.sh OUTDIR [BUILD_DIR]
+# usage: tools/make_slam_logs.sh OUTDIR [BUILD_DIR] [SEED]
+#   SEED (default 1) seeds every log: 1 is the set tools/slam_vs_mrpt.sh scores, others
+#   are for choosing settings on logs it does not score.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 1 ] || { echo "usage: tools/make_slam_logs.sh OUTDIR [BUILD_DIR]" >&2; exit 2; }
+[ $# -ge 1 ] || { echo "usage: tools/make_slam_logs.sh OUTDIR [BUILD_DIR] [SEED]" >&2; exit 2; }
 OUT=$1
 B=${2:-build}
+SEED=${3:-1}
 [ -x "$B/activeslam_simlog" ] || { echo "make_slam_logs.sh: $B/activeslam_simlog is missing; build first: bash tools/build.sh" >&2; exit 2; }
 mkdir -p "$OUT"
 R=worlds/slam/routes
 
-# name | world | route | activeslam_simlog overrides (seed 1 throughout)
+# name | world | route | activeslam_simlog overrides
 LOGS=(
   "two_static|worlds/two_static.yaml|$R/two_static.yaml|"
   "four_static|worlds/four_static.yaml|$R/four_static.yaml|"
@@ -27,5 +30,5 @@ LOGS=(
 for entry in "${LOGS[@]}"; do
   IFS='|' read -r name world route extra <<< "$entry"
   # shellcheck disable=SC2086  # the overrides are separate words
-  "$B/activeslam_simlog" --world "$world" --route "$route" --seed 1 $extra --rawlog "$OUT/$name.rawlog"
+  "$B/activeslam_simlog" --world "$world" --route "$route" --seed "$SEED" $extra --rawlog "$OUT/$name.rawlog"
 done

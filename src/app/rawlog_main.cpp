@@ -23,31 +23,38 @@ int main(int argc, char** argv) {
   CLI::App cli{"activeslam_rawlog: FastSLAM on an MRPT rawlog"};
   std::string rawlog_path, out_dir, gt_path, slam_config;
   std::uint64_t seed = 1;
-  double max_range_m = 20.0;
+  double max_range_m = 0.0;
   std::size_t max_scans = 0;
   cli.add_option("--rawlog", rawlog_path, "MRPT rawlog file")->required();
   cli.add_option("--out", out_dir, "output folder")->required();
   cli.add_option("--gt", gt_path, "ground truth 'timestamp x y yaw' (default: RAWLOG.GT.txt if present)");
   cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
   cli.add_option("--seed", seed, "seed of the particle filter")->capture_default_str();
-  cli.add_option("--max-range", max_range_m, "use returns up to this range, m")->capture_default_str();
+  cli.add_option("--max-range", max_range_m, "use returns up to this range, m (0: the sensor's own)")
+      ->capture_default_str();
   cli.add_option("--max-scans", max_scans, "use only the first N scans (0: all)");
   CLI11_PARSE(cli, argc, argv);
 
   slam::Rawlog log;
   slam::RbpfParams params;
-  // Recorded datasets step farther between scans than the 0.2 s control period, and their
-  // odometry is worse than the simulated Turtlebot's: MRPT's own scan-matching window.
+  // Recorded datasets step farther between scans than the 0.2 s control period, their
+  // odometry is worse than the simulated Turtlebot's, and nobody plans on the map while it
+  // is built: the scan matching and map insertion of MRPT's own rbpf-slam configurations.
   params.max_step_translation_m = 3.0;
   params.max_step_rotation_rad = 3.0;
-  params.icp_threshold_dist_m = 0.75;
+  params.icp_threshold_dist_m = 1.0;
+  params.icp_threshold_ang_rad = 5.0 * kPi / 180;
+  params.icp_max_iterations = 60;
   params.icp_decimation = 5;
+  params.insert_lin_m = 2.0;
+  params.insert_ang_rad = 30.0 * kPi / 180;
   std::vector<std::pair<double, Pose2>> gt;
   try {
     if (!slam_config.empty()) params = slam::load_rbpf_params(slam_config, params);
     log = slam::read_rawlog(rawlog_path);
     if (gt_path.empty() && fs::exists(rawlog_path + ".GT.txt")) gt_path = rawlog_path + ".GT.txt";
     if (!gt_path.empty()) gt = slam::read_ground_truth_txt(gt_path);
+    if (!gt_path.empty()) slam::check_ground_truth_covers(log, gt, gt_path);
     fs::create_directories(out_dir);
   } catch (const std::exception& e) {
     std::cerr << "activeslam_rawlog: " << e.what() << '\n';
@@ -55,6 +62,7 @@ int main(int argc, char** argv) {
   }
   if (max_scans > 0 && log.steps.size() > max_scans) log.steps.resize(max_scans);
   params.X_RL = log.X_RL;
+  if (max_range_m <= 0.0) max_range_m = log.steps.front().scan.range_max_m;
   params.max_insert_distance_m = max_range_m;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -90,6 +98,9 @@ int main(int argc, char** argv) {
     odom_ate = report::position_rmse_m(odom, gt_at);
   }
   const Pose2 last = est.back();
+  std::vector<double> fits;
+  for (double f : slam.stats().scan_fit)
+    if (std::isfinite(f)) fits.push_back(f);
   try {
     report::write_tum(out_dir + "/trajectory_slam.tum", utime, est);
     report::write_tum(out_dir + "/trajectory_odom.tum", utime, odom);
@@ -97,6 +108,7 @@ int main(int argc, char** argv) {
     if (auto m = slam.map()) report::write_map(out_dir, *m);
     nlohmann::json j = {
         {"rawlog", rawlog_path},
+        {"first_utime", log.first_utime},
         {"format", log.format},
         {"scans", log.steps.size()},
         {"particles", params.particles},
@@ -108,6 +120,14 @@ int main(int argc, char** argv) {
         {"final_odometry", {{"x_m", odom.back().x}, {"y_m", odom.back().y},
                             {"yaw_deg", odom.back().yaw * 180 / kPi}}},
         {"slam_update_ms_median", report::median(slam.stats().update_ms)},
+        {"max_range_m", max_range_m},
+        {"range_noise_std_m", slam.stats().range_noise_std_m},
+        {"gated_particles", slam.stats().gated_particles},
+        {"grid_limit_skips", slam.stats().grid_limit_skips},
+        {"scan_fit_median", report::median(fits)},
+        {"divergence", {{"detected", slam.stats().divergences > 0},
+                        {"times", slam.stats().divergences},
+                        {"first_utime", slam.stats().first_divergence_utime}}},
         {"wall_time_s", wall_s},
     };
     if (!gt_at.empty()) {
