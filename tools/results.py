@@ -14,6 +14,8 @@ Reads (paths relative to the repository root):
   results/headline/<world>-<mode>.json  activeslam_eval's eval.json, lidar
   results/camera/<world>-d3qn.json    activeslam_eval's eval.json, --sensor camera
   results/suite/<mode>.json           activeslam_eval --suite worlds/benchmark's suite.json
+  results/slam_vs_mrpt.json           tools/slam_vs_mrpt.sh's json (seed-1 simulated logs), by hand
+  results/slam_vs_mrpt_validation.json  the same on the seed-2 logs (--logs), by hand
   results/bench.json                  Google Benchmark's JSON (aggregates; the medians are shown)
   results/parity.json                 OpenCV DNN against PyTorch on each model's reference
   models/*.yaml                       the model cards: training, export and evaluation
@@ -363,6 +365,38 @@ def suite(root):
     ]
 
 
+def slam_vs_mrpt(root):
+    """The FastSLAM harness's runs (tools/slam_vs_mrpt.sh): the scored set and the validation set."""
+    out = ["## FastSLAM beside MRPT's rbpf-slam", "",
+           "`bash tools/slam_vs_mrpt.sh` (`results/slam_vs_mrpt.json`, the simulated logs of seed 1) "
+           "and `bash tools/slam_vs_mrpt.sh --logs DIR` on `tools/make_slam_logs.sh DIR build 2` "
+           "(`results/slam_vs_mrpt_validation.json`, seed 2, where the settings were chosen; MRPT's "
+           "two logs are in both): `activeslam_rawlog` with its defaults on every log and MRPT's "
+           "`rbpf-slam` with its stock ICP configuration, one after the other on the same machine "
+           "(docs/slam.md). ATE RMSE against the ground truth by nearest stamp, no alignment; "
+           "ours is its most likely particle's path, MRPT's its particles' mean per step.", ""]
+    for rel, title in (("results/slam_vs_mrpt.json", "Scored set"),
+                       ("results/slam_vs_mrpt_validation.json", "Validation set")):
+        j = need(read_json(root, rel), rel, "commit", "machine", "summary", "logs")
+        out += [f"{title} (`{rel}`, commit `{j['commit']}`, {j['machine']}):", "",
+                "| log | scans | ATE ours, m | ATE MRPT, m | ours/MRPT | largest error ours / MRPT, m "
+                "| odometry alone, m | wall ours / MRPT, s |",
+                "|---|---|---|---|---|---|---|---|"]
+        for lg in j["logs"]:
+            o, m, d = lg["ours"], lg["mrpt"], lg["odometry"]
+            ratio = o["ate_rmse_m"] / m["ate_rmse_m"] if m["ate_rmse_m"] else float("nan")
+            out.append(f"| `{lg['log']}` | {lg['scans']} | {fixed(o['ate_rmse_m'], 3)} | "
+                       f"{fixed(m['ate_rmse_m'], 3)} | {fixed(ratio, 2)}x | "
+                       f"{fixed(o['max_error_m'], 2)} / {fixed(m['max_error_m'], 2)} | "
+                       f"{fixed(d['ate_rmse_m'], 3)} | {fixed(o['wall_time_s'], 1)} / "
+                       f"{fixed(m['wall_time_s'], 1)} |")
+        sm = j["summary"]
+        out += ["", f"ATE ours/MRPT: geometric mean {fixed(sm['ate_ratio_geomean'], 2)}x; ours lower "
+                f"on {sm['ours_lower_on']} of {sm['logs_compared']} logs. Wall time, all logs: ours "
+                f"{fixed(sm['wall_time_s']['ours'], 0)} s, MRPT {fixed(sm['wall_time_s']['mrpt'], 0)} s.", ""]
+    return out
+
+
 def camera(root):
     rows = [r for r in evals() if r[3] == "camera"]
     first, table, notes = eval_table(root, rows, lambda ev: f"{ev['mode']} (camera)")
@@ -646,7 +680,7 @@ def wrap(lines, width=100):
 
 
 def render(root):
-    lines = stamp(root) + headline(root) + suite(root) + camera(root) + models(root) + pipeline(root) + bench(root) + footer()
+    lines = stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + camera(root) + models(root) + pipeline(root) + bench(root) + footer()
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
 
