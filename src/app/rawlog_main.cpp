@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
         {"gated_particles", slam.stats().gated_particles},
         {"grid_limit_skips", slam.stats().grid_limit_skips},
         {"scan_fit_median", report::median(fits)},
+        {"scan_fit", slam.stats().scan_fit},
         {"divergence", {{"detected", slam.stats().divergences > 0},
                         {"times", slam.stats().divergences},
                         {"first_utime", slam.stats().first_divergence_utime}}},
