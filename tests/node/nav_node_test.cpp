@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/scans.hpp"
+#include "common/worlds.hpp"
 #include "activeslam/node/nav_node.hpp"
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/sim/simulator.hpp"
@@ -315,11 +316,7 @@ TEST(SlamNode, AnnouncesADivergenceOnEvent) {
   sim::Simulator room(w, 1);
   drive(room, 60);
   EXPECT_TRUE(events.empty());
-  sim::WorldSpec corridor = w;
-  corridor.room = {12.0, 2.0, 0.1};
-  corridor.obstacles.clear();
-  corridor.robot.start = {6.0, 1.0, 0.3};
-  corridor.goal.position = {11.0, 1.0};
+  const sim::WorldSpec corridor = test::corridor_like(w);
   sim::Simulator away(corridor, 2);
   drive(away, 80);
   ASSERT_EQ(events.size(), 1u);

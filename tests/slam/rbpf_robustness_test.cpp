@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/worlds.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
@@ -145,11 +146,7 @@ TEST(RbpfSlam, ScansThatStopFittingTheMapAreADivergence) {
   ASSERT_FALSE(slam.stats().scan_fit.empty());
   for (double f : slam.stats().scan_fit)
     if (std::isfinite(f)) EXPECT_GT(f, RbpfParams{}.divergence_fit);
-  sim::WorldSpec corridor = w;
-  corridor.room = {12.0, 2.0, 0.1};
-  corridor.obstacles.clear();
-  corridor.robot.start = {6.0, 1.0, 0.3};
-  corridor.goal.position = {11.0, 1.0};
+  const sim::WorldSpec corridor = test::corridor_like(w);
   sim::Simulator sim2(corridor, 2);
   drive(slam, sim2, 80);
   EXPECT_GE(slam.stats().divergences, 1u);
