@@ -36,7 +36,6 @@ max_step_rotation_rad: 1.5
 noise_from_scans: true         # raise lf_std_hit_m, lf_max_corr_m, icp_smallest_threshold_dist_m
                                # to 1, 4 and 2 x the range noise measured on the scans (median
                                # over the first 200 usable scans), never lower them
-insert_lin_per_noise: 0.0      # ... and insert_lin_m to this many times it (0: no change)
 gate_sigmas: 5.0               # motion gate: a scan-matched pose may differ from the odometry
 gate_min_xy_m: 0.5             # prediction by gate_min + gate_sigmas x the motion model's std;
 gate_min_phi_rad: 0.3          # beyond, the particle keeps the prediction (gate_sigmas 0: off)

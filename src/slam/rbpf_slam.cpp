@@ -89,12 +89,6 @@ mrpt::bayes::CParticleFilter::TParticleResamplingAlgorithm resampling_of(const s
 
 Pose2 to_pose2(const mrpt::math::TPose3D& p) { return {p.x, p.y, wrap_angle(p.yaw)}; }
 
-// MRPT's builder fixes its insertion distance at construction; noise_from_scans moves it.
-struct Builder : mrpt::slam::CMetricMapBuilderRBPF {
-  using CMetricMapBuilderRBPF::CMetricMapBuilderRBPF;
-  void set_insertion_distance(float lin_m) { insertionLinDistance = lin_m; }
-};
-
 }  // namespace
 
 RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source,
@@ -112,7 +106,7 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
                  "max_step_rotation_rad", "icp_max_iterations", "icp_threshold_dist_m",
                  "icp_threshold_ang_rad", "icp_smallest_threshold_dist_m", "icp_decimation",
                  "icp_skip_covariance", "noise_from_scans", "gate_sigmas", "gate_min_xy_m",
-                 "gate_min_phi_rad", "max_map_side_m", "insert_lin_per_noise", "fit_distance_m", "divergence_fit",
+                 "gate_min_phi_rad", "max_map_side_m", "fit_distance_m", "divergence_fit",
                  "divergence_updates"});
   p.particles = r.integer("particles", p.particles, 1, 10000);
   p.algorithm = r.string("algorithm", p.algorithm);
@@ -152,7 +146,6 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
   p.icp_decimation = r.integer("icp_decimation", p.icp_decimation, 1, 1000);
   p.icp_skip_covariance = r.boolean("icp_skip_covariance", p.icp_skip_covariance);
   p.noise_from_scans = r.boolean("noise_from_scans", p.noise_from_scans);
-  p.insert_lin_per_noise = r.non_negative("insert_lin_per_noise", p.insert_lin_per_noise);
   p.gate_sigmas = r.non_negative("gate_sigmas", p.gate_sigmas);
   p.gate_min_xy_m = r.non_negative("gate_min_xy_m", p.gate_min_xy_m);
   p.gate_min_phi_rad = r.non_negative("gate_min_phi_rad", p.gate_min_phi_rad);
@@ -182,7 +175,7 @@ RbpfParams load_rbpf_params(const std::string& path, const RbpfParams& base) {
 struct RbpfSlam::Impl {
   RbpfParams p;                    // the settings in use (noise_from_scans may raise some)
   std::uint64_t seed;
-  std::unique_ptr<Builder> builder;
+  std::unique_ptr<mrpt::slam::CMetricMapBuilderRBPF> builder;
   mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motion;
   bool initialized = false;
   Pose2 X_FR0;                     // the start, in the filter's frame
@@ -273,7 +266,7 @@ void RbpfSlam::Impl::build_filter() {
 
   // MRPT draws from one global generator: seed it from the run's seed.
   mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(seed, 5)));
-  builder = std::make_unique<Builder>(o);
+  builder = std::make_unique<mrpt::slam::CMetricMapBuilderRBPF>(o);
   // MRPT's particle filter logs every fallback to odometry on the console; keep it quiet.
   builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
   mrpt::poses::CPosePDFGaussian x0(CPose2D(X_FR0.x, X_FR0.y, X_FR0.yaw));
@@ -295,8 +288,6 @@ void RbpfSlam::Impl::apply_noise(double scan_sigma, const RbpfParams& base, Stat
   p.lf_max_corr_m = std::max(base.lf_max_corr_m, 4 * sigma);
   p.icp_smallest_threshold_dist_m = std::max(base.icp_smallest_threshold_dist_m, 2 * sigma);
   p.icp_threshold_dist_m = std::max(base.icp_threshold_dist_m, p.icp_smallest_threshold_dist_m);
-  p.insert_lin_m = std::max(base.insert_lin_m, base.insert_lin_per_noise * sigma);
-  builder->set_insertion_distance(static_cast<float>(p.insert_lin_m));
   auto& icp = builder->mapPDF.options.icp_params;
   icp.smallestThresholdDist = p.icp_smallest_threshold_dist_m;
   icp.thresholdDist = p.icp_threshold_dist_m;

@@ -122,7 +122,6 @@ TEST(RbpfSlam, TheDocumentedSettingsFileIsTheDefaults) {
   EXPECT_DOUBLE_EQ(f.max_step_translation_m, d.max_step_translation_m);
   EXPECT_DOUBLE_EQ(f.min_valid_fraction, d.min_valid_fraction);
   EXPECT_EQ(f.noise_from_scans, d.noise_from_scans);
-  EXPECT_DOUBLE_EQ(f.insert_lin_per_noise, d.insert_lin_per_noise);
   EXPECT_DOUBLE_EQ(f.gate_sigmas, d.gate_sigmas);
   EXPECT_DOUBLE_EQ(f.gate_min_xy_m, d.gate_min_xy_m);
   EXPECT_DOUBLE_EQ(f.gate_min_phi_rad, d.gate_min_phi_rad);

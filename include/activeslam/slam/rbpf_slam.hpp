@@ -53,9 +53,6 @@ struct RbpfParams {
   /// and 2 sigma, where sigma is the median over the scans so far of each scan's measured
   /// range noise (scan_noise.hpp); a lidar as quiet as the defaults assume changes nothing.
   bool noise_from_scans = true;
-  /// ... and insert_lin_m to this many sigma: a noisy scan inserted at every short step
-  /// paints the map with the pose errors it is then matched against. 0: no change.
-  double insert_lin_per_noise = 0.0;
   // Bounds on what the filter may do.
   /// A particle's scan-matched pose may differ from its odometry prediction by
   /// gate_min + gate_sigmas x the motion model's std; beyond that the match is a jump and
