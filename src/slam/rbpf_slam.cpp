@@ -419,10 +419,12 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   // Is the scan usable?
   const int n = static_cast<int>(scan.ranges_m.size());
   int valid = 0, valid_sampled = 0, sampled = 0;
+  float farthest_m = 0.0f;  // the farthest return that insertion will take
   for (int i = 0; i < n; ++i) {
     const float r = scan.ranges_m[static_cast<size_t>(i)];
     const bool ok = std::isfinite(r) && r >= scan.range_min_m && r <= scan.range_max_m;
     valid += ok;
+    if (ok && r <= I.p.max_insert_distance_m) farthest_m = std::max(farthest_m, r);
     // The likelihood field reads every lf_decimation-th beam only (from MRPT's first beam);
     // a scan valid elsewhere but not there leaves every particle without a likelihood, and
     // the weights fall apart.
@@ -492,19 +494,17 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
                            CPose2D(CPose3D(pdf.m_particles[best].d->robotPath.back())));
     stats_.scan_fit.push_back(f);
     unfit = std::isfinite(f) && f < I.p.divergence_fit;
-    if (std::isfinite(f)) {
-      if (f < I.p.divergence_fit) {
-        if (++stats_.bad_fit_streak >= I.p.divergence_updates && !stats_.diverged) {
-          stats_.diverged = true;
-          ++stats_.divergences;
-          if (stats_.first_divergence_utime < 0) stats_.first_divergence_utime = odom.utime;
-          stats_.last_warning = "the scans have not fitted the map for " +
-                                std::to_string(stats_.bad_fit_streak) + " filter updates";
-        }
-      } else {
-        stats_.bad_fit_streak = 0;
-        stats_.diverged = false;
+    if (unfit) {
+      if (++stats_.bad_fit_streak >= I.p.divergence_updates && !stats_.diverged) {
+        stats_.diverged = true;
+        ++stats_.divergences;
+        if (stats_.first_divergence_utime < 0) stats_.first_divergence_utime = odom.utime;
+        stats_.last_warning = "the scans have not fitted the map for " +
+                              std::to_string(stats_.bad_fit_streak) + " filter updates";
       }
+    } else if (std::isfinite(f)) {  // NaN (too little in known space) changes nothing
+      stats_.bad_fit_streak = 0;
+      stats_.diverged = false;
     }
   }
   if (unfit && I.builder->m_statsLastIteration.observationsInserted) ++stats_.unfit_scans;
@@ -512,12 +512,7 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
     // Our insertion, with the beams where they really are.
     const auto ins = to_mrpt(scan, I.p.X_RL, Layout::kInsertion, I.p.max_insert_distance_m);
     // How far this scan reaches from the robot: its farthest inserted return and the mount.
-    float far = 0.0f;
-    for (float r : scan.ranges_m)
-      if (std::isfinite(r) && r >= scan.range_min_m && r <= scan.range_max_m &&
-          r <= I.p.max_insert_distance_m)
-        far = std::max(far, r);
-    const double reach = far + std::hypot(I.p.X_RL.x, I.p.X_RL.y);
+    const double reach = farthest_m + std::hypot(I.p.X_RL.x, I.p.X_RL.y);
     for (size_t i = 0; i < pdf.particlesCount(); ++i) {
       auto grid = I.grid_of(i);
       const auto& pose = pdf.m_particles[i].d->robotPath.back();
