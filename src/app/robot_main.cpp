@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "activeslam/app/cli.hpp"
 #include "activeslam/common/config_error.hpp"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   std::vector<double> goal_xy;
   double max_s = 0.0;
   bool quiet = false;
+  int slam_delay_ms = 0;
   cli.add_option("--config", config_path, "robot settings (robot.yaml documents every key)")
       ->required();
   cli.add_option("--goal", goal_xy, "goal X Y in the map frame, m (or send GOAL)")->expected(2);
@@ -32,6 +34,9 @@ int main(int argc, char** argv) {
   cli.add_option("--max-s", max_s, "exit after this many seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   cli.add_flag("--quiet", quiet, "no progress lines");
+  cli.add_option("--test-slam-delay-ms", slam_delay_ms,
+                 "test hook: sleep this long after every SLAM update (the control loop must not wait)")
+      ->check(CLI::Range(0, 60000));
   CLI11_PARSE(cli, argc, argv);
 
   for (double g : goal_xy)
@@ -54,6 +59,8 @@ int main(int argc, char** argv) {
     std::cerr << "activeslam_robot: " << cfg.source << ": " << e.what() << '\n';
     return 2;
   }
+  if (slam_delay_ms > 0)
+    params.after_slam_update = [slam_delay_ms] { std::this_thread::sleep_for(std::chrono::milliseconds(slam_delay_ms)); };
   try {
     fs::create_directories(cfg.map_dir);
   } catch (const std::exception& e) {
@@ -75,7 +82,10 @@ int main(int argc, char** argv) {
     while (!app::g_stop_requested) {
       const std::int64_t wait_us = controller.until_next_cycle_us();
       if (wait_us > 0) {
-        bus.handle(static_cast<int>(std::clamp<std::int64_t>(wait_us / 1000, 1, 20)));
+        // Short waits: the cycle is due on time, and what the planning thread published goes
+        // out within ~10 ms.
+        bus.handle(static_cast<int>(std::clamp<std::int64_t>(wait_us / 1000, 1, 10)));
+        controller.forward_outputs();
         continue;
       }
       controller.cycle();

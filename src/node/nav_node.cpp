@@ -73,12 +73,17 @@ void SlamNode::maybe_tick() {
     return;
   }
   if (last_pose_msg_ && utime < last_pose_msg_->utime) {
-    if (old_news(utime, last_pose_msg_->utime, params_.accept_clock_restart)) return;
+    if (old_news(utime, last_pose_msg_->utime, params_.accept_clock_restart)) {
+      ++out_of_order_;
+      return;
+    }
+    ++clock_restarts_;
     // A restarted driver: the map and the estimate carry on from where they were.
     std::cerr << params_.log_prefix << ": SCAN/ODOM time went back "
               << (last_pose_msg_->utime - utime) * 1e-6 << " s: a restarted driver; carrying on\n";
   }
   const slam::PoseEstimate est = estimator_->update(bus::from_lcm(*scan_), *odom_);
+  if (params_.after_slam_update) params_.after_slam_update();
   estimates_.push_back(est);
   last_pose_msg_ = bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
                                   est.effective_sample_size);
@@ -166,7 +171,10 @@ void PlannerNode::maybe_tick() {
     if (last_cmd_ && params_.publish_cmd_vel) bus_.publish(params_.channels.cmd_vel, *last_cmd_);
     return;
   }
-  if (old_news(utime, last_tick_utime_, params_.accept_clock_restart)) return;
+  if (old_news(utime, last_tick_utime_, params_.accept_clock_restart)) {
+    ++out_of_order_;
+    return;
+  }
   // The step's own odometry too: without it the learned policies' frames would be moved with
   // the SLAM pose instead, and the decision would depend on which message came first.
   const Pose2* X_OR = nullptr;

@@ -26,7 +26,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
   c.source = source;
   if (!root || root.IsNull()) throw ConfigError(source, "", "empty robot configuration");
   common::MapReader r(root, "", source);
-  r.expect_keys({"lcm_url", "control_rate_hz", "stale_timeout_s", "lidar_mount", "start_pose",
+  r.expect_keys({"lcm_url", "control_rate_hz", "stale_timeout_s", "plan_timeout_s", "lidar_mount", "start_pose",
                  "limits", "safety", "planner", "slam", "map", "channels"});
   c.lcm_url = r.string("lcm_url", c.lcm_url);
   if (c.lcm_url.rfind("udpm://", 0) != 0 && c.lcm_url.rfind("memq://", 0) != 0 &&
@@ -35,6 +35,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
   c.control_rate_hz = r.positive("control_rate_hz", c.control_rate_hz);
   if (c.control_rate_hz > 100) r.fail("control_rate_hz", "must be <= 100", r.get("control_rate_hz"));
   c.stale_timeout_s = r.positive("stale_timeout_s", c.stale_timeout_s);
+  c.plan_timeout_s = r.positive("plan_timeout_s", c.plan_timeout_s);
   c.X_RL = r.pose("lidar_mount", c.X_RL);
   c.X_MR_start = r.pose("start_pose", c.X_MR_start);
   if (r.has("limits")) {

@@ -1,6 +1,7 @@
 #include "activeslam/node/robot_controller.hpp"
 
 #include <cmath>
+#include <utility>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -36,36 +37,152 @@ NavParams robot_nav_params(const RobotConfig& cfg) {
 }
 
 RobotController::RobotController(bus::Bus& bus, const RobotConfig& cfg, const NavParams& params,
-                                 Clock wall_utime, Clock monotonic_us, bool quiet)
+                                 Clock wall_utime, Clock monotonic_us, bool quiet, PlanningThread planning)
     : bus_(bus),
       cfg_(cfg),
       wall_utime_(std::move(wall_utime)),
       now_us_(std::move(monotonic_us)),
       quiet_(quiet),
+      planning_(planning),
       period_us_(static_cast<std::int64_t>(std::llround(1e6 / cfg.control_rate_hz))),
-      safety_(cfg.safety) {
+      safety_(cfg.safety),
+      inputs_({cfg.channels.scan, cfg.channels.odom}, cfg.stale_timeout_s, now_us_()) {
   const std::int64_t t0 = now_us_();
   next_us_ = t0 + period_us_;
   last_cycle_us_ = last_save_us_ = t0;
-  // Subscribed before the navigation stack, so a scan's arrival is seen before SLAM and the
-  // planner run on it: the latency is from here to the planner's decision.
-  bus_.subscribe<activeslam::laser_scan_t>(cfg_.channels.scan, [this](const activeslam::laser_scan_t&) {
-    scan_arrived_us_ = now_us_();
-  });
-  nav_ = std::make_unique<NavNode>(bus_, params, wall_utime_);
+
+  // The stack runs on its own bus and with no clock of its own: the watchdog is here, on the
+  // monotonic clock, so its inputs' ages do not depend on the planning thread keeping up.
+  NavParams p = params;
+  p.publish_cmd_vel = false;
+  nav_ = std::make_unique<NavNode>(inner_, p);
   nav_->planner().on_command = [this](const activeslam::velocity_command_t& c, const nav::Decision&) {
+    const std::int64_t now = now_us_();
+    std::lock_guard<std::mutex> lock(mu_);
     wish_ = nav::Twist{c.v_mps, c.omega_radps};
-    wish_us_ = now_us_();
-    if (scan_arrived_us_) {
-      const double ms = (wish_us_ - *scan_arrived_us_) * 1e-3;
+    wish_us_ = now;
+    if (planning_scan_arrived_us_ >= 0) {
+      const double ms = (now - planning_scan_arrived_us_) * 1e-3;
       stats_.latency_ms.push_back(ms);
       if (ms > period_us_ * 1e-3) ++stats_.overruns;
-      scan_arrived_us_.reset();
+      planning_scan_arrived_us_ = -1;
     }
   };
+  for (const std::string& ch : {cfg_.channels.pose, cfg_.channels.map, cfg_.channels.policy, cfg_.channels.event})
+    inner_.subscribe_raw(ch, [this](const bus::RawMessage& m) {
+      const auto* b = static_cast<const std::uint8_t*>(m.data);
+      std::lock_guard<std::mutex> lock(mu_);
+      outbox_.emplace_back(m.channel, std::vector<std::uint8_t>(b, b + m.size));
+    });
+
+  // The drivers' messages: the watchdog and the safety filter read them here, then they go
+  // to the stack. Only what the bus decoded and checked is passed on.
+  using Kind = Job::Kind;
+  bus_.subscribe<activeslam::laser_scan_t>(cfg_.channels.scan, [this](const activeslam::laser_scan_t& m) {
+    const std::int64_t now = now_us_();
+    inputs_.seen(cfg_.channels.scan, now);
+    scan_points_R_ = sensors::scan_points(bus::from_lcm(m), cfg_.X_RL);
+    post({Kind::kScan, m.utime, now, [this, m] { inner_.publish(cfg_.channels.scan, m); }});
+  });
+  bus_.subscribe<activeslam::odometry_t>(cfg_.channels.odom, [this](const activeslam::odometry_t& m) {
+    inputs_.seen(cfg_.channels.odom, now_us_());
+    post({Kind::kOdom, m.utime, now_us_(), [this, m] { inner_.publish(cfg_.channels.odom, m); }});
+  });
+  bus_.subscribe<activeslam::goal_t>(cfg_.channels.goal, [this](const activeslam::goal_t& m) {
+    goal_ = m;
+    post({Kind::kOther, m.utime, now_us_(), [this, m] { inner_.publish(cfg_.channels.goal, m); }});
+  });
+  bus_.subscribe<activeslam::pose_estimate_t>(cfg_.channels.initial_pose, [this](const activeslam::pose_estimate_t& m) {
+    post({Kind::kOther, m.utime, now_us_(), [this, m] { inner_.publish(cfg_.channels.initial_pose, m); }});
+  });
+  if (params.planner.sensor == sensors::SensorKind::kCamera)
+    bus_.subscribe<activeslam::camera_image_t>(cfg_.channels.camera, [this](const activeslam::camera_image_t& m) {
+      post({Kind::kCamera, m.utime, now_us_(), [this, m] { inner_.publish(cfg_.channels.camera, m); }});
+    });
+
+  if (planning_ == PlanningThread::kOwn) worker_ = std::thread([this] { planning_loop(); });
 }
 
-RobotController::~RobotController() = default;
+RobotController::~RobotController() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void RobotController::post(Job job) {
+  if (planning_ == PlanningThread::kInline) {
+    std::vector<Job> one;
+    one.push_back(std::move(job));
+    run_jobs(std::move(one));
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_) return;
+    inbox_.push_back(std::move(job));
+  }
+  wake_.notify_one();
+}
+
+void RobotController::run_jobs(std::vector<Job> jobs) {
+  // Only the newest scan (and camera frame) of a batch is worth planning on; odometry is kept
+  // for that scan's utime and the newest, since SLAM and the planner pair them by utime.
+  using Kind = Job::Kind;
+  std::int64_t newest_scan = -1, newest_odom = -1;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (jobs[i].kind == Kind::kScan) newest_scan = static_cast<std::int64_t>(i);
+    if (jobs[i].kind == Kind::kOdom) newest_odom = static_cast<std::int64_t>(i);
+  }
+  const std::int64_t scan_utime = newest_scan >= 0 ? jobs[newest_scan].utime : -1;
+  std::int64_t newest_camera = -1;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (jobs[i].kind == Kind::kCamera && (newest_camera < 0 || jobs[i].utime == scan_utime))
+      newest_camera = static_cast<std::int64_t>(i);
+  std::uint64_t skipped = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const Job& j = jobs[i];
+    const auto k = static_cast<std::int64_t>(i);
+    if (j.kind == Kind::kScan && k != newest_scan) {
+      ++skipped;
+      continue;
+    }
+    // An odometry older than the batch's scan is for a scan that was skipped.
+    if (j.kind == Kind::kOdom && j.utime != scan_utime && (k != newest_odom || j.utime < scan_utime)) continue;
+    if (j.kind == Kind::kCamera && k != newest_camera) continue;
+    if (j.kind == Kind::kScan) {
+      std::lock_guard<std::mutex> lock(mu_);
+      planning_scan_arrived_us_ = j.arrived_us;
+    }
+    j.publish();
+    inner_.handle_pending();
+  }
+  if (skipped) {
+    std::lock_guard<std::mutex> lock(mu_);
+    stats_.scans_skipped += skipped;
+  }
+}
+
+void RobotController::planning_loop() {
+  for (;;) {
+    std::vector<Job> jobs;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      wake_.wait(lock, [this] { return stopping_ || !inbox_.empty(); });
+      if (stopping_) return;
+      jobs.swap(inbox_);
+    }
+    try {
+      run_jobs(std::move(jobs));
+    } catch (const std::exception& e) {
+      // The stack failing is a lost plan, not a lost robot: the control side stops it when
+      // the plan goes stale.
+      std::cerr << "activeslam_robot: planning failed: " << e.what() << '\n';
+    }
+  }
+}
 
 void RobotController::send_goal(double x_m, double y_m) {
   activeslam::goal_t g;
@@ -97,24 +214,59 @@ void RobotController::publish_cmd(const nav::Twist& t) {
   bus_.publish(cfg_.channels.cmd_vel, cmd);
 }
 
+void RobotController::forward_outputs() {
+  std::deque<std::pair<std::string, std::vector<std::uint8_t>>> out;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    out.swap(outbox_);
+  }
+  for (const auto& [channel, bytes] : out) {
+    if (channel == cfg_.channels.pose) {
+      activeslam::pose_estimate_t m;
+      if (m.decode(bytes.data(), 0, static_cast<int>(bytes.size())) > 0) pose_ = m;
+    }
+    bus_.publish_raw(channel, bytes.data(), bytes.size());
+  }
+}
+
 void RobotController::cycle() {
   const std::int64_t now = now_us_();
-  ++stats_.cycles;
+  forward_outputs();
+  std::optional<nav::Twist> wish;
+  std::int64_t wish_us;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.cycles;
+    if (stats_.cycles > 1) stats_.period_ms.push_back((now - last_cycle_us_) * 1e-3);
+    if (now - next_us_ > period_us_) ++stats_.late_wakeups;
+    wish = wish_;
+    wish_us = wish_us_;
+  }
   const double dt_s = (now - last_cycle_us_) * 1e-6;
   last_cycle_us_ = now;
-  if (now - next_us_ > period_us_) ++stats_.late_wakeups;
   next_us_ += period_us_;
   if (next_us_ < now) next_us_ = now;
 
-  const bool stale = nav_->check_inputs();
+  const bool stale = inputs_.any_stale(now);
+  for (const auto& line : inputs_.transitions(now))
+    std::cerr << "activeslam_robot: " << line << (stale ? "; commanding zero velocity" : "") << '\n';
   // Zero while the inputs are stale or the latest plan is (SLAM or the planner stuck).
   nav::Twist want;
-  if (!stale && wish_ && (now - wish_us_) * 1e-6 <= cfg_.stale_timeout_s) want = *wish_;
+  const bool plan_stale = wish && (now - wish_us) * 1e-6 > cfg_.plan_timeout_s;
+  if (!stale && wish && !plan_stale) want = *wish;
+  if (plan_stale && !plan_stale_ && !stale) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ++stats_.stale_plan_stops;
+    }
+    publish_event(activeslam::episode_event_t::STALE_INPUT,
+                  "no plan for " + std::to_string(cfg_.plan_timeout_s) + " s: zero velocity");
+    if (!quiet_) std::cerr << "activeslam_robot: no plan for " << cfg_.plan_timeout_s << " s: zero velocity\n";
+  }
+  plan_stale_ = plan_stale;
   // Arrived: stand still; a new goal sets it going again.
-  const auto& pose = nav_->planner().last_pose();
-  const auto& goal = nav_->planner().goal();
-  if (pose && goal) {
-    const bool at = std::hypot(pose->x_m - goal->x_m, pose->y_m - goal->y_m) <= cfg_.goal_tolerance_m;
+  if (pose_ && goal_) {
+    const bool at = std::hypot(pose_->x_m - goal_->x_m, pose_->y_m - goal_->y_m) <= cfg_.goal_tolerance_m;
     if (at && !arrived_) {
       publish_event(activeslam::episode_event_t::GOAL, "arrived at the goal");
       if (!quiet_) std::cerr << "activeslam_robot: arrived at the goal\n";
@@ -122,9 +274,7 @@ void RobotController::cycle() {
     arrived_ = at;
     if (at) want = {};
   }
-  std::vector<Vec2> pts;
-  if (const auto& s = nav_->planner().last_scan()) pts = sensors::scan_points(bus::from_lcm(*s), cfg_.X_RL);
-  const nav::SafetyResult r = stale ? nav::SafetyResult{} : safety_.filter(want, pts, dt_s);
+  const nav::SafetyResult r = stale ? nav::SafetyResult{} : safety_.filter(want, scan_points_R_, dt_s);
   if (stale) safety_.reset();
   if (stale != was_stale_) {
     publish_event(stale ? activeslam::episode_event_t::STALE_INPUT : activeslam::episode_event_t::RESUMED,
@@ -133,7 +283,10 @@ void RobotController::cycle() {
     was_stale_ = stale;
   }
   if (r.stopped && !estopped_) {
-    ++stats_.emergency_stops;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ++stats_.emergency_stops;
+    }
     publish_event(activeslam::episode_event_t::EMERGENCY_STOP, r.reason);
     if (!quiet_) std::cerr << "activeslam_robot: stop: " << r.reason << '\n';
   }
@@ -142,11 +295,13 @@ void RobotController::cycle() {
 
   if ((now - last_save_us_) * 1e-6 >= cfg_.map_save_period_s) {
     last_save_us_ = now;
-    try {
-      save_map();
-    } catch (const std::exception& e) {
-      std::cerr << "activeslam_robot: saving the map failed (keeps running): " << e.what() << '\n';
-    }
+    post({Job::Kind::kOther, 0, now, [this] {
+            try {
+              save_map();
+            } catch (const std::exception& e) {
+              std::cerr << "activeslam_robot: saving the map failed (keeps running): " << e.what() << '\n';
+            }
+          }});
   }
 }
 
@@ -173,19 +328,42 @@ void RobotController::save_map() const {
 
 void RobotController::shutdown() {
   publish_cmd({});  // the robot stands before anything else is done
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  forward_outputs();
   save_map();
   publish_event(activeslam::episode_event_t::SHUTDOWN, "map saved to " + cfg_.map_dir);
   publish_cmd({});  // the last word, after everything else
 }
 
+ControlStats RobotController::stats() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return stats_;
+}
+
 std::string RobotController::summary() const {
+  const ControlStats st = stats();
+  std::vector<double> jitter_ms;
+  for (double p : st.period_ms) jitter_ms.push_back(std::abs(p - period_us_ * 1e-3));
   std::ostringstream o;
-  o << stats_.cycles << " control cycles, " << stats_.latency_ms.size() << " decisions; latency median "
-    << report::median(stats_.latency_ms) << " ms, p99 " << report::percentile(stats_.latency_ms, 0.99)
-    << " ms; " << stats_.overruns << " over the " << period_us_ * 1e-3 << " ms period, "
-    << stats_.late_wakeups << " late wake-ups; " << stats_.emergency_stops << " emergency stops; "
-    << bus_.total_dropped() << " bad messages dropped, " << nav_->slam().initial_poses_ignored()
-    << " INITIAL_POSE ignored; map in " << cfg_.map_dir;
+  o << "safety loop: " << st.cycles << " control cycles of " << period_us_ * 1e-3 << " ms, period jitter median "
+    << report::median(jitter_ms) << " ms, p99 " << report::percentile(jitter_ms, 0.99) << " ms, "
+    << st.late_wakeups << " late wake-ups, " << st.emergency_stops << " emergency stops, " << st.stale_plan_stops
+    << " stops for a stale plan; planning: " << st.latency_ms.size() << " decisions, latency median "
+    << report::median(st.latency_ms) << " ms, p99 " << report::percentile(st.latency_ms, 0.99) << " ms, "
+    << st.overruns << " over the period, " << st.scans_skipped << " scans skipped while busy; "
+    << bus_.total_dropped() << " bad messages dropped";
+  if (!worker_.joinable()) {
+    const auto& slam = nav_->slam();
+    const auto& planner = nav_->planner();
+    o << ", " << slam.out_of_order() + planner.out_of_order() << " out-of-order SCAN/ODOM dropped, "
+      << slam.clock_restarts() << " clock restarts, " << slam.initial_poses_ignored() << " INITIAL_POSE ignored";
+  }
+  o << "; map in " << cfg_.map_dir;
   return o.str();
 }
 

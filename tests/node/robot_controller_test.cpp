@@ -1,9 +1,15 @@
 // node::RobotController, driven by a fake clock on the in-process bus: the guarantees
 // activeslam_robot gives whatever the planner asks (watchdog, arrival, emergency stop,
-// limits, shutdown).
+// limits, shutdown), with planning inline; and with planning on its own thread, a SLAM
+// update that does not return does not hold any of them up.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 #include <limits>
 
 #include "common/scans.hpp"
@@ -51,7 +57,8 @@ struct Rig {
   std::int64_t wall_offset_us = 1'800'000'000'000'000;
   void start() {
     ctl = std::make_unique<RobotController>(
-        bus, cfg, robot_nav_params(cfg), [this] { return now_us + wall_offset_us; }, [this] { return now_us; }, true);
+        bus, cfg, robot_nav_params(cfg), [this] { return now_us + wall_offset_us; }, [this] { return now_us; }, true,
+        PlanningThread::kInline);
   }
 
   /// The drivers' SCAN and ODOM at now, the robot standing at the origin.
@@ -210,6 +217,134 @@ TEST(RobotController, CountsLateWakeUps) {
   EXPECT_LE(rig.ctl->until_next_cycle_us(), 0);  // due again at once, not three periods back
   rig.ctl->cycle();
   EXPECT_GT(rig.ctl->until_next_cycle_us(), 0);
+}
+
+// SLAM held inside an update for as long as the test likes, on the planning thread.
+struct HeldSlam {
+  std::mutex mu;
+  std::condition_variable cv;
+  bool hold = false, inside = false;
+  void after_update() {
+    std::unique_lock<std::mutex> lock(mu);
+    if (!hold) return;
+    inside = true;
+    cv.notify_all();
+    cv.wait(lock, [this] { return !hold; });
+    inside = false;
+  }
+  bool wait_inside() {
+    std::unique_lock<std::mutex> lock(mu);
+    return cv.wait_for(lock, std::chrono::seconds(20), [this] { return inside; });
+  }
+  void release() {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      hold = false;
+    }
+    cv.notify_all();
+  }
+};
+
+struct ThreadedRig {
+  bus::Bus bus{bus::kInProcessUrl};
+  std::atomic<std::int64_t> now_us{5'000'000};  // read by the planning thread too
+  std::vector<activeslam::velocity_command_t> cmds;
+  std::vector<Event> events;
+  RobotConfig cfg;
+  HeldSlam slam;
+  std::unique_ptr<RobotController> ctl;
+
+  ThreadedRig() {
+    cfg.mode = nav::PlannerMode::kGoalSeeker;
+    cfg.particles = 5;
+    cfg.map_dir = (fs::path(testing::TempDir()) / "robot_controller_threaded").string();
+    fs::remove_all(cfg.map_dir);
+    fs::create_directories(cfg.map_dir);
+    bus.subscribe<activeslam::velocity_command_t>(
+        cfg.channels.cmd_vel, [this](const activeslam::velocity_command_t& c) { cmds.push_back(c); });
+    bus.subscribe<Event>(cfg.channels.event, [this](const Event& e) { events.push_back(e); });
+    NavParams params = robot_nav_params(cfg);
+    params.after_slam_update = [this] { slam.after_update(); };
+    ctl = std::make_unique<RobotController>(
+        bus, cfg, params, [this] { return now_us.load() + 1'800'000'000'000'000; }, [this] { return now_us.load(); },
+        true, PlanningThread::kOwn);
+  }
+  ~ThreadedRig() { slam.release(); }
+  void sense(float ahead_m = std::numeric_limits<float>::infinity()) {
+    bus.publish(cfg.channels.scan, bus::to_lcm(scan_at(now_us, ahead_m), 0.1));
+    sensors::OdometryReading o;
+    o.utime = now_us;
+    bus.publish(cfg.channels.odom, bus::to_lcm(o));
+    bus.handle_pending();
+  }
+  void cycle() {
+    now_us += std::max<std::int64_t>(0, ctl->until_next_cycle_us());
+    ctl->cycle();
+    bus.handle_pending();
+  }
+  void step(float ahead_m = std::numeric_limits<float>::infinity()) {
+    now_us += kPeriodUs - 1000;
+    sense(ahead_m);
+    cycle();
+  }
+  int count(std::int8_t type) const {
+    return static_cast<int>(std::count_if(events.begin(), events.end(), [type](const Event& e) { return e.type == type; }));
+  }
+};
+
+TEST(RobotController, KeepsItsGuaranteesWhileSlamIsStuckInAnUpdate) {
+  ThreadedRig rig;
+  rig.ctl->send_goal(3.0, 0.0);
+  rig.bus.handle_pending();
+  // Driving: each step waits (real time, bounded) for the planning thread's decision.
+  for (int i = 0; i < 50 && (rig.cmds.empty() || rig.cmds.back().v_mps <= 0.0); ++i) {
+    rig.now_us += kPeriodUs - 1000;
+    rig.sense();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    rig.cycle();
+  }
+  ASSERT_FALSE(rig.cmds.empty());
+  ASSERT_GT(rig.cmds.back().v_mps, 0.0) << "the planning thread never decided";
+
+  // SLAM does not come back from its next update.
+  {
+    std::lock_guard<std::mutex> lock(rig.slam.mu);
+    rig.slam.hold = true;
+  }
+  rig.sense();
+  ASSERT_TRUE(rig.slam.wait_inside());
+  const std::uint64_t decisions = rig.ctl->stats().latency_ms.size();
+
+  // An obstacle inside the stop distance: stopped at the next cycle, with SLAM still inside.
+  rig.step(0.25f);
+  EXPECT_LE(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.count(Event::EMERGENCY_STOP), 1);
+  // Fresh inputs but no plan for plan_timeout_s: zero velocity, and one event saying why.
+  for (int i = 0; i < 6; ++i) rig.step();
+  EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.cmds.back().omega_radps, 0.0);
+  EXPECT_EQ(rig.ctl->stats().stale_plan_stops, 1u);
+  // The drivers go quiet: the watchdog stops the robot after the stale timeout.
+  const int stale_before = rig.count(Event::STALE_INPUT);
+  for (int i = 0; i < 4; ++i) rig.cycle();
+  EXPECT_EQ(rig.count(Event::STALE_INPUT), stale_before + 1);
+  EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
+  // Every cycle sent its command, and none of it waited for a decision.
+  EXPECT_EQ(rig.ctl->stats().latency_ms.size(), decisions);
+  EXPECT_EQ(rig.ctl->stats().cycles, rig.cmds.size());
+
+  // The scans that queued up while SLAM was inside: only the newest is planned on.
+  for (int i = 0; i < 5; ++i) {
+    rig.now_us += kPeriodUs;
+    rig.sense();
+  }
+  rig.slam.release();
+  for (int i = 0; i < 200 && rig.ctl->stats().latency_ms.size() <= decisions; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_GT(rig.ctl->stats().latency_ms.size(), decisions);
+  EXPECT_GE(rig.ctl->stats().scans_skipped, 5u);
+  rig.ctl->shutdown();
+  EXPECT_TRUE(fs::exists(fs::path(rig.cfg.map_dir) / "trajectory.tum"));
 }
 
 }  // namespace

@@ -50,6 +50,9 @@ struct NavParams {
   /// the pseudo-scan the planner steers on, and the pseudo-scan's settings.
   std::string depth_model = "fcrn_depth";
   sensors::PseudoScanParams pseudo_scan;
+  /// Test hook: called after every filter update (activeslam_robot's --test-slam-delay-ms
+  /// slows SLAM with it to show the control loop does not wait for it).
+  std::function<void()> after_slam_update;
 };
 
 /// The estimator NavParams asks for.
@@ -63,11 +66,16 @@ class SlamNode {
   const std::vector<slam::PoseEstimate>& estimates() const { return estimates_; }
   std::uint64_t ticks() const { return estimates_.size(); }
   std::uint64_t initial_poses_ignored() const { return initial_poses_ignored_; }
+  /// Steps dropped because their time was behind the last one (a late or repeated message).
+  std::uint64_t out_of_order() const { return out_of_order_; }
+  /// Times SCAN/ODOM time went back so far that the drivers were taken as restarted.
+  std::uint64_t clock_restarts() const { return clock_restarts_; }
 
  private:
   void maybe_tick();
   bus::Bus& bus_;
   NavParams params_;
+  std::uint64_t out_of_order_ = 0, clock_restarts_ = 0;
   std::unique_ptr<slam::PoseEstimator> estimator_;
   std::vector<slam::PoseEstimate> estimates_;
   std::optional<activeslam::laser_scan_t> scan_;
@@ -93,6 +101,8 @@ class PlannerNode {
 
   std::uint64_t ticks() const { return ticks_; }
   bool episode_over() const { return episode_over_; }
+  /// Steps dropped because their time was behind the last decision's.
+  std::uint64_t out_of_order() const { return out_of_order_; }
   const nav::Planner& planner() const { return *planner_; }
   /// The last POSE it steered on.
   const std::optional<activeslam::pose_estimate_t>& last_pose() const { return pose_; }
@@ -124,6 +134,7 @@ class PlannerNode {
   std::int64_t last_tick_utime_ = -1;
   std::optional<activeslam::velocity_command_t> last_cmd_;
   std::uint64_t ticks_ = 0;
+  std::uint64_t out_of_order_ = 0;
   bool episode_over_ = false;
   std::int64_t last_stop_utime_ = 0;
 };
