@@ -196,3 +196,9 @@ foreach(t ${all_tests})
 endforeach()
 set_property(TEST python.train_smoke slam.rawlog.telecom bus.multiprocess.four_static
   bus.multiprocess.dynamic robot.udpm cli.eval APPEND PROPERTY LABELS slow)
+
+# Scripted drivers for activeslam_robot that measure what comes back (the fault test and
+# tools/robot_deadlines.sh).
+add_executable(activeslam_robot_probe app/robot_probe.cpp)
+target_link_libraries(activeslam_robot_probe PRIVATE activeslam_bus_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(activeslam_robot_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

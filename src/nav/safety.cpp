@@ -31,6 +31,22 @@ double SafetyFilter::free_run_m(const std::vector<Vec2>& points_R, int sign) con
   return run;
 }
 
+namespace {
+std::string stop_reason(double stop_distance_m, double v_mps) {
+  return "obstacle within " + std::to_string(stop_distance_m) + " m " + (v_mps > 0 ? "ahead" : "behind");
+}
+}  // namespace
+
+std::optional<SafetyResult> SafetyFilter::stop_now(const std::vector<Vec2>& points_R) {
+  if (last_.v_mps == 0.0 || free_run_m(points_R, last_.v_mps > 0 ? 1 : -1) > 0.0) return std::nullopt;
+  SafetyResult out;
+  out.stopped = true;
+  out.reason = stop_reason(p_.stop_distance_m, last_.v_mps);
+  out.twist = {0.0, last_.omega_radps};  // turning on the spot stays allowed
+  last_ = out.twist;
+  return out;
+}
+
 SafetyResult SafetyFilter::filter(const Twist& wish, const std::vector<Vec2>& points_R, double dt_s) {
   SafetyResult out;
   if (!std::isfinite(wish.v_mps) || !std::isfinite(wish.omega_radps)) {
@@ -57,8 +73,7 @@ SafetyResult SafetyFilter::filter(const Twist& wish, const std::vector<Vec2>& po
     if (run <= 0.0) {
       t.v_mps = 0.0;
       out.stopped = true;
-      out.reason = "obstacle within " + std::to_string(p_.stop_distance_m) + " m " +
-                   (wish.v_mps > 0 ? "ahead" : "behind");
+      out.reason = stop_reason(p_.stop_distance_m, wish.v_mps);
     } else if (dt > 0 && std::abs(t.v_mps) * dt > run) {
       // Not past the stop distance before the next command can stop it.
       t.v_mps = std::copysign(run / dt, t.v_mps);

@@ -82,6 +82,14 @@ RobotController::RobotController(bus::Bus& bus, const RobotConfig& cfg, const Na
     const std::int64_t now = now_us_();
     inputs_.seen(cfg_.channels.scan, now);
     scan_points_R_ = sensors::scan_points(bus::from_lcm(m), cfg_.X_RL);
+    // The scan that shows an obstacle inside the stop distance stops the robot now, not at
+    // the next cycle: the stop's delay is the scan's, not up to a period more.
+    if (!estopped_)
+      if (const auto stop = safety_.stop_now(scan_points_R_)) {
+        publish_cmd(stop->twist);
+        announce_stop(stop->reason);
+        estopped_ = true;
+      }
     post({Kind::kScan, m.utime, now, [this, m] { inner_.publish(cfg_.channels.scan, m); }});
   });
   bus_.subscribe<activeslam::odometry_t>(cfg_.channels.odom, [this](const activeslam::odometry_t& m) {
@@ -206,6 +214,15 @@ void RobotController::publish_event(std::int8_t type, const std::string& detail)
   bus_.publish(cfg_.channels.event, e);
 }
 
+void RobotController::announce_stop(const std::string& reason) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.emergency_stops;
+  }
+  publish_event(activeslam::episode_event_t::EMERGENCY_STOP, reason);
+  if (!quiet_) std::cerr << "activeslam_robot: stop: " << reason << '\n';
+}
+
 void RobotController::publish_cmd(const nav::Twist& t) {
   activeslam::velocity_command_t cmd;
   cmd.utime = wall_utime_();
@@ -282,16 +299,9 @@ void RobotController::cycle() {
                         : "fresh SCAN and ODOM again");
     was_stale_ = stale;
   }
-  if (r.stopped && !estopped_) {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      ++stats_.emergency_stops;
-    }
-    publish_event(activeslam::episode_event_t::EMERGENCY_STOP, r.reason);
-    if (!quiet_) std::cerr << "activeslam_robot: stop: " << r.reason << '\n';
-  }
-  estopped_ = r.stopped;
   publish_cmd(r.twist);
+  if (r.stopped && !estopped_) announce_stop(r.reason);
+  estopped_ = r.stopped;
 
   if ((now - last_save_us_) * 1e-6 >= cfg_.map_save_period_s) {
     last_save_us_ = now;

@@ -16,6 +16,21 @@ std::vector<Vec2> wall_ahead(double gap_m, double radius_m = 0.177) {
   return pts;
 }
 
+TEST(Safety, AScanBetweenCommandsStopsMotionTowardAnObstacleAtOnce) {
+  SafetyFilter f;
+  EXPECT_FALSE(f.stop_now(wall_ahead(0.10)));  // standing: nothing to stop
+  f.reset({0.3, 0.4});
+  EXPECT_FALSE(f.stop_now(wall_ahead(0.30)));  // outside the stop distance
+  const auto stop = f.stop_now(wall_ahead(0.10));
+  ASSERT_TRUE(stop);
+  EXPECT_TRUE(stop->stopped);
+  EXPECT_EQ(stop->twist.v_mps, 0.0);
+  EXPECT_EQ(stop->twist.omega_radps, 0.4);  // the turn is kept
+  EXPECT_EQ(f.last().v_mps, 0.0);           // the next command ramps from standing
+  f.reset({-0.2, 0.0});
+  EXPECT_FALSE(f.stop_now(wall_ahead(0.10)));  // backing away from it
+}
+
 TEST(Safety, StopsForwardMotionInsideTheStopDistanceButLetsItTurnAndBackAway) {
   SafetyParams p;
   SafetyFilter f(p);

@@ -135,7 +135,14 @@ TEST(RobotController, EmergencyStopForAnObstacleInsideTheStopDistance) {
   rig.start();
   rig.drive(3.0, 4);
   ASSERT_GT(rig.cmds.back().v_mps, 0.0);
-  rig.step(0.25f);  // a return 0.25 m from the lidar: 0.07 m from the footprint
+  const size_t before = rig.cmds.size();
+  rig.now_us += kPeriodUs - 1000;
+  rig.sense(0.25f);  // a return 0.25 m from the lidar: 0.07 m from the footprint
+  // Stopped on the scan's arrival, before the next cycle is due.
+  ASSERT_EQ(rig.cmds.size(), before + 1);
+  EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.count(Event::EMERGENCY_STOP), 1);
+  rig.cycle();
   EXPECT_LE(rig.cmds.back().v_mps, 0.0);
   EXPECT_EQ(rig.count(Event::EMERGENCY_STOP), 1);
   EXPECT_EQ(rig.ctl->stats().emergency_stops, 1u);
@@ -329,9 +336,9 @@ TEST(RobotController, KeepsItsGuaranteesWhileSlamIsStuckInAnUpdate) {
   for (int i = 0; i < 4; ++i) rig.cycle();
   EXPECT_EQ(rig.count(Event::STALE_INPUT), stale_before + 1);
   EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
-  // Every cycle sent its command, and none of it waited for a decision.
+  // Every cycle sent its command (and the stop its own), none of it waiting for a decision.
   EXPECT_EQ(rig.ctl->stats().latency_ms.size(), decisions);
-  EXPECT_EQ(rig.ctl->stats().cycles, rig.cmds.size());
+  EXPECT_EQ(rig.ctl->stats().cycles + 1, rig.cmds.size());
 
   // The scans that queued up while SLAM was inside: only the newest is planned on.
   for (int i = 0; i < 5; ++i) {

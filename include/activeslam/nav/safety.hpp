@@ -4,6 +4,7 @@
 // and acceleration limits. Plain structs: the robot binary feeds it scan points and the
 // planner's wish, and sends what it returns.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,10 @@ class SafetyFilter {
   /// the previous command. A non-finite wish is refused (zero, with the reason). Stopping
   /// for an obstacle is immediate: the deceleration limit does not delay it.
   SafetyResult filter(const Twist& wish, const std::vector<Vec2>& points_R, double dt_s);
+
+  /// For a scan that arrives between commands: when the last command drives toward a point
+  /// inside the stop distance, the stop to send now (v = 0, the turn kept); else nothing.
+  std::optional<SafetyResult> stop_now(const std::vector<Vec2>& points_R);
 
   /// The distance the robot can drive straight ahead (sign +1) or back (-1) before its
   /// footprint comes within stop_distance_m of a point; +inf when nothing is in the way.

@@ -4,7 +4,8 @@
 // drivers' bus, the watchdog (stale SCAN/ODOM, or a plan older than plan_timeout_s: zero
 // velocity), arrival (stand still at the goal), the safety filter on the latest scan
 // (emergency stop, velocity and acceleration limits), CMD_VEL at the control rate and an
-// EVENT for each transition. FastSLAM and the planner (NavNode) run on a planning thread on a
+// EVENT for each transition; a scan showing an obstacle inside the stop distance stops the
+// robot on arrival. FastSLAM and the planner (NavNode) run on a planning thread on a
 // private in-process bus of their own, fed the drivers' valid messages, so a slow or
 // diverging SLAM update delays the next plan, never the next command or stop. While planning
 // is busy, superseded scans are skipped (counted), never queued up.
@@ -111,6 +112,7 @@ class RobotController {
   void save_map() const;                 // planning side (or after it stopped)
   void publish_event(std::int8_t type, const std::string& detail);
   void publish_cmd(const nav::Twist& t);
+  void announce_stop(const std::string& reason);  // an emergency stop's count, EVENT and line
 
   bus::Bus& bus_;  // the drivers'; the control side only
   RobotConfig cfg_;
