@@ -92,9 +92,12 @@ add_test(NAME bus.replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus/replay_test.sh 
 # activeslam_robot against the simulator as its drivers: to the goal, a killed and restarted
 # driver, SIGTERM (issue 7's three cases).
 add_test(NAME robot.udpm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_test.sh ${CMAKE_BINARY_DIR})
+# The same against scripted drivers, one fault at a time: SLAM slowed to 500 ms an update,
+# clocks jumping, garbage at 1000 messages a second, SCAN without ODOM.
+add_test(NAME robot.faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_faults_test.sh ${CMAKE_BINARY_DIR})
 add_test(NAME robot.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/robot_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.logplayer
-  bus.realtime robot.udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  bus.realtime robot.udpm robot.faults PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 
 # FastSLAM on MRPT's real-robot dataset.
 add_test(NAME slam.rawlog.telecom COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/rawlog_cli_test.sh ${CMAKE_BINARY_DIR})
@@ -186,7 +189,7 @@ set_tests_properties(docs.history docs.results PROPERTIES LABELS unit)
 # .venv tools), slow (a minute or more).
 get_property(all_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${all_tests})
-  if(t MATCHES "^(bus\\.|robot\\.udpm)")
+  if(t MATCHES "^(bus\\.|robot\\.udpm|robot\\.faults)")
     set_property(TEST ${t} APPEND PROPERTY LABELS netns)
   elseif(t MATCHES "^python\\.")
     set_property(TEST ${t} APPEND PROPERTY LABELS python)
@@ -195,7 +198,7 @@ foreach(t ${all_tests})
   endif()
 endforeach()
 set_property(TEST python.train_smoke slam.rawlog.telecom bus.multiprocess.four_static
-  bus.multiprocess.dynamic robot.udpm cli.eval APPEND PROPERTY LABELS slow)
+  bus.multiprocess.dynamic robot.udpm robot.faults cli.eval APPEND PROPERTY LABELS slow)
 
 # Scripted drivers for activeslam_robot that measure what comes back (the fault test and
 # tools/robot_deadlines.sh).

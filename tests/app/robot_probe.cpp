@@ -219,9 +219,12 @@ nlohmann::json timing(Probe& p, double control_period_ms, double seconds) {
   nlohmann::json j;
   p.until_moving();
   j["moving_before_test"] = p.moving();
+  const std::size_t before = p.cmd_count();
   const std::int64_t a = steady_us();
   p.run(Probe::for_s(seconds));
   const std::int64_t b = steady_us();
+  j["commands"] = p.cmd_count() - before;
+  j["expected_commands"] = (b - a) * 1e-3 / control_period_ms;
   const auto jit = p.jitter_ms(a, b, control_period_ms);
   j["period_jitter_ms"] = {{"n", jit.size()}, {"median", percentile(jit, 0.5)}, {"p99", percentile(jit, 0.99)},
                           {"max", percentile(jit, 1.0)}};

@@ -19,17 +19,7 @@ stale_timeout_s: 0.5
 map: {dir: map, save_period_s: 1.0}
 channels: {pose: ROBOT_POSE}  # the planner steers on what SLAM publishes there
 EOF
-check_map() {  # map.yaml naming a binary PGM of the size its header gives, and a trajectory
-  local d=$1
-  [ -s "$d/map.yaml" ] && [ -s "$d/map.pgm" ] || fail "no map in $d"
-  grep -q "^image: map.pgm" "$d/map.yaml" || fail "$d/map.yaml does not name map.pgm"
-  local header; header=$(head -c 64 "$d/map.pgm" | tr '\n' ' ')
-  local w h; read -r w h <<<"$(echo "$header" | awk '{print $6, $7}')"
-  [ "$(head -c 2 "$d/map.pgm")" = P5 ] || fail "$d/map.pgm is not a binary PGM"
-  [ "$w" -gt 20 ] && [ "$h" -gt 20 ] || fail "$d/map.pgm is $w x $h"
-  [ "$(wc -l < "$d/trajectory.tum")" -gt 5 ] || fail "$d/trajectory.tum is short"
-  [ ! -e "$d/.saving/map.yaml" ] || fail "a half-saved map left in $d/.saving"
-}
+source "$(dirname "$0")/robot_map_check.sh"
 
 # An LCM log of garbage on the robot's inputs: truncated, bit-flipped and foreign bytes on
 # SCAN, ODOM and GOAL (LCM's log format: sync word, event number, time, lengths, channel, data).
