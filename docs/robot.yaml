@@ -3,9 +3,10 @@
 lcm_url: "udpm://239.255.76.67:7667?ttl=0"  # where the drivers publish SCAN and ODOM; ttl=0
                                             # keeps every packet on this machine
 control_rate_hz: 5.0       # CMD_VEL on wall-clock time (the policy's 0.2 s period), <= 100
-stale_timeout_s: 0.5       # SCAN or ODOM older than this: zero velocity until fresh again
+stale_timeout_s: 0.4       # SCAN or ODOM older than this: zero velocity (sent when it passes)
+                           # until fresh again; two control periods
 plan_timeout_s: 1.0        # the planner's last decision older than this (SLAM or the
-                           # planner stuck): zero velocity until it decides again
+                           # planner stuck): zero velocity while it lasts
 lidar_mount: [0.0, 0.0, 0.0]   # X_RL: the lidar in base_link, [x_m, y_m, yaw_rad] (REP-103)
 start_pose: [0.0, 0.0, 0.0]    # X_MR at start, defining the map frame, unless a driver sends
                                # INITIAL_POSE before the first SCAN (only the first counts)

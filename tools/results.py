@@ -16,6 +16,7 @@ Reads (paths relative to the repository root):
   results/suite/<mode>.json           activeslam_eval --suite worlds/benchmark's suite.json
   results/slam_vs_mrpt.json           tools/slam_vs_mrpt.sh's json (seed-1 simulated logs), by hand
   results/slam_vs_mrpt_validation.json  the same on the seed-2 logs (--logs), by hand
+  results/robot_deadlines.json        tools/robot_deadlines.sh's json, by hand
   results/bench.json                  Google Benchmark's JSON (aggregates; the medians are shown)
   results/parity.json                 OpenCV DNN against PyTorch on each model's reference
   models/*.yaml                       the model cards: training, export and evaluation
@@ -397,6 +398,33 @@ def slam_vs_mrpt(root):
     return out
 
 
+def robot_deadlines(root):
+    """activeslam_robot's safety loop beside a slowed SLAM (tools/robot_deadlines.sh)."""
+    rel = "results/robot_deadlines.json"
+    j = need(read_json(root, rel), rel, "commit", "machine", "runs")
+    out = ["## The robot's deadlines", "",
+           f"`bash tools/robot_deadlines.sh` (`{rel}`, commit `{j['commit']}`, {j['machine']}): "
+           "`activeslam_robot` against scripted drivers over UDP multicast in a private network "
+           "namespace, the robot on CPU 0 at the normal priority and the drivers on CPU 1 at a real-time "
+           "one, the `goal_seeker` planner; "
+           "measured on the drivers' side from LCM's reception times. Jitter is |period - "
+           "200 ms| of `CMD_VEL`; the stop times run from the first scan showing an obstacle "
+           "0.07 m from the footprint, and from the last `SCAN`/`ODOM`.", "",
+           "| SLAM update | stale_timeout_s | CMD_VEL periods | jitter median / p99, ms | "
+           "emergency stop, ms | stale-input stop, s |",
+           "|---|---|---|---|---|---|"]
+    for r in j["runs"]:
+        p = r["probe"]
+        jit = p["period_jitter_ms"]
+        slam = "as it is" if r["slam_delay_ms"] == 0 else f"+{r['slam_delay_ms']} ms sleep"
+        out.append(f"| {slam} | {r['stale_timeout_s']} | {jit['n']} | {fixed(jit['median'], 2)} / "
+                   f"{fixed(jit['p99'], 2)} | {fixed(p['estop_ms'], 1)} | {fixed(p['stale_stop_s'], 3)} |")
+    out += ["", "The robot's own deadline report for each run:", ""]
+    for r in j["runs"]:
+        out.append(f"- {r['name']}: {r['robot_report'].removeprefix('activeslam_robot: ')}")
+    return out + [""]
+
+
 def camera(root):
     rows = [r for r in evals() if r[3] == "camera"]
     first, table, notes = eval_table(root, rows, lambda ev: f"{ev['mode']} (camera)")
@@ -680,7 +708,7 @@ def wrap(lines, width=100):
 
 
 def render(root):
-    lines = stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + camera(root) + models(root) + pipeline(root) + bench(root) + footer()
+    lines = stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + robot_deadlines(root) + camera(root) + models(root) + pipeline(root) + bench(root) + footer()
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
 

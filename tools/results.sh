@@ -69,11 +69,8 @@ case $cmd in
     for exe in activeslam_eval activeslam_bench activeslam_policy_eval activeslam_depth_eval; do
       [ -x "$BUILD/$exe" ] || { echo "results.sh: $BUILD/$exe is missing; build first: bash tools/build.sh" >&2; exit 2; }
     done
-    # The stamp names the tree that was measured: a change outside results/ makes it -dirty.
-    commit=$(git rev-parse --short HEAD)
-    [ -z "$(git status --porcelain -- . ':!results' ':!docs/results.md')" ] || commit="$commit-dirty"
-    model=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1)
-    machine="${model:-unknown CPU}, $(nproc) cores"
+    # The stamp names the tree that was measured.
+    source tools/stamp.sh
     # Everything goes to a staging folder first, so a failed run leaves results/ as it was.
     stage=$(mktemp -d)
     trap 'rm -rf "$stage"' EXIT

@@ -45,11 +45,8 @@ if [ -z "$LOGS" ]; then
 fi
 LOGS=$(cd "$LOGS" && pwd)
 
-# The stamp, as tools/results.sh writes it.
-commit=$(git rev-parse --short HEAD)
-[ -z "$(git status --porcelain -- . ':!results')" ] || commit="$commit-dirty"
-model=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1)
-machine="${model:-unknown CPU}, $(nproc) cores"
+# The stamp names the tree that was measured.
+source tools/stamp.sh
 
 now() { date +%s.%N; }
 # run NAME TOOL CMD...: runs CMD with its output in RUN/TOOL.txt, its wall time and status beside.

@@ -82,10 +82,10 @@ int main(int argc, char** argv) {
     while (!app::g_stop_requested) {
       const std::int64_t wait_us = controller.until_next_cycle_us();
       if (wait_us > 0) {
-        // Short waits: the cycle is due on time, and what the planning thread published goes
-        // out within ~10 ms.
-        bus.handle(static_cast<int>(std::clamp<std::int64_t>(wait_us / 1000, 1, 10)));
-        controller.forward_outputs();
+        // Short waits: the cycle is due on time, a stale-input stop and what the planning
+        // thread published go out within ~5 ms.
+        bus.handle(static_cast<int>(std::clamp<std::int64_t>(wait_us / 1000, 1, 5)));
+        controller.poll();
         continue;
       }
       controller.cycle();

@@ -6,6 +6,10 @@
 #include <iostream>
 #include <sstream>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/messages.hpp"
 #include "activeslam/report/metrics.hpp"
@@ -15,6 +19,10 @@
 namespace activeslam::node {
 
 namespace fs = std::filesystem;
+
+namespace {
+constexpr int kPlanningNice = 10;  // the planning thread's nice value over the control thread's
+}  // namespace
 
 NavParams robot_nav_params(const RobotConfig& cfg) {
   NavParams params;
@@ -174,6 +182,10 @@ void RobotController::run_jobs(std::vector<Job> jobs) {
 }
 
 void RobotController::planning_loop() {
+  // On a shared core the control thread must win whenever both are ready: a SLAM update
+  // that holds the CPU would otherwise show as command jitter. Linux nices a thread by its
+  // tid; failing to (a container's limits) leaves the default.
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kPlanningNice);
   for (;;) {
     std::vector<Job> jobs;
     {
@@ -231,6 +243,28 @@ void RobotController::publish_cmd(const nav::Twist& t) {
   bus_.publish(cfg_.channels.cmd_vel, cmd);
 }
 
+bool RobotController::watch_inputs(std::int64_t now, bool between_cycles) {
+  const bool stale = inputs_.any_stale(now);
+  for (const auto& line : inputs_.transitions(now))
+    std::cerr << "activeslam_robot: " << line << (stale ? "; commanding zero velocity" : "") << '\n';
+  if (stale == was_stale_) return stale;
+  was_stale_ = stale;
+  if (stale) {
+    safety_.reset();
+    // Between cycles the stop goes out now, when the timeout passes; in a cycle, the cycle's.
+    if (between_cycles) publish_cmd({});
+  }
+  publish_event(stale ? activeslam::episode_event_t::STALE_INPUT : activeslam::episode_event_t::RESUMED,
+                stale ? "SCAN or ODOM older than " + std::to_string(cfg_.stale_timeout_s) + " s: zero velocity"
+                      : "fresh SCAN and ODOM again");
+  return stale;
+}
+
+void RobotController::poll() {
+  forward_outputs();
+  watch_inputs(now_us_(), true);
+}
+
 void RobotController::forward_outputs() {
   std::deque<std::pair<std::string, std::vector<std::uint8_t>>> out;
   {
@@ -264,9 +298,7 @@ void RobotController::cycle() {
   next_us_ += period_us_;
   if (next_us_ < now) next_us_ = now;
 
-  const bool stale = inputs_.any_stale(now);
-  for (const auto& line : inputs_.transitions(now))
-    std::cerr << "activeslam_robot: " << line << (stale ? "; commanding zero velocity" : "") << '\n';
+  const bool stale = watch_inputs(now, false);
   // Zero while the inputs are stale or the latest plan is (SLAM or the planner stuck).
   nav::Twist want;
   const bool plan_stale = wish && (now - wish_us) * 1e-6 > cfg_.plan_timeout_s;
@@ -292,13 +324,6 @@ void RobotController::cycle() {
     if (at) want = {};
   }
   const nav::SafetyResult r = stale ? nav::SafetyResult{} : safety_.filter(want, scan_points_R_, dt_s);
-  if (stale) safety_.reset();
-  if (stale != was_stale_) {
-    publish_event(stale ? activeslam::episode_event_t::STALE_INPUT : activeslam::episode_event_t::RESUMED,
-                  stale ? "SCAN or ODOM older than " + std::to_string(cfg_.stale_timeout_s) + " s: zero velocity"
-                        : "fresh SCAN and ODOM again");
-    was_stale_ = stale;
-  }
   publish_cmd(r.twist);
   if (r.stopped && !estopped_) announce_stop(r.reason);
   estopped_ = r.stopped;

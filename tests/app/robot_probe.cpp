@@ -57,8 +57,12 @@ class Probe {
   Probe(const std::string& url, double rate_hz, std::uint64_t seed)
       : bus_(url), period_us_(static_cast<std::int64_t>(1e6 / rate_hz)), rng_(seed) {
     bus_.set_warning_sink([](const std::string&) {});
-    bus_.subscribe<activeslam::velocity_command_t>(ch_.cmd_vel, [this](const activeslam::velocity_command_t& c) {
-      cmds_.push_back({steady_us(), c.v_mps, c.omega_radps});
+    // Stamped with LCM's own reception time (its receive thread's), on the monotonic clock,
+    // so the probe's own scheduling does not show as the robot's jitter.
+    bus_.subscribe_raw(ch_.cmd_vel, [this](const bus::RawMessage& m) {
+      activeslam::velocity_command_t c;
+      if (c.decode(m.data, 0, static_cast<int>(m.size)) < 0) return;
+      cmds_.push_back({m.recv_utime - wall_minus_steady_us_, c.v_mps, c.omega_radps});
       v_ = c.v_mps;
       omega_ = c.omega_radps;
     });
@@ -82,7 +86,8 @@ class Probe {
     p.seconds = s;
     return p;
   }
-  /// Drives (clear way, all inputs) until the robot is commanded forward, at most 20 s.
+  /// Drives (clear way, all inputs) for at most 20 s, ending as soon as the robot is
+  /// commanded forward.
   void until_moving() {
     Phase ph = for_s(20);
     ph.until = [this] { return moving(); };
@@ -113,9 +118,10 @@ class Probe {
         last_odom_us_ = now;
         const std::int64_t utime = wall_us() + ph.utime_offset_us;
         if (ph.scan) {
-          bus_.publish(ch_.scan, scan(utime, ph.ahead_m));
-          last_scan_us_ = steady_us();
+          const activeslam::laser_scan_t m = scan(utime, ph.ahead_m);
+          last_scan_us_ = steady_us();  // as it goes out: an answer cannot come before
           if (first_scan < 0) first_scan = last_scan_us_;
+          bus_.publish(ch_.scan, m);
         }
         if (ph.odom) {
           activeslam::odometry_t o;
@@ -210,6 +216,7 @@ class Probe {
   Pose2 X_;
   double v_ = 0, omega_ = 0;
   std::int64_t last_odom_us_ = steady_us(), last_scan_us_ = -1;
+  std::int64_t wall_minus_steady_us_ = wall_us() - steady_us();
   std::uint64_t garbage_sent_ = 0;
 };
 

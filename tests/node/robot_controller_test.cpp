@@ -62,7 +62,9 @@ struct Rig {
   }
 
   /// The drivers' SCAN and ODOM at now, the robot standing at the origin.
+  std::int64_t last_sense_us = 0;
   void sense(float ahead_m = std::numeric_limits<float>::infinity()) {
+    last_sense_us = now_us;
     bus.publish(cfg.channels.scan, bus::to_lcm(scan_at(now_us, ahead_m), 0.1));
     sensors::OdometryReading o;
     o.utime = now_us;
@@ -110,6 +112,36 @@ TEST(RobotController, WatchdogStopsUntilFreshInputsThenDrivesToTheGoal) {
   EXPECT_EQ(rig.count(Event::STALE_INPUT), 2);
   EXPECT_EQ(rig.ctl->stats().cycles, 12u);
   EXPECT_EQ(rig.ctl->stats().latency_ms.size(), 5u);  // one decision per fresh scan
+}
+
+TEST(RobotController, TheStaleStopGoesOutWhenTheTimeoutPassesNotAtTheNextCycle) {
+  Rig rig("stale_between");
+  rig.start();
+  rig.drive(3.0, 5);
+  ASSERT_GT(rig.cmds.back().v_mps, 0.0);
+  // The drivers go quiet. Two cycles inside the timeout still drive.
+  rig.cycle();
+  rig.cycle();
+  EXPECT_GT(rig.cmds.back().v_mps, 0.0);
+  const size_t before = rig.cmds.size();
+  const auto timeout_us = static_cast<std::int64_t>(rig.cfg.stale_timeout_s * 1e6);
+  // Just short of the timeout since the last input: nothing is sent between cycles.
+  rig.now_us = rig.last_sense_us + timeout_us - 1000;
+  rig.ctl->poll();
+  rig.bus.handle_pending();
+  EXPECT_EQ(rig.cmds.size(), before);
+  // Just past it, though the next cycle is not due: zero velocity and the event now.
+  rig.now_us = rig.last_sense_us + timeout_us + 1000;
+  ASSERT_GT(rig.ctl->until_next_cycle_us(), 0);
+  rig.ctl->poll();
+  rig.bus.handle_pending();
+  ASSERT_EQ(rig.cmds.size(), before + 1);
+  EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.cmds.back().omega_radps, 0.0);
+  EXPECT_EQ(rig.count(Event::STALE_INPUT), 1);
+  rig.cycle();  // and the cycles stay at zero, with no second event
+  EXPECT_EQ(rig.cmds.back().v_mps, 0.0);
+  EXPECT_EQ(rig.count(Event::STALE_INPUT), 1);
 }
 
 TEST(RobotController, AccelerationLimitRampsTheSpeedUp) {

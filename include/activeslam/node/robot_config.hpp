@@ -18,7 +18,7 @@ struct RobotConfig {
   std::string source;                                   ///< the file it was read from
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   double control_rate_hz = 5.0;      ///< CMD_VEL on wall-clock time (the policy's 0.2 s period)
-  double stale_timeout_s = 0.5;      ///< SCAN or ODOM older than this: zero velocity
+  double stale_timeout_s = 0.4;      ///< SCAN or ODOM older than this: zero velocity, at once
   double plan_timeout_s = 1.0;       ///< the planner's last decision older than this: zero velocity
   Pose2 X_RL;                        ///< lidar mount in base_link: [x_m, y_m, yaw_rad]
   Pose2 X_MR_start;                  ///< the robot's pose at start, defining the map frame

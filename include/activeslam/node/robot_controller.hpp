@@ -81,9 +81,10 @@ class RobotController {
   /// events; asks the planning side for the periodic map save (a failed save is reported and
   /// the robot keeps running). Never waits for the planning thread.
   void cycle();
-  /// Passes what the navigation stack published (POSE, MAP, POLICY, EVENT) on to the drivers'
-  /// bus. cycle() does it too; call it between cycles so monitoring is not held to the period.
-  void forward_outputs();
+  /// Between cycles (call it every few ms): the watchdog, so a stale-input stop goes out when
+  /// the timeout passes rather than at the next cycle, and what the navigation stack
+  /// published (POSE, MAP, POLICY, EVENT) passed on to the drivers' bus.
+  void poll();
   /// Zero velocity, the planning thread stopped, the map and trajectory saved, a SHUTDOWN
   /// event, zero velocity last. Throws when the map cannot be saved (after the zero velocity).
   void shutdown();
@@ -112,6 +113,10 @@ class RobotController {
   void save_map() const;                 // planning side (or after it stopped)
   void publish_event(std::int8_t type, const std::string& detail);
   void publish_cmd(const nav::Twist& t);
+  void forward_outputs();
+  // The stale-input watchdog at `now`: transitions logged and announced; on going stale
+  // between cycles, zero velocity sent at once. Returns whether an input is stale.
+  bool watch_inputs(std::int64_t now, bool between_cycles);
   void announce_stop(const std::string& reason);  // an emergency stop's count, EVENT and line
 
   bus::Bus& bus_;  // the drivers'; the control side only
