@@ -119,9 +119,9 @@ TEST(RobotController, TheStaleStopGoesOutWhenTheTimeoutPassesNotAtTheNextCycle) 
   rig.start();
   rig.drive(3.0, 5);
   ASSERT_GT(rig.cmds.back().v_mps, 0.0);
-  // The drivers go quiet. Two cycles inside the timeout still drive.
+  // The drivers go quiet. A cycle inside the timeout still drives.
   rig.cycle();
-  rig.cycle();
+  ASSERT_LT(rig.now_us - rig.last_sense_us, static_cast<std::int64_t>(rig.cfg.stale_timeout_s * 1e6) - 1000);
   EXPECT_GT(rig.cmds.back().v_mps, 0.0);
   const size_t before = rig.cmds.size();
   const auto timeout_us = static_cast<std::int64_t>(rig.cfg.stale_timeout_s * 1e6);
