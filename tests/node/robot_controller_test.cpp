@@ -126,12 +126,12 @@ TEST(RobotController, TheStaleStopGoesOutWhenTheTimeoutPassesNotAtTheNextCycle) 
   const size_t before = rig.cmds.size();
   const auto timeout_us = static_cast<std::int64_t>(rig.cfg.stale_timeout_s * 1e6);
   // Just short of the timeout since the last input: nothing is sent between cycles.
-  rig.now_us = rig.last_sense_us + timeout_us - 1000;
+  rig.now_us = rig.last_sense_us + timeout_us - 500;
   rig.ctl->poll();
   rig.bus.handle_pending();
   EXPECT_EQ(rig.cmds.size(), before);
   // Just past it, though the next cycle is not due: zero velocity and the event now.
-  rig.now_us = rig.last_sense_us + timeout_us + 1000;
+  rig.now_us = rig.last_sense_us + timeout_us + 500;  // the cycle is due 1 ms after it
   ASSERT_GT(rig.ctl->until_next_cycle_us(), 0);
   rig.ctl->poll();
   rig.bus.handle_pending();
