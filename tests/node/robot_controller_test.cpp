@@ -36,7 +36,7 @@ sensors::LaserScan scan_at(std::int64_t utime, float ahead_m = std::numeric_limi
 
 struct Rig {
   bus::Bus bus{bus::kInProcessUrl};
-  std::int64_t now_us = 5'000'000;
+  std::atomic<std::int64_t> now_us{5'000'000};  // read by the planning thread too
   std::vector<activeslam::velocity_command_t> cmds;
   std::vector<Event> events;
   RobotConfig cfg;
@@ -55,10 +55,17 @@ struct Rig {
   /// Both clocks fake; the wall clock is µs since the epoch, `wall_offset_us` ahead of the
   /// monotonic one (a test may step it).
   std::int64_t wall_offset_us = 1'800'000'000'000'000;
-  void start() {
+  /// Called before the controller goes (a test that holds the planning thread lets it go).
+  std::function<void()> on_teardown;
+  ~Rig() {
+    if (on_teardown) on_teardown();
+  }
+  void start(PlanningThread planning = PlanningThread::kInline, std::function<void()> after_slam_update = {}) {
+    NavParams params = robot_nav_params(cfg);
+    params.after_slam_update = std::move(after_slam_update);
     ctl = std::make_unique<RobotController>(
-        bus, cfg, robot_nav_params(cfg), [this] { return now_us + wall_offset_us; }, [this] { return now_us; }, true,
-        PlanningThread::kInline);
+        bus, cfg, params, [this] { return now_us + wall_offset_us; }, [this] { return now_us.load(); }, true,
+        planning);
   }
 
   /// The drivers' SCAN and ODOM at now, the robot standing at the origin.
@@ -284,55 +291,11 @@ struct HeldSlam {
   }
 };
 
-struct ThreadedRig {
-  bus::Bus bus{bus::kInProcessUrl};
-  std::atomic<std::int64_t> now_us{5'000'000};  // read by the planning thread too
-  std::vector<activeslam::velocity_command_t> cmds;
-  std::vector<Event> events;
-  RobotConfig cfg;
-  HeldSlam slam;
-  std::unique_ptr<RobotController> ctl;
-
-  ThreadedRig() {
-    cfg.mode = nav::PlannerMode::kGoalSeeker;
-    cfg.particles = 5;
-    cfg.map_dir = (fs::path(testing::TempDir()) / "robot_controller_threaded").string();
-    fs::remove_all(cfg.map_dir);
-    fs::create_directories(cfg.map_dir);
-    bus.subscribe<activeslam::velocity_command_t>(
-        cfg.channels.cmd_vel, [this](const activeslam::velocity_command_t& c) { cmds.push_back(c); });
-    bus.subscribe<Event>(cfg.channels.event, [this](const Event& e) { events.push_back(e); });
-    NavParams params = robot_nav_params(cfg);
-    params.after_slam_update = [this] { slam.after_update(); };
-    ctl = std::make_unique<RobotController>(
-        bus, cfg, params, [this] { return now_us.load() + 1'800'000'000'000'000; }, [this] { return now_us.load(); },
-        true, PlanningThread::kOwn);
-  }
-  ~ThreadedRig() { slam.release(); }
-  void sense(float ahead_m = std::numeric_limits<float>::infinity()) {
-    bus.publish(cfg.channels.scan, bus::to_lcm(scan_at(now_us, ahead_m), 0.1));
-    sensors::OdometryReading o;
-    o.utime = now_us;
-    bus.publish(cfg.channels.odom, bus::to_lcm(o));
-    bus.handle_pending();
-  }
-  void cycle() {
-    now_us += std::max<std::int64_t>(0, ctl->until_next_cycle_us());
-    ctl->cycle();
-    bus.handle_pending();
-  }
-  void step(float ahead_m = std::numeric_limits<float>::infinity()) {
-    now_us += kPeriodUs - 1000;
-    sense(ahead_m);
-    cycle();
-  }
-  int count(std::int8_t type) const {
-    return static_cast<int>(std::count_if(events.begin(), events.end(), [type](const Event& e) { return e.type == type; }));
-  }
-};
-
 TEST(RobotController, KeepsItsGuaranteesWhileSlamIsStuckInAnUpdate) {
-  ThreadedRig rig;
+  HeldSlam slam;
+  Rig rig("threaded");
+  rig.on_teardown = [&slam] { slam.release(); };
+  rig.start(PlanningThread::kOwn, [&slam] { slam.after_update(); });
   rig.ctl->send_goal(3.0, 0.0);
   rig.bus.handle_pending();
   // Driving: each step waits (real time, bounded) for the planning thread's decision.
@@ -347,11 +310,11 @@ TEST(RobotController, KeepsItsGuaranteesWhileSlamIsStuckInAnUpdate) {
 
   // SLAM does not come back from its next update.
   {
-    std::lock_guard<std::mutex> lock(rig.slam.mu);
-    rig.slam.hold = true;
+    std::lock_guard<std::mutex> lock(slam.mu);
+    slam.hold = true;
   }
   rig.sense();
-  ASSERT_TRUE(rig.slam.wait_inside());
+  ASSERT_TRUE(slam.wait_inside());
   const std::uint64_t decisions = rig.ctl->stats().latency_ms.size();
 
   // An obstacle inside the stop distance: stopped at the next cycle, with SLAM still inside.
@@ -377,7 +340,7 @@ TEST(RobotController, KeepsItsGuaranteesWhileSlamIsStuckInAnUpdate) {
     rig.now_us += kPeriodUs;
     rig.sense();
   }
-  rig.slam.release();
+  slam.release();
   for (int i = 0; i < 200 && rig.ctl->stats().latency_ms.size() <= decisions; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_GT(rig.ctl->stats().latency_ms.size(), decisions);
