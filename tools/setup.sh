@@ -11,6 +11,8 @@ PKGS=(
   libcli11-dev libspdlog-dev nlohmann-json3-dev
   iproute2 util-linux xvfb xauth
   pybind11-dev python3-dev python3-venv
+  # tools/fuzz.sh: libFuzzer and the sanitizer runtimes come with Debian's clang, not gcc
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev
 )
 
 missing=()
