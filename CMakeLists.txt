@@ -174,6 +174,10 @@ if(ACTIVESLAM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+if(ACTIVESLAM_BUILD_TESTS OR ACTIVESLAM_BUILD_FUZZ)
+  add_subdirectory(fuzz)  # fuzz targets (tools/fuzz.sh) and the replay of their inputs (ctest)
+endif()
+
 if(ACTIVESLAM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(activeslam_bench tests/bench/activeslam_bench.cpp)

@@ -24,7 +24,11 @@ using common::read_bytes;
 std::string card_path_for(const std::string& model_path) { return common::card_path_for(model_path); }
 
 ModelCard load_model_card(const std::string& card_path) {
-  const std::string text = read_bytes(card_path, "model card (a YAML file beside the .onnx)");
+  return parse_model_card(read_bytes(card_path, "model card (a YAML file beside the .onnx)"),
+                          card_path);
+}
+
+ModelCard parse_model_card(const std::string& text, const std::string& card_path) {
   const YAML::Node root = common::parse_yaml(text, card_path);
   if (!root || !root.IsMap()) throw ConfigError(card_path, "", "a model card must be a YAML map");
   common::MapReader r(root, "", card_path);

@@ -43,6 +43,8 @@ constexpr double kActionTolerance = 1e-9;
 /// Reads a card strictly (unknown keys rejected by name). Throws ConfigError naming the file,
 /// field and value.
 ModelCard load_model_card(const std::string& card_path);
+/// The same from the card's text; card_path names it in errors and places the network.
+ModelCard parse_model_card(const std::string& text, const std::string& card_path);
 
 /// "models/d3qn_goal.onnx", "models/d3qn_goal.yaml" or "models/d3qn_goal" -> the card's path.
 std::string card_path_for(const std::string& model_path);

@@ -1,0 +1,39 @@
+#pragma once
+// Shared by the fuzz targets: a scratch folder for the parsers that read a path.
+
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace activeslam::fuzz {
+
+// One folder per process: libFuzzer's -fork/-jobs workers must not overwrite each
+// other's input.
+inline const std::string& scratch_dir() {
+  static const std::string dir = [] {
+    namespace fs = std::filesystem;
+    const char* t = std::getenv("TMPDIR");
+    fs::path p = fs::path(t && *t ? t : "/tmp") / ("activeslam_fuzz." + std::to_string(getpid()));
+    fs::create_directories(p);
+    return p.string();
+  }();
+  return dir;
+}
+
+inline std::string write_scratch(const std::string& name, const std::uint8_t* data, size_t size) {
+  const std::string path = scratch_dir() + "/" + name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  if (!out) {
+    std::perror(path.c_str());
+    std::abort();  // the harness, not the parser, failed: no result would mean anything
+  }
+  return path;
+}
+
+}  // namespace activeslam::fuzz

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Coverage-guided fuzzing of every parser of outside input (fuzz/*_fuzz.cpp, docs/hardening.md):
+# builds the libFuzzer targets with clang, ASan and UBSan in build-fuzz/, runs each for a
+# while on a scratch copy of its seed corpus (fuzz/corpus/NAME) and its regression inputs
+# (fuzz/regressions/NAME), and prints per target: executions, executions per second,
+# coverage (libFuzzer's cov and ft) and findings. Exits 1 when any target crashed, leaked,
+# hung or reported a sanitizer error; the inputs that did it stay in the run's folder.
+#
+# usage: tools/fuzz.sh [--seconds N] [--only NAME] [--merge] [--build-dir DIR]
+#   --seconds N  per target (default 60)
+#   --only NAME  one target (world, model_card, network, robot_config, rawlog, lcm)
+#   --merge      add the inputs that found new coverage to fuzz/corpus/NAME (minimised by
+#                libFuzzer's -merge=1); without it the committed corpus is left as it is
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+SECONDS_PER_TARGET=60
+ONLY=""
+MERGE=0
+B=build-fuzz
+while (($#)); do
+  case $1 in
+    --seconds) SECONDS_PER_TARGET=$2; shift 2 ;;
+    --only) ONLY=$2; shift 2 ;;
+    --merge) MERGE=1; shift ;;
+    --build-dir) B=$2; shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) echo "fuzz.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ $SECONDS_PER_TARGET =~ ^[0-9]+$ ]] && ((SECONDS_PER_TARGET > 0)) ||
+  { echo "fuzz.sh: --seconds takes a whole number > 0, got '$SECONDS_PER_TARGET'" >&2; exit 2; }
+
+TARGETS=(world model_card network robot_config rawlog lcm)
+if [ -n "$ONLY" ]; then
+  [[ " ${TARGETS[*]} " == *" $ONLY "* ]] ||
+    { echo "fuzz.sh: no target '$ONLY' (known: ${TARGETS[*]})" >&2; exit 2; }
+  TARGETS=("$ONLY")
+fi
+
+command -v clang++-14 >/dev/null ||
+  { echo "fuzz.sh: clang++-14 is missing; install it with: bash tools/setup.sh" >&2; exit 2; }
+
+# Only the fuzz targets and the libraries they link are built; the rest of the project
+# (tests, benchmark, Python binding, executables) is left out of this tree.
+if [ ! -f "$B/build.ninja" ]; then
+  nice cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_COMPILER=clang++-14 -DACTIVESLAM_BUILD_FUZZ=ON -DACTIVESLAM_BUILD_TESTS=OFF \
+    -DACTIVESLAM_BUILD_BENCH=OFF -DACTIVESLAM_BUILD_PYTHON=OFF >/dev/null
+fi
+build_targets=()
+for t in "${TARGETS[@]}"; do build_targets+=("activeslam_fuzz_$t"); done
+nice cmake --build "$B" -j "${JOBS:-2}" --target "${build_targets[@]}"
+
+RUN=$B/runs/$(date -u +%Y%m%dT%H%M%SZ)
+mkdir -p "$RUN"
+# Leaks and UBSan reports are findings like crashes: libFuzzer stops at the first of them.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+failed=()
+printf '%-13s %10s %8s %6s %7s %6s %9s  %s\n' target execs exec/s cov ft corpus peak_MiB result
+for t in "${TARGETS[@]}"; do
+  dir=$RUN/$t
+  mkdir -p "$dir/artifacts" "$dir/corpus"
+  cp fuzz/corpus/"$t"/* "$dir/corpus/"
+  seeds=("$dir/corpus")
+  [ -d fuzz/regressions/"$t" ] && seeds+=(fuzz/regressions/"$t")
+  rc=0
+  # -timeout: one input taking longer is a hang; -rss_limit_mb and -malloc_limit_mb: a
+  # parser that lets a few bytes claim gigabytes is a finding too.
+  nice "$B/activeslam_fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -print_final_stats=1 \
+    -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
+    -artifact_prefix="$dir/artifacts/" "${seeds[@]}" >"$dir/log.txt" 2>&1 || rc=$?
+  final_stat() { sed -n "s/^stat::$1: *//p" "$dir/log.txt" | tail -1; }
+  execs=$(final_stat number_of_executed_units)
+  rate=$(final_stat average_exec_per_sec)
+  peak=$(final_stat peak_rss_mb)
+  last=$(grep -E '^#[0-9]+' "$dir/log.txt" | tail -1 || true)
+  cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
+  ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
+  corp=$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")
+  found=$(find "$dir/artifacts" -type f | wc -l)
+  if ((rc != 0 || found > 0)); then
+    result="FAILED (exit $rc, $found input(s) in $dir/artifacts)"
+    failed+=("$t")
+  else
+    result="ok, 0 crashes"
+  fi
+  printf '%-13s %10s %8s %6s %7s %6s %9s  %s\n' "$t" "${execs:-?}" "${rate:-?}" "${cov:-?}" \
+    "${ft:-?}" "${corp:-?}" "${peak:-?}" "$result"
+  if ((MERGE)); then
+    "$B/activeslam_fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 fuzz/corpus/"$t" "$dir/corpus" \
+      >"$dir/merge.txt" 2>&1 || echo "fuzz.sh: merging into fuzz/corpus/$t failed, see $dir/merge.txt" >&2
+  fi
+  # The grown corpus is scratch; the log and any findings stay.
+  rm -rf "$dir/corpus"
+  ((found > 0)) || rmdir "$dir/artifacts"
+done
+
+echo "fuzz.sh: logs in $RUN"
+if ((${#failed[@]})); then
+  echo "fuzz.sh: findings in ${failed[*]}: the first report of each is in $RUN/NAME/log.txt;" \
+       "reproduce with $B/activeslam_fuzz_NAME $RUN/NAME/artifacts/FILE" >&2
+  exit 1
+fi
