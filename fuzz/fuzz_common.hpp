@@ -10,7 +10,16 @@
 #include <fstream>
 #include <string>
 
+#include "activeslam/common/config_error.hpp"
+
 namespace activeslam::fuzz {
+
+// The refusal is the expected outcome; ACTIVESLAM_FUZZ_VERBOSE=1 prints it, to check that a
+// regression input gets a message naming file, field and value.
+inline void refused(const ConfigError& e) {
+  static const bool verbose = std::getenv("ACTIVESLAM_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "  refused: %s\n", e.what());
+}
 
 // One folder per process: libFuzzer's -fork/-jobs workers must not overwrite each
 // other's input.

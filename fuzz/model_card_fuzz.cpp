@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "fuzz_common.hpp"
+
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/policy/q_policy.hpp"
 
@@ -13,7 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     // A card that is accepted must describe a table QPolicy can index.
     if (c.actions.empty()) __builtin_trap();
     (void)c.action(static_cast<int>(c.actions.size()) - 1);
-  } catch (const activeslam::ConfigError&) {
+  } catch (const activeslam::ConfigError& e) {
+    activeslam::fuzz::refused(e);
   }
   return 0;
 }

@@ -42,7 +42,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   try {
     policy::QPolicy p(card_path);
     (void)p.act(std::vector<float>(10, 0.5f));
-  } catch (const ConfigError&) {
+  } catch (const ConfigError& e) {
+    fuzz::refused(e);
   }
   return 0;
 }

@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const std::string path = activeslam::fuzz::write_scratch("input.rawlog", data, size);
   try {
     (void)activeslam::slam::read_rawlog(path);
-  } catch (const activeslam::ConfigError&) {
+  } catch (const activeslam::ConfigError& e) {
+    activeslam::fuzz::refused(e);
   }
   return 0;
 }

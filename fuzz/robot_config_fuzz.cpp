@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "fuzz_common.hpp"
+
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/node/robot_config.hpp"
 
@@ -10,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     (void)activeslam::node::parse_robot_config(text, "fuzz/robot.yaml", "fuzz");
-  } catch (const activeslam::ConfigError&) {
+  } catch (const activeslam::ConfigError& e) {
+    activeslam::fuzz::refused(e);
   }
   return 0;
 }

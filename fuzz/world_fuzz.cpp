@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "fuzz_common.hpp"
+
 #include "activeslam/sim/world_io.hpp"
 #include "activeslam/sim/world_validate.hpp"
 
@@ -15,8 +17,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   try {
     w = sim::parse_world_yaml(text, "fuzz.yaml");
     sim::validate_world(w);
-  } catch (const ConfigError&) {
-    return 0;  // refused with a message: the expected outcome for most inputs
+  } catch (const ConfigError& e) {
+    fuzz::refused(e);
+    return 0;
   }
   // A valid world, written and read back, must still be valid.
   const sim::WorldSpec back = sim::parse_world_yaml(sim::world_to_yaml(w), "fuzz.yaml (written)");

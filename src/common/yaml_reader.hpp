@@ -167,6 +167,10 @@ class MapReader {
   // Checked before any field is read, so a misspelt required key is reported as what it is.
   void expect_keys(const std::vector<std::string>& allowed) const {
     for (const auto& kv : node_) {
+      // A list or map as a key ("{[3, 2]: 1}") has no name to check, and as<std::string>
+      // would throw yaml-cpp's conversion error instead of naming the file and field.
+      if (!kv.first.IsScalar())
+        fail(path_.empty() ? "(top level)" : path_, "expected a key name, not a list or map", kv.first);
       const std::string k = kv.first.as<std::string>();
       if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
       std::string list, hint;

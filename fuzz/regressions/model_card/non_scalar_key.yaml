@@ -1,0 +1,3 @@
+format: activeslam-policy-1
+? [name]
+: d3qn_goal

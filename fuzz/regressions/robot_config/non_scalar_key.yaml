@@ -1,0 +1,1 @@
+limits: {{max_v_mps: 1}: 0.4}
