@@ -58,6 +58,31 @@ mkdir -p "$RUN"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
+# MRPT's deserializers (not instrumented, not ours) size their arrays from counts in the file
+# before reading the elements: a few corrupt bytes of a rawlog claim gigabytes, which the
+# malloc or RSS limit stops as an out-of-memory. read_rawlog cannot check a count before MRPT
+# reads it without a parser of every MRPT class of its own (docs/hardening.md), so for the
+# rawlog target libFuzzer runs in fork mode, going on past such inputs; each is replayed and
+# counted as upstream only when MRPT made the allocation (classify_oom). Anything else is a
+# finding as in every other target.
+UPSTREAM_OOM_TARGETS=" rawlog "
+
+# Prints "upstream" when the out-of-memory input $2 of target binary $1 is allocated by MRPT:
+# the first stack of the report (the allocation that broke the malloc limit, or the largest
+# live allocation site when the RSS limit was hit) reaches a frame in libmrpt-*.so before
+# any frame of this project. Else "ours".
+classify_oom() {
+  "$1" -rss_limit_mb=2048 -malloc_limit_mb=1024 "$2" 2>&1 | awk '
+    /ERROR: libFuzzer: out-of-memory \(/ { in_report = 1; next }
+    in_report && /^ *#[0-9]+ 0x/ {
+      if ($2 == "#0" && seen) { print "ours"; exit }  # a second stack: none of the first was MRPT
+      seen = 1
+      if ($0 ~ / in (activeslam::|LLVMFuzzerTestOneInput)/) { print "ours"; exit }
+      if ($0 ~ /\(\/[^ ]*libmrpt-[a-z]+\.so/) { print "upstream"; exit }
+    }
+    END { print "ours" }' | head -1
+}
+
 failed=()
 printf '%-13s %10s %8s %6s %7s %6s %9s  %s\n' target execs exec/s cov ft corpus peak_MiB result
 for t in "${TARGETS[@]}"; do
@@ -66,32 +91,59 @@ for t in "${TARGETS[@]}"; do
   cp fuzz/corpus/"$t"/* "$dir/corpus/"
   seeds=("$dir/corpus")
   [ -d fuzz/regressions/"$t" ] && seeds+=(fuzz/regressions/"$t")
+  mode=()
+  [[ $UPSTREAM_OOM_TARGETS == *" $t "* ]] && mode=(-fork=1 -ignore_ooms=1 -ignore_crashes=0 -ignore_timeouts=0)
   rc=0
   # -timeout: one input taking longer is a hang; -rss_limit_mb and -malloc_limit_mb: a
   # parser that lets a few bytes claim gigabytes is a finding too.
-  nice "$B/activeslam_fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -print_final_stats=1 \
-    -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
+  nice "$B/activeslam_fuzz_$t" "${mode[@]}" -max_total_time="$SECONDS_PER_TARGET" \
+    -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
     -artifact_prefix="$dir/artifacts/" "${seeds[@]}" >"$dir/log.txt" 2>&1 || rc=$?
   final_stat() { sed -n "s/^stat::$1: *//p" "$dir/log.txt" | tail -1; }
-  execs=$(final_stat number_of_executed_units)
-  rate=$(final_stat average_exec_per_sec)
   peak=$(final_stat peak_rss_mb)
-  last=$(grep -E '^#[0-9]+' "$dir/log.txt" | tail -1 || true)
+  if ((${#mode[@]})); then
+    # Fork mode prints no final stats: the last status line has the totals.
+    last=$(grep -E '^#[0-9]+: cov:' "$dir/log.txt" | tail -1 || true)
+    execs=$(sed -n 's/^#\([0-9]*\):.*/\1/p' <<<"$last")
+    secs=$(sed -n 's/.* time: \([0-9]*\)s.*/\1/p' <<<"$last")
+    rate=$( ((${secs:-0} > 0)) && echo $((execs / secs)) || echo "?")
+  else
+    last=$(grep -E '^#[0-9]+' "$dir/log.txt" | tail -1 || true)
+    execs=$(final_stat number_of_executed_units)
+    rate=$(final_stat average_exec_per_sec)
+  fi
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
   corp=$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")
+  upstream=0
+  if ((${#mode[@]})); then
+    mkdir -p "$dir/upstream"
+    for f in "$dir"/artifacts/oom-*; do
+      [ -e "$f" ] || continue
+      if [ "$(classify_oom "$B/activeslam_fuzz_$t" "$f")" = upstream ]; then
+        mv "$f" "$dir/upstream/"
+        upstream=$((upstream + 1))
+      fi
+    done
+    ((upstream > 0)) || rmdir "$dir/upstream"
+  fi
   found=$(find "$dir/artifacts" -type f | wc -l)
+  # Fork mode exits with the code of the last job it stopped (71: out of memory), even when
+  # told to go on past it.
+  ((upstream == 0 || rc != 71)) || rc=0
   if ((rc != 0 || found > 0)); then
     result="FAILED (exit $rc, $found input(s) in $dir/artifacts)"
     failed+=("$t")
   else
     result="ok, 0 crashes"
   fi
+  ((upstream == 0)) || result+="; $upstream MRPT out-of-memory input(s) in $dir/upstream"
   printf '%-13s %10s %8s %6s %7s %6s %9s  %s\n' "$t" "${execs:-?}" "${rate:-?}" "${cov:-?}" \
-    "${ft:-?}" "${corp:-?}" "${peak:-?}" "$result"
+    "${ft:-?}" "${corp:-?}" "${peak:--}" "$result"
   if ((MERGE)); then
-    "$B/activeslam_fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 fuzz/corpus/"$t" "$dir/corpus" \
-      >"$dir/merge.txt" 2>&1 || echo "fuzz.sh: merging into fuzz/corpus/$t failed, see $dir/merge.txt" >&2
+    "$B/activeslam_fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
+      fuzz/corpus/"$t" "$dir/corpus" >"$dir/merge.txt" 2>&1 ||
+      echo "fuzz.sh: merging into fuzz/corpus/$t failed, see $dir/merge.txt" >&2
   fi
   # The grown corpus is scratch; the log and any findings stay.
   rm -rf "$dir/corpus"
