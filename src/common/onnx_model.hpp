@@ -14,6 +14,7 @@
 
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/common/hash.hpp"
+#include "onnx_check.hpp"
 #include "yaml_reader.hpp"
 
 namespace activeslam::common {
@@ -54,8 +55,9 @@ inline std::uint64_t hash_field(MapReader& r, const std::string& key) {
   return 0;
 }
 
-/// The network at onnx_path, refused unless its bytes hash to the card's onnx_fnv1a64 and
-/// OpenCV reads it; set up for OpenCV's own CPU backend.
+/// The network at onnx_path, refused unless its bytes hash to the card's onnx_fnv1a64, its
+/// tensors hold what their dims say (check_onnx_tensors) and OpenCV reads it; set up for
+/// OpenCV's own CPU backend.
 inline cv::dnn::Net read_onnx(const std::string& onnx_path, std::uint64_t expected_fnv1a64,
                               const std::string& card_path) {
   const std::string bytes = read_bytes(onnx_path, "ONNX network named by the card");
@@ -65,6 +67,7 @@ inline cv::dnn::Net read_onnx(const std::string& onnx_path, std::uint64_t expect
                       "the network's hash " + hex64(h) + " differs from its card's " +
                           hex64(expected_fnv1a64) + " (" + card_path +
                           "): a network and card from different exports");
+  check_onnx_tensors(bytes, onnx_path);  // what OpenCV's importer would trust
   cv::dnn::Net net;
   try {
     net = cv::dnn::readNetFromONNX(bytes.data(), bytes.size());
