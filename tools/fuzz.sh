@@ -11,6 +11,7 @@
 #   --only NAME  one target (world, model_card, network, robot_config, rawlog, lcm)
 #   --merge      add the inputs that found new coverage to fuzz/corpus/NAME (minimised by
 #                libFuzzer's -merge=1); without it the committed corpus is left as it is
+#   --build-dir DIR  (default build-fuzz)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -24,7 +25,7 @@ while (($#)); do
     --only) ONLY=$2; shift 2 ;;
     --merge) MERGE=1; shift ;;
     --build-dir) B=$2; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "fuzz.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -58,27 +59,34 @@ mkdir -p "$RUN"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
-# MRPT's deserializers (not instrumented, not ours) size their arrays from counts in the file
-# before reading the elements: a few corrupt bytes of a rawlog claim gigabytes, which the
-# malloc or RSS limit stops as an out-of-memory. read_rawlog cannot check a count before MRPT
-# reads it without a parser of every MRPT class of its own (docs/hardening.md), so for the
-# rawlog target libFuzzer runs in fork mode, going on past such inputs; each is replayed and
-# counted as upstream only when MRPT made the allocation (classify_oom). Anything else is a
-# finding as in every other target.
-UPSTREAM_OOM_TARGETS=" rawlog "
+# MRPT's deserializers (not instrumented, not ours) trust the file: they size arrays from its
+# counts before reading the elements (a few corrupt bytes of a rawlog claim gigabytes, which
+# the malloc or RSS limit stops as an out-of-memory), and some dereference a null object
+# read where another type was expected (SIGSEGV). read_rawlog cannot check a count or a type
+# before MRPT reads it without a parser of every MRPT class of its own (docs/hardening.md),
+# so for the rawlog target libFuzzer runs in fork mode, going on past such inputs; each is
+# replayed and counted as upstream only when MRPT made the allocation or the faulting
+# access (classify). Anything else is a finding as in every other target.
+UPSTREAM_TARGETS=" rawlog "
 
-# Prints "upstream" when the out-of-memory input $2 of target binary $1 is allocated by MRPT:
-# the first stack of the report (the allocation that broke the malloc limit, or the largest
-# live allocation site when the RSS limit was hit) reaches a frame in libmrpt-*.so before
-# any frame of this project. Else "ours".
-classify_oom() {
+# Prints "upstream" when input $2 of target binary $1 fails inside MRPT, else "ours":
+#   out of memory: the first stack of the report (the allocation that broke the malloc
+#     limit, or the largest live allocation site when the RSS limit was hit) reaches a
+#     frame in libmrpt-*.so before any frame of this project;
+#   an AddressSanitizer report (SEGV, overflow, ...): the faulting frame, past the
+#     sanitizer's interceptors, is in libmrpt-*.so.
+# An abort (an exception escaping, UBSan) and a leak are always ours.
+classify() {
   "$1" -rss_limit_mb=2048 -malloc_limit_mb=1024 "$2" 2>&1 | awk '
-    /ERROR: libFuzzer: out-of-memory \(/ { in_report = 1; next }
-    in_report && /^ *#[0-9]+ 0x/ {
+    /ERROR: libFuzzer: out-of-memory \(/ { mode = "oom"; next }
+    /ERROR: AddressSanitizer: / && !/leak/ { mode = "asan"; next }
+    mode != "" && /^ *#[0-9]+ 0x/ {
       if ($2 == "#0" && seen) { print "ours"; exit }  # a second stack: none of the first was MRPT
       seen = 1
+      if (mode == "asan" && / in (__asan_|__interceptor_|mem(cpy|move|set|cmp)|str[a-z]*) /) next
       if ($0 ~ / in (activeslam::|LLVMFuzzerTestOneInput)/) { print "ours"; exit }
       if ($0 ~ /\(\/[^ ]*libmrpt-[a-z]+\.so/) { print "upstream"; exit }
+      if (mode == "asan") { print "ours"; exit }
     }
     END { print "ours" }' | head -1
 }
@@ -92,7 +100,7 @@ for t in "${TARGETS[@]}"; do
   seeds=("$dir/corpus")
   [ -d fuzz/regressions/"$t" ] && seeds+=(fuzz/regressions/"$t")
   mode=()
-  [[ $UPSTREAM_OOM_TARGETS == *" $t "* ]] && mode=(-fork=1 -ignore_ooms=1 -ignore_crashes=0 -ignore_timeouts=0)
+  [[ $UPSTREAM_TARGETS == *" $t "* ]] && mode=(-fork=1 -ignore_ooms=1 -ignore_crashes=1 -ignore_timeouts=0)
   rc=0
   # -timeout: one input taking longer is a hang; -rss_limit_mb and -malloc_limit_mb: a
   # parser that lets a few bytes claim gigabytes is a finding too.
@@ -118,9 +126,9 @@ for t in "${TARGETS[@]}"; do
   upstream=0
   if ((${#mode[@]})); then
     mkdir -p "$dir/upstream"
-    for f in "$dir"/artifacts/oom-*; do
+    for f in "$dir"/artifacts/oom-* "$dir"/artifacts/crash-*; do
       [ -e "$f" ] || continue
-      if [ "$(classify_oom "$B/activeslam_fuzz_$t" "$f")" = upstream ]; then
+      if [ "$(classify "$B/activeslam_fuzz_$t" "$f")" = upstream ]; then
         mv "$f" "$dir/upstream/"
         upstream=$((upstream + 1))
       fi
@@ -128,16 +136,19 @@ for t in "${TARGETS[@]}"; do
     ((upstream > 0)) || rmdir "$dir/upstream"
   fi
   found=$(find "$dir/artifacts" -type f | wc -l)
-  # Fork mode exits with the code of the last job it stopped (71: out of memory), even when
-  # told to go on past it.
-  ((upstream == 0 || rc != 71)) || rc=0
+  # Fork mode exits with the code of the last job it stopped (71: out of memory, 1: a crash),
+  # even when told to go on past it; the artifacts left over say whether any was ours.
+  ((${#mode[@]} == 0 || upstream == 0)) || rc=0
   if ((rc != 0 || found > 0)); then
     result="FAILED (exit $rc, $found input(s) in $dir/artifacts)"
     failed+=("$t")
   else
     result="ok, 0 crashes"
   fi
-  ((upstream == 0)) || result+="; $upstream MRPT out-of-memory input(s) in $dir/upstream"
+  if ((upstream > 0)); then
+    n_oom=$(find "$dir/upstream" -name 'oom-*' | wc -l)
+    result+="; upstream in MRPT: $n_oom out-of-memory, $((upstream - n_oom)) crash input(s) in $dir/upstream"
+  fi
   printf '%-13s %10s %8s %6s %7s %6s %9s  %s\n' "$t" "${execs:-?}" "${rate:-?}" "${cov:-?}" \
     "${ft:-?}" "${corp:-?}" "${peak:--}" "$result"
   if ((MERGE)); then
