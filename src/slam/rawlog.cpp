@@ -16,6 +16,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -36,8 +37,14 @@ sensors::LaserScan to_scan(const CObservation2DRangeScan& o) {
   // MRPT's own convention for scoring: beam i at -aperture/2 + i * aperture/(N-1),
   // counter-clockwise when rightToLeft.
   const double inc = n > 1 ? o.aperture / (n - 1) : 0.0;
-  s.angle_min_rad = o.rightToLeft ? -o.aperture / 2 : o.aperture / 2;
-  s.angle_increment_rad = o.rightToLeft ? inc : -inc;
+  // MRPT reads the flag as a raw byte: from a corrupt file it may hold neither 0 nor 1, and
+  // loading such a bool is undefined. Its byte is read instead, nonzero meaning true.
+  unsigned char right_to_left_byte;
+  static_assert(sizeof o.rightToLeft == 1);
+  std::memcpy(&right_to_left_byte, &o.rightToLeft, 1);
+  const bool right_to_left = right_to_left_byte != 0;
+  s.angle_min_rad = right_to_left ? -o.aperture / 2 : o.aperture / 2;
+  s.angle_increment_rad = right_to_left ? inc : -inc;
   s.range_min_m = 0.0;
   s.range_max_m = o.maxRange;
   s.ranges_m.resize(n);
@@ -79,6 +86,14 @@ Rawlog read_rawlog(const std::string& path) {
   bool have_mount = false, have_time = false;
   std::size_t objects = 0;
   auto add_scan = [&](const CObservation2DRangeScan& o) {
+    const std::string where = "object " + std::to_string(objects - 1) + ": CObservation2DRangeScan.";
+    if (!(std::isfinite(o.aperture) && o.aperture >= 0.0f))
+      throw ConfigError(path, where + "aperture", "expected a finite angle >= 0, got " + std::to_string(o.aperture));
+    if (!(std::isfinite(o.maxRange) && o.maxRange > 0.0f))
+      throw ConfigError(path, where + "maxRange", "expected a finite range > 0, got " + std::to_string(o.maxRange));
+    const mrpt::poses::CPose3D& m = o.sensorPose;
+    if (!std::isfinite(m.x() + m.y() + m.z() + m.yaw() + m.pitch() + m.roll()))
+      throw ConfigError(path, where + "sensorPose", "expected finite numbers, got " + m.asString());
     const std::int64_t t = to_utime(o.timestamp);
     if (!have_time) {
       out.first_utime = t;
