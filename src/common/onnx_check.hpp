@@ -51,23 +51,26 @@ class Walker {
   [[noreturn]] void fail(const std::string& where, const std::string& problem) const {
     throw ConfigError(path_, where, problem + " (a corrupt or hand-edited ONNX file?)");
   }
+  [[noreturn]] void malformed(const std::string& where, const std::string& problem) const {
+    fail(where, "not a well-formed ONNX file: " + problem);
+  }
 
   std::uint64_t varint(size_t& at, size_t end, const std::string& where) const {
     std::uint64_t v = 0;
     for (int shift = 0; shift < 64; shift += 7) {
-      if (at >= end) fail(where, "protobuf truncated inside a number at byte " + std::to_string(at));
+      if (at >= end) malformed(where, "protobuf truncated inside a number at byte " + std::to_string(at));
       const auto c = static_cast<unsigned char>(b_[at++]);
       v |= std::uint64_t{c & 0x7fu} << shift;
       if (!(c & 0x80)) return v;
     }
-    fail(where, "protobuf number longer than 10 bytes at byte " + std::to_string(at));
+    malformed(where, "protobuf number longer than 10 bytes at byte " + std::to_string(at));
   }
 
   // Values of a packed repeated field of the given wire type, in [at, end).
   std::uint64_t packed_count(size_t at, size_t end, int wire, const std::string& where) const {
     if (wire == 5 || wire == 1) {
       const size_t w = wire == 5 ? 4 : 8;
-      if ((end - at) % w) fail(where, "packed fixed-size values of a length not a multiple of " + std::to_string(w));
+      if ((end - at) % w) malformed(where, "packed fixed-size values of a length not a multiple of " + std::to_string(w));
       return (end - at) / w;
     }
     std::uint64_t n = 0;
@@ -85,21 +88,21 @@ class Walker {
       const std::uint64_t key = varint(at, end, where);
       const int field = static_cast<int>(key >> 3);
       const int wire = static_cast<int>(key & 7);
-      if (field == 0) fail(where, "protobuf field number 0 at byte " + std::to_string(at));
+      if (field == 0) malformed(where, "protobuf field number 0 at byte " + std::to_string(at));
       std::uint64_t value = 0;
       size_t start = at, stop = at;
       switch (wire) {
         case 0: value = varint(at, end, where); break;
         case 1: case 5: {
           const size_t w = wire == 1 ? 8 : 4;
-          if (end - at < w) fail(where, "protobuf truncated at byte " + std::to_string(at));
+          if (end - at < w) malformed(where, "protobuf truncated at byte " + std::to_string(at));
           at += w;
           break;
         }
         case 2: {
           const std::uint64_t n = varint(at, end, where);
           if (n > end - at)
-            fail(where, "protobuf field of " + std::to_string(n) + " bytes with " +
+            malformed(where, "protobuf field of " + std::to_string(n) + " bytes with " +
                             std::to_string(end - at) + " left at byte " + std::to_string(at));
           start = at;
           stop = at + static_cast<size_t>(n);
@@ -107,7 +110,7 @@ class Walker {
           break;
         }
         default:
-          fail(where, "protobuf wire type " + std::to_string(wire) + " at byte " + std::to_string(at));
+          malformed(where, "protobuf wire type " + std::to_string(wire) + " at byte " + std::to_string(at));
       }
       switch (kind) {
         case Kind::kModel:

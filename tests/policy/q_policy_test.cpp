@@ -174,7 +174,7 @@ TEST_F(BadModel, ACorruptNetworkIsAClearError) {
   const std::string card = card_.substr(0, at) + "onnx_fnv1a64: \"" + h + "\"" +
                            card_.substr(card_.find('\n', at));
   const std::string m = load(card);
-  EXPECT_NE(m.find("OpenCV cannot read the network"), std::string::npos) << m;
+  EXPECT_NE(m.find("not a well-formed ONNX file"), std::string::npos) << m;
 }
 
 TEST_F(BadModel, ACardWhoseInputSizeTheNetworkRejects) {

@@ -101,7 +101,7 @@ TEST_F(BadDepthModel, MissingHashMismatchAndCorrupt) {
   const auto at = card_.find("onnx_fnv1a64: \"");
   m = load(card_.substr(0, at) + "onnx_fnv1a64: \"" + hex64(fnv1a(garbage.data(), garbage.size())) + "\"" +
            card_.substr(card_.find('\n', at)));
-  EXPECT_NE(m.find("OpenCV cannot read the network"), std::string::npos) << m;
+  EXPECT_NE(m.find("not a well-formed ONNX file"), std::string::npos) << m;
 }
 
 TEST_F(BadDepthModel, ShapesThatDisagreeWithTheNetworkOrTheCamera) {
