@@ -31,6 +31,14 @@ inline const std::string& scratch_dir() {
     fs::create_directories(p);
     return p.string();
   }();
+  // Registered once `dir` is complete, so that it runs before `dir` is destroyed. A process
+  // that crashes leaves its folder behind, with the input that did it.
+  static const bool cleanup = (std::atexit([] {
+                                 std::error_code ignored;
+                                 std::filesystem::remove_all(dir, ignored);
+                               }),
+                               true);
+  (void)cleanup;
   return dir;
 }
 
