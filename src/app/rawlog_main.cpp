@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<double, Pose2>> gt;
   try {
     if (!slam_config.empty()) params = slam::load_rbpf_params(slam_config, params);
-    log = slam::read_rawlog(rawlog_path);
+    log = slam::read_rawlog_guarded(rawlog_path);
     if (gt_path.empty() && fs::exists(rawlog_path + ".GT.txt")) gt_path = rawlog_path + ".GT.txt";
     if (!gt_path.empty()) gt = slam::read_ground_truth_txt(gt_path);
     if (!gt_path.empty()) slam::check_ground_truth_covers(log, gt, gt_path);

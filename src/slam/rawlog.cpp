@@ -23,6 +23,12 @@
 #include <limits>
 #include <sstream>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+
 #include "activeslam/common/config_error.hpp"
 
 namespace activeslam::slam {
@@ -198,6 +204,83 @@ void check_ground_truth_covers(const Rawlog& log, const std::vector<std::pair<do
                             std::to_string(k) + " of " + std::to_string(log.steps.size()) +
                             " at " + fmt(t) + " s has none within " + fmt(max_gap_s) + " s");
   }
+}
+
+Rawlog read_rawlog_guarded(const std::string& path, std::size_t headroom_bytes) {
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  if (ec) return read_rawlog(path);  // missing or unreadable: the reader's own error
+  if (headroom_bytes == 0) headroom_bytes = std::max<std::size_t>(std::size_t{2} << 30, 100 * file_bytes);
+  long pages = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  const auto limit = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + headroom_bytes;
+
+  // The child's refusal comes back through a pipe as file, field and problem, so the parent
+  // throws the same ConfigError without reading (and allocating for) the file again.
+  int fds[2];
+  if (pipe(fds) != 0) return read_rawlog(path);
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return read_rawlog(path);
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    const rlimit rl{limit, limit};
+    setrlimit(RLIMIT_AS, &rl);
+    int code = 0;
+    std::string msg;
+    try {
+      read_rawlog(path);
+    } catch (const ConfigError& e) {
+      code = 2;
+      const std::string what = e.what();
+      const std::size_t head = e.file().size() + 2 + (e.field().empty() ? 0 : e.field().size() + 2);
+      msg = e.file() + '\0' + e.field() + '\0' + (head <= what.size() ? what.substr(head) : what);
+    } catch (const std::bad_alloc&) {
+      code = 3;
+    } catch (const std::length_error&) {
+      code = 3;
+    } catch (const std::exception& e) {
+      code = 4;
+      msg = e.what();
+    }
+    for (std::size_t off = 0; off < msg.size();) {
+      const ssize_t n = write(fds[1], msg.data() + off, msg.size() - off);
+      if (n <= 0) break;
+      off += static_cast<std::size_t>(n);
+    }
+    _exit(code);
+  }
+  close(fds[1]);
+  std::string msg;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0 || (n < 0 && errno == EINTR);)
+    if (n > 0) msg.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw ConfigError(path, "",
+                      std::string("MRPT's reader crashed on it (") + strsignal(WTERMSIG(status)) +
+                          "): a corrupt rawlog");
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 4;
+  if (code == 0) return read_rawlog(path);
+  if (code == 2) {
+    const std::size_t a = msg.find('\0'), b = a == std::string::npos ? a : msg.find('\0', a + 1);
+    if (b != std::string::npos) throw ConfigError(msg.substr(0, a), msg.substr(a + 1, b - a - 1), msg.substr(b + 1));
+  }
+  if (code == 3)
+    throw ConfigError(path, "",
+                      "reading it would take more than " + std::to_string(headroom_bytes >> 20) +
+                          " MiB: a count in the file is corrupt");
+  throw ConfigError(path, "", "MRPT's reader failed on it: " + (msg.empty() ? std::string("no reason given") : msg));
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 
+#include "activeslam/common/config_error.hpp"
 #include "activeslam/sim/route.hpp"
 #include "activeslam/sim/simulator.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -154,6 +155,42 @@ TEST(SimulatedRawlog, ReadsBackTheSameRangesAlongTheSameDirectionsTimesAndOdomet
   }
   EXPECT_GT(invalid, 0);
   fs::remove(path);
+}
+
+TEST(GuardedRawlog, ReadsWhatTheReaderReadsAndTurnsMrptCrashesAndHugeAllocationsIntoErrors) {
+  const std::string path = temp_path("guarded.rawlog");
+  slam::write_rawlog(path, drive(four_static(), {{1.0, 0.3}}), {});
+  const slam::Rawlog plain = slam::read_rawlog(path), guarded = slam::read_rawlog_guarded(path);
+  ASSERT_GE(plain.steps.size(), 3u);
+  ASSERT_EQ(guarded.steps.size(), plain.steps.size());
+  EXPECT_EQ(guarded.steps.back().scan.ranges_m, plain.steps.back().scan.ranges_m);
+  EXPECT_EQ(guarded.first_utime, plain.first_utime);
+  // Inputs the rawlog fuzz target found: MRPT dereferences null on the first two (SIGSEGV in
+  // this very process with read_rawlog) and asks for gigabytes on the third.
+  const fs::path upstream = fs::path(ACTIVESLAM_FUZZ_DIR) / "upstream" / "rawlog";
+  for (const char* name : {"segv-action_collection_null_action.rawlog", "segv-robot_movement_null_pdf.rawlog"}) {
+    const std::string bad = (upstream / name).string();
+    try {
+      slam::read_rawlog_guarded(bad);
+      ADD_FAILURE() << name << " was read";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), bad);
+      EXPECT_NE(std::string(e.what()).find("crashed"), std::string::npos) << e.what();
+    }
+  }
+  // MRPT turns the failed allocation inside the child's limit into its own exception: the
+  // reader's refusal, as read_rawlog gives it without a limit after gigabytes.
+  const std::string huge = (upstream / "oom-range_scan_count.rawlog").string();
+  try {
+    slam::read_rawlog_guarded(huge, std::size_t{256} << 20);
+    ADD_FAILURE() << "the out-of-memory input was read";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), huge);
+    EXPECT_NE(std::string(e.what()).find("truncated or corrupt rawlog"), std::string::npos) << e.what();
+  }
+  // A refusal of the reader's own comes through as it is.
+  const std::string none = temp_path("none.rawlog");
+  EXPECT_EQ(error_of([&] { slam::read_rawlog_guarded(none); }), error_of([&] { slam::read_rawlog(none); }));
 }
 
 TEST(SimulatedRawlog, AZeroFirstTimestampOrAnUnwritablePathIsAnError) {

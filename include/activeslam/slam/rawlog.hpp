@@ -2,6 +2,7 @@
 // MRPT rawlog datasets, read into the plain structs the SLAM component takes, so that the
 // same component runs on real robot data recorded by others.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,6 +30,14 @@ struct Rawlog {
 /// Reads a rawlog (plain or gzip). Throws ConfigError naming the file when it is missing,
 /// truncated, holds no 2D laser scans, or is not a rawlog.
 Rawlog read_rawlog(const std::string& path);
+
+/// read_rawlog, first tried in a child process, for files from outside: MRPT's deserializers
+/// trust the counts and types a file gives, so a corrupt rawlog can make them dereference
+/// null or allocate gigabytes. The child reads with its address space limited to what it had
+/// plus `headroom_bytes` (0: 2 GiB or 100 times the file's size, the larger). A child killed
+/// by a signal or out of memory is a ConfigError naming the file; a child's ConfigError is
+/// thrown here as it was. Only a file the child read is read again here.
+Rawlog read_rawlog_guarded(const std::string& path, std::size_t headroom_bytes = 0);
 
 /// Reads a ground-truth file of "timestamp_s x y yaw" lines (MRPT's *.GT.txt; '#' and '%'
 /// lines are comments). Throws ConfigError naming the file and line for a missing file, a
