@@ -25,6 +25,19 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn highgui)
 
 add_compile_options(-Wall -Wextra)
 
+# AddressSanitizer and UndefinedBehaviorSanitizer for every target (tools/build.sh --sanitize
+# builds build-asan/ with it; tools/test.sh runs the unit and cli tests there). -O1 keeps the
+# sanitized tests fast enough to run on every CI pass while the stack traces stay readable.
+# The vptr check is off: gcc 12's UBSan reports a false "member call on address which does
+# not point to an object of type" on calls through pointers to member functions, which LCM's
+# own lcm-cpp-impl.hpp makes for every subscription handler.
+option(ACTIVESLAM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(ACTIVESLAM_SANITIZE)
+  set(ACTIVESLAM_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
+  add_compile_options(${ACTIVESLAM_SANITIZE_FLAGS} -O1 -g)
+  add_link_options(${ACTIVESLAM_SANITIZE_FLAGS})
+endif()
+
 # --- LCM 1.3.1: no CMake config, and lcm.pc needs glib, so find the pieces directly ------
 find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
 find_library(LCM_LIBRARY lcm REQUIRED)

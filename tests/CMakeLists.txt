@@ -194,5 +194,8 @@ foreach(t ${all_tests})
     set_property(TEST ${t} APPEND PROPERTY LABELS cli)
   endif()
 endforeach()
-set_property(TEST python.train_smoke slam.rawlog.telecom bus.multiprocess.four_static
+set_property(TEST slam.rawlog.telecom bus.multiprocess.four_static
   bus.multiprocess.dynamic robot.udpm cli.eval APPEND PROPERTY LABELS slow)
+if(ACTIVESLAM_BUILD_PYTHON)
+  set_property(TEST python.train_smoke APPEND PROPERTY LABELS slow)
+endif()
