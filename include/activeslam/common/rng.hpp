@@ -43,8 +43,10 @@ class Rng {
 
   /// Uniform integer in [lo, hi], both inclusive.
   int uniform_int(int lo, int hi) {
+    // The sum is taken in 64 bits: an offset past INT_MAX (a span wider than half the int
+    // range) would overflow int on the way to a result that itself fits.
     const auto span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo + 1);
-    return lo + static_cast<int>(engine_() % span);
+    return static_cast<int>(lo + static_cast<std::int64_t>(engine_() % span));
   }
 
   /// Standard normal sample (Box-Muller; the second value of each pair is kept).
