@@ -99,6 +99,10 @@ set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.l
 # FastSLAM on MRPT's real-robot dataset.
 add_test(NAME slam.rawlog.telecom COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/rawlog_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 300)
+if(ACTIVESLAM_SANITIZE)
+  # About 40x Release under ASan and UBSan: 240 s on two busy cores.
+  set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 900)
+endif()
 # A short simulated rawlog read back by activeslam_rawlog and by MRPT's rawlog-edit.
 add_test(NAME slam.simlog COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/simlog_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(slam.simlog PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL")
