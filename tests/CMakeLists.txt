@@ -103,6 +103,10 @@ set_tests_properties(bus.multiprocess.four_static bus.multiprocess.dynamic bus.l
 # FastSLAM on MRPT's real-robot dataset.
 add_test(NAME slam.rawlog.telecom COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/rawlog_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 300)
+if(ACTIVESLAM_SANITIZE)
+  # About 40x Release under ASan and UBSan: 240 s on two busy cores.
+  set_tests_properties(slam.rawlog.telecom PROPERTIES TIMEOUT 900)
+endif()
 # A short simulated rawlog read back by activeslam_rawlog and by MRPT's rawlog-edit.
 add_test(NAME slam.simlog COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slam/simlog_cli_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(slam.simlog PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL")
@@ -198,8 +202,11 @@ foreach(t ${all_tests})
     set_property(TEST ${t} APPEND PROPERTY LABELS cli)
   endif()
 endforeach()
-set_property(TEST python.train_smoke slam.rawlog.telecom bus.multiprocess.four_static
+set_property(TEST slam.rawlog.telecom bus.multiprocess.four_static
   bus.multiprocess.dynamic robot.udpm robot.faults cli.eval APPEND PROPERTY LABELS slow)
+if(ACTIVESLAM_BUILD_PYTHON)
+  set_property(TEST python.train_smoke APPEND PROPERTY LABELS slow)
+endif()
 
 # Scripted drivers for activeslam_robot that measure what comes back (the fault test and
 # tools/robot_deadlines.sh).
