@@ -113,6 +113,8 @@ activeslam_module(report DEPS bus sim slam common
 activeslam_module(node DEPS report bus nav sim slam sensors common
   SOURCES src/node/sim_node.cpp src/node/nav_node.cpp src/node/episode.cpp src/node/robot_config.cpp
           src/node/robot_controller.cpp
+          src/node/soak.cpp
+  PUBLIC_EXTERNAL nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)
 activeslam_module(training DEPS sim policy sensors common
   SOURCES src/training/training_env.cpp src/training/camera_frames.cpp)
@@ -155,6 +157,9 @@ target_link_libraries(activeslam_eval PRIVATE activeslam_app nlohmann_json::nloh
 
 add_executable(activeslam_replay src/app/replay_main.cpp)
 target_link_libraries(activeslam_replay PRIVATE activeslam_app)
+
+add_executable(activeslam_soak src/app/soak_main.cpp)
+target_link_libraries(activeslam_soak PRIVATE activeslam_app nlohmann_json::nlohmann_json)
 
 # Python binding for training (pybind11 from Debian, against Debian's python3).
 option(ACTIVESLAM_BUILD_PYTHON "Build the Python binding activeslam_py" ON)
