@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
+#include <sys/resource.h>
 
 #include "activeslam/common/rng.hpp"
 #include "activeslam/nav/planner.hpp"
@@ -21,6 +22,14 @@ std::uint64_t status_kib(const std::string& key) {
     if (line.compare(0, key.size(), key) == 0 && line.size() > key.size() && line[key.size()] == ':')
       return std::stoull(line.substr(key.size() + 1)) * 1024;
   return 0;
+}
+
+// User and system CPU time of the process so far: the rate on a shared machine.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double mib(std::uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
@@ -104,6 +113,7 @@ SoakResult Soak::run(const SoakObserver& observer) const {
   if (params_.steps == 0) throw std::invalid_argument("soak: steps must be positive");
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
+  const double cpu0 = cpu_seconds();
   const auto elapsed = [&t0] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   SoakResult out;
   const auto sample = [&](const std::string& at) {
@@ -159,6 +169,7 @@ SoakResult Soak::run(const SoakObserver& observer) const {
     if (observer) observer(out.episodes.back(), out.steps);
   }
   out.wall_s = elapsed();
+  out.cpu_s = cpu_seconds() - cpu0;
   sample("end");
   // The middle is the regular sample nearest half the steps run (a run the wall-clock limit
   // stopped has its middle where it really was); with none, the end stands for it.
@@ -247,6 +258,8 @@ nlohmann::json to_json(const SoakResult& r, const SoakParams& p, const nlohmann:
   j["episodes"] = r.episodes.size();
   j["wall_time_s"] = r.wall_s;
   j["steps_per_s"] = r.wall_s > 0 ? static_cast<double>(r.steps) / r.wall_s : 0.0;
+  j["cpu_time_s"] = r.cpu_s;
+  j["steps_per_cpu_s"] = r.cpu_s > 0 ? static_cast<double>(r.steps) / r.cpu_s : 0.0;
   j["rss_samples"] = samples;
   j["rss_start_mib"] = find("start");
   j["rss_middle_mib"] = find("middle");

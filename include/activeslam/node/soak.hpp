@@ -83,6 +83,7 @@ struct SoakResult {
   std::string stack;  ///< what ran: estimator, particles, planner mode
   std::uint64_t steps = 0;
   double wall_s = 0.0;
+  double cpu_s = 0.0;  ///< the process's CPU time over the run (the rate on a shared machine)
   bool stopped_by_wall_limit = false;
   std::vector<RssSample> rss;
   std::vector<SoakEpisode> episodes;
