@@ -29,6 +29,7 @@ add_executable(activeslam_tests
   node/nav_node_test.cpp
   node/robot_controller_test.cpp
   node/robot_config_test.cpp
+  node/soak_test.cpp
   bus/bus_test.cpp
   slam/dead_reckoning_test.cpp
   slam/rbpf_slam_test.cpp
@@ -67,6 +68,7 @@ add_test(NAME cli.eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/eval_test.sh
   $<TARGET_FILE:activeslam_eval> $<TARGET_FILE:activeslam_run> ${PROJECT_SOURCE_DIR}/worlds)
 add_test(NAME cli.eval.suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/suite_test.sh
   $<TARGET_FILE:activeslam_eval> ${PROJECT_SOURCE_DIR}/worlds)
+add_test(NAME cli.soak COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/soak_test.sh $<TARGET_FILE:activeslam_soak>)
 add_test(NAME cli.run.default_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/default_mode_test.sh
   $<TARGET_FILE:activeslam_run>)
 add_test(NAME cli.run.view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/view_test.sh $<TARGET_FILE:activeslam_run>)
@@ -120,6 +122,7 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.import COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_import.py)
   set_tests_properties(python.import PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
+  add_test(NAME python.soak_vecenv COMMAND ${PROJECT_SOURCE_DIR}/tools/soak_vecenv_test.sh ${CMAKE_BINARY_DIR})
   # Train (dqn, ddqn, d3qn), resume, export and run in C++: the learning pipeline, small.
   add_test(NAME python.train_smoke COMMAND ${PROJECT_SOURCE_DIR}/tools/smoke_test.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(python.train_smoke PROPERTIES TIMEOUT 300)
