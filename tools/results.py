@@ -18,6 +18,8 @@ Reads (paths relative to the repository root):
   results/slam_vs_mrpt_validation.json  the same on the seed-2 logs (--logs), by hand
   results/bench.json                  Google Benchmark's JSON (aggregates; the medians are shown)
   results/parity.json                 OpenCV DNN against PyTorch on each model's reference
+  results/soak.json                   activeslam_soak (tools/soak.sh): the full stack's soak
+  results/soak_vecenv.json            tools/soak_vecenv.py (tools/soak.sh): the training VecEnv's
   models/*.yaml                       the model cards: training, export and evaluation
 """
 from __future__ import annotations
@@ -651,6 +653,68 @@ def pipeline(root):
         "",
     ]
 
+def wall_text(s):
+    return f"{sig(s)} s ({s / 60:.0f} min)" if s >= 60 else f"{sig(s)} s"
+
+
+def soak(root):
+    """The soak benchmark (tools/soak.sh): resident memory over a long run of the full stack and
+    of the training VecEnv, and the SLAM grids against their worlds; nothing measured yet says so."""
+    runs = [("full stack", "results/soak.json"), ("training VecEnv", "results/soak_vecenv.json")]
+    head = ["## Soak", ""]
+    if not any(os.path.exists(os.path.join(root, rel)) for _, rel in runs):
+        return head + ["`bash tools/soak.sh` has not run on this tree yet (it writes "
+                       "`results/soak.json` and `results/soak_vecenv.json`).", ""]
+    rows, notes = [], []
+    for name, rel in runs:
+        if not os.path.exists(os.path.join(root, rel)):
+            rows.append(f"| {name} | not run | | | | | | | |")
+            continue
+        j = need(read_json(root, rel), rel, "commit", "machine", "steps", "steps_requested",
+                 "wall_time_s", "steps_per_s", "rss_start_mib", "rss_middle_mib", "rss_end_mib",
+                 "bars", "step", "stack")
+        bar = need(j["bars"], rel, "rss_flat")["rss_flat"]
+        ran = f"{j['steps']:,}" + ("" if j["steps"] >= j["steps_requested"]
+                                   else f" of {j['steps_requested']:,}")
+        cpu = (f"{sig(j['steps_per_cpu_s'])}" if j.get("steps_per_cpu_s") else "–")
+        rows.append(f"| {name} | {ran} | {wall_text(j['wall_time_s'])} | {sig(j['steps_per_s'])} | {cpu} | "
+                    f"{fixed(j['rss_start_mib'], 1)} / {fixed(j['rss_middle_mib'], 1)} / "
+                    f"{fixed(j['rss_end_mib'], 1)} | {fixed(j['rss_peak_mib'], 1)} | "
+                    f"{100 * bar['value_fraction']:+.1f}% | {'pass' if bar['pass'] else 'FAIL'} |")
+        notes.append(f"The {name} (`{rel}`, commit `{j['commit']}`, {j['machine']}): {j['stack']}; "
+                     f"a step is {j['step']}.")
+        if j["steps"] < j["steps_requested"]:
+            notes.append(f"The {name} soak stopped at its wall-clock budget "
+                         f"({wall_text(j.get('max_wall_s') or j['wall_time_s'])}) after {j['steps']:,} "
+                         f"of the {j['steps_requested']:,} steps asked for.")
+        if "grid_within_world" in j["bars"]:
+            g, a = j["bars"]["grid_within_world"], j["bars"]["allocated_grid_within_world"]
+            w = j.get("widest_mapped", {})
+            notes.append(
+                f"Its SLAM grids over {j['episodes']:,} episodes: the mapped cells (free or occupied) "
+                f"reach at most {fixed(g['max_mapped_over_world'], 2)}x the side of their world "
+                f"(every episode's inside its world's extent, walls included, within "
+                f"{fixed(g['tolerance_m'], 2)} m: {'pass' if g['pass'] else 'FAIL'}"
+                + (f"; the widest, {fixed(w['mapped_side_m'], 2)} m in {fixed(w['world_side_m'], 2)} m, "
+                   f"in `{w['world']}`" if w else "") + "). "
+                f"The grid the filter allocates is larger, at most {fixed(a['max_allocated_over_world'], 2)}x "
+                f"its world's side ({'pass' if a['pass'] else 'FAIL'} for no larger than the world): it "
+                f"starts as a 10 m square round the start and grows by MRPT's 4 m margin each side it "
+                f"grows; the largest was {fixed(j['grid_max_side_m'], 2)} m ({j['grid_max_side_cells']} "
+                f"cells) against a largest world of {fixed(j['world_max_side_m'], 2)} m.")
+    return head + [
+        "`bash tools/soak.sh`: each soak alone on one pinned core (`taskset -c 0`), resident memory "
+        "(VmRSS) sampled between episodes at the start, every 10,000 steps, nearest the middle and "
+        "at the end; the bar is resident memory within 5% from the middle to the end.",
+        "",
+        "| soak | steps | wall time | steps/s | steps/CPU-s | RSS start / middle / end, MiB | "
+        "peak, MiB | middle to end | bar |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        *[x for n in notes for x in (n, "")],
+    ]
+
 
 def footer():
     return [
@@ -680,7 +744,7 @@ def wrap(lines, width=100):
 
 
 def render(root):
-    lines = stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + camera(root) + models(root) + pipeline(root) + bench(root) + footer()
+    lines = stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + camera(root) + models(root) + pipeline(root) + bench(root) + soak(root) + footer()
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
 
