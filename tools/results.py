@@ -703,9 +703,11 @@ def soak(root):
                 f"grows; the largest was {fixed(j['grid_max_side_m'], 2)} m ({j['grid_max_side_cells']} "
                 f"cells) against a largest world of {fixed(j['world_max_side_m'], 2)} m.")
     return head + [
-        "`bash tools/soak.sh`: each soak alone on one pinned core (`taskset -c 0`), resident memory "
-        "(VmRSS) sampled between episodes at the start, every 10,000 steps, nearest the middle and "
-        "at the end; the bar is resident memory within 5% from the middle to the end.",
+        "`bash tools/soak.sh` runs each soak on one pinned core (`taskset -c 0`). Resident memory "
+        "(VmRSS) is sampled at the start, every 10,000 steps (between episodes, for the full "
+        "stack), at the sample nearest the middle and at the end; the bar is resident memory "
+        "within 5% from the middle to the end. Steps/CPU-s counts the process's own CPU time, "
+        "which does not depend on what else the machine runs; steps/s does.",
         "",
         "| soak | steps | wall time | steps/s | steps/CPU-s | RSS start / middle / end, MiB | "
         "peak, MiB | middle to end | bar |",
