@@ -20,6 +20,7 @@ Reads (paths relative to the repository root):
   results/parity.json                 OpenCV DNN against PyTorch on each model's reference
   results/soak.json                   activeslam_soak (tools/soak.sh): the full stack's soak
   results/soak_vecenv.json            tools/soak_vecenv.py (tools/soak.sh): the training VecEnv's
+  results/soak_vecenv_mix.json        the same on the generator's mix layout (shown when present)
   models/*.yaml                       the model cards: training, export and evaluation
 """
 from __future__ import annotations
@@ -661,6 +662,9 @@ def soak(root):
     """The soak benchmark (tools/soak.sh): resident memory over a long run of the full stack and
     of the training VecEnv, and the SLAM grids against their worlds; nothing measured yet says so."""
     runs = [("full stack", "results/soak.json"), ("training VecEnv", "results/soak_vecenv.json")]
+    mix = "results/soak_vecenv_mix.json"  # the VecEnv on every layout of the generator
+    if os.path.exists(os.path.join(root, mix)):
+        runs.append(("training VecEnv, mix layout", mix))
     head = ["## Soak", ""]
     if not any(os.path.exists(os.path.join(root, rel)) for _, rel in runs):
         return head + ["`bash tools/soak.sh` has not run on this tree yet (it writes "
@@ -681,8 +685,11 @@ def soak(root):
                     f"{fixed(j['rss_start_mib'], 1)} / {fixed(j['rss_middle_mib'], 1)} / "
                     f"{fixed(j['rss_end_mib'], 1)} | {fixed(j['rss_peak_mib'], 1)} | "
                     f"{100 * bar['value_fraction']:+.1f}% | {'pass' if bar['pass'] else 'FAIL'} |")
+        worlds = j.get("random_world")
         notes.append(f"The {name} (`{rel}`, commit `{j['commit']}`, {j['machine']}): {j['stack']}; "
-                     f"a step is {j['step']}.")
+                     f"a step is {j['step']}."
+                     + (f" Random worlds: layout {worlds.get('layout', 'room (training)')}, "
+                        f"{j['episodes']:,} episodes." if worlds is not None else ""))
         if j["steps"] < j["steps_requested"]:
             notes.append(f"The {name} soak stopped at its wall-clock budget "
                          f"({wall_text(j.get('max_wall_s') or j['wall_time_s'])}) after {j['steps']:,} "

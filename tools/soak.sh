@@ -3,9 +3,10 @@
 # over the paper worlds, worlds/benchmark and random worlds) and tools/soak_vecenv.py (the
 # training VecEnv with random actions), each for 10^6 steps on one pinned core, one after the
 # other; then docs/results.md is rendered from the jsons. A benchmark, not a test (ctest runs
-# both for a few hundred steps: cli.soak, python.soak_vecenv).
+# both briefly: cli.soak 300 steps, python.soak_vecenv 4000).
 #   bash tools/soak.sh [--steps N] [--vecenv-steps N] [--max-wall-s S] [--seed N] [--only full|vecenv]
-# Writes results/soak.json and results/soak_vecenv.json, stamped with the commit and machine.
+# Writes results/soak.json, results/soak_vecenv.json (training's worlds) and
+# results/soak_vecenv_mix.json (every layout of the generator), stamped with the commit and machine.
 # --max-wall-s: the full-stack soak starts no episode after S seconds and reports the steps
 # it made. ACTIVESLAM_BUILD_DIR picks the build folder (default build/).
 set -euo pipefail
@@ -38,6 +39,9 @@ fi
 if [ "$only" != full ]; then
   ACTIVESLAM_BUILD_DIR=$BUILD nice taskset -c 0 .venv/bin/python tools/soak_vecenv.py \
       --steps "$vecenv_steps" --seed "$seed" --out results/soak_vecenv.json \
+      --commit "$commit" --machine "$machine"
+  ACTIVESLAM_BUILD_DIR=$BUILD nice taskset -c 0 .venv/bin/python tools/soak_vecenv.py \
+      --steps "$vecenv_steps" --seed "$seed" --layout mix --out results/soak_vecenv_mix.json \
       --commit "$commit" --machine "$machine"
 fi
 bash tools/results.sh render
