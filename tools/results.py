@@ -691,17 +691,24 @@ def soak(root):
                      + (f" Random worlds: layout {worlds.get('layout', 'room (training)')}, "
                         f"{j['episodes']:,} episodes." if worlds is not None else ""))
         if j["steps"] < j["steps_requested"]:
-            notes.append(f"The {name} soak stopped at its wall-clock budget "
-                         f"({wall_text(j.get('max_wall_s') or j['wall_time_s'])}) after {j['steps']:,} "
+            notes.append(f"The {name} soak stopped at its wall-clock budget of "
+                         f"{wall_text(j.get('max_wall_s') or j['wall_time_s'])}, after {j['steps']:,} "
                          f"of the {j['steps_requested']:,} steps asked for.")
         if "grid_within_world" in j["bars"]:
             g, a = j["bars"]["grid_within_world"], j["bars"]["allocated_grid_within_world"]
             w = j.get("widest_mapped", {})
+            def beyond(e):  # how far the mapped cells reach out of the world's extent, m
+                m, x = e["mapped_extent"], e["world_extent"]
+                return max(x["min_x_m"] - m["min_x_m"], x["min_y_m"] - m["min_y_m"],
+                           m["max_x_m"] - x["max_x_m"], m["max_y_m"] - x["max_y_m"])
+            out = [beyond(e) for e in j["per_episode"] if "mapped_extent" in e]
+            out = [d for d in out if d > g["tolerance_m"]]
             notes.append(
                 f"Its SLAM grids over {j['episodes']:,} episodes: the mapped cells (free or occupied) "
                 f"reach at most {fixed(g['max_mapped_over_world'], 2)}x the side of their world "
                 f"(every episode's inside its world's extent, walls included, within "
                 f"{fixed(g['tolerance_m'], 2)} m: {'pass' if g['pass'] else 'FAIL'}"
+                + (f", {len(out)} episodes reach out by up to {fixed(max(out), 2)} m" if out else "")
                 + (f"; the widest, {fixed(w['mapped_side_m'], 2)} m in {fixed(w['world_side_m'], 2)} m, "
                    f"in `{w['world']}`" if w else "") + "). "
                 f"The grid the filter allocates is larger, at most {fixed(a['max_allocated_over_world'], 2)}x "
