@@ -93,6 +93,12 @@ class Probe {
     ph.until = [this] { return moving(); };
     run(ph);
   }
+  /// A scenario's start: moving, then 2 s more of normal driving, so there is a map and a
+  /// trajectory for the fault to lose.
+  void warm_up() {
+    until_moving();
+    run(for_s(2));
+  }
 
   /// Runs a phase; returns the monotonic time of its first SCAN (or its start).
   std::int64_t run(const Phase& ph) {
@@ -224,7 +230,7 @@ using Event = activeslam::episode_event_t;
 
 nlohmann::json timing(Probe& p, double control_period_ms, double seconds) {
   nlohmann::json j;
-  p.until_moving();
+  p.warm_up();
   j["moving_before_test"] = p.moving();
   const std::size_t before = p.cmd_count();
   const std::int64_t a = steady_us();
@@ -285,7 +291,7 @@ int main(int argc, char** argv) {
     if (scenario == "timing") {
       j.update(timing(p, 1000.0 / control_rate_hz, seconds));
     } else if (scenario == "clock_jumps") {
-      p.until_moving();
+      p.warm_up();
       j["moving_before"] = p.moving();
       const std::size_t before = p.cmd_count();
       const std::int64_t a = steady_us();
@@ -302,7 +308,7 @@ int main(int argc, char** argv) {
       j["all_finite"] = finite;
       j["moving_after"] = p.moving();
     } else if (scenario == "garbage") {
-      p.until_moving();
+      p.warm_up();
       const std::size_t before = p.cmd_count();
       const std::int64_t a = steady_us();
       Probe::Phase ph = Probe::for_s(seconds);
@@ -316,7 +322,7 @@ int main(int argc, char** argv) {
       j["period_jitter_ms"] = {{"n", jit.size()}, {"median", percentile(jit, 0.5)}, {"p99", percentile(jit, 0.99)}};
       j["moving_after"] = p.moving();
     } else {  // scan_only
-      p.until_moving();
+      p.warm_up();
       j["moving_before"] = p.moving();
       const std::int64_t a = steady_us();
       Probe::Phase ph = Probe::for_s(3);
