@@ -246,9 +246,8 @@ nlohmann::json timing(Probe& p, double control_period_ms, double seconds) {
   // An obstacle 0.25 m from the lidar: 0.07 m from the footprint, inside the stop distance.
   const std::int64_t obstacle = steady_us();
   const std::int64_t stopped_at = [&] {
-    Probe::Phase ph = Probe::for_s(2);
+    Probe::Phase ph = Probe::for_s(1);  // the whole second: the EVENT follows the stop
     ph.ahead_m = 0.25f;
-    ph.until = [&] { return !p.moving(); };
     const std::int64_t first = p.run(ph);
     return p.first_cmd_after(first, [](const Cmd& c) { return c.v_mps <= 0.0; }) - first;
   }();
