@@ -165,6 +165,12 @@ TEST(GuardedRawlog, ReadsWhatTheReaderReadsAndTurnsMrptCrashesAndHugeAllocations
   ASSERT_EQ(guarded.steps.size(), plain.steps.size());
   EXPECT_EQ(guarded.steps.back().scan.ranges_m, plain.steps.back().scan.ranges_m);
   EXPECT_EQ(guarded.first_utime, plain.first_utime);
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer the child's SIGSEGV and failed allocation are ASan's to report (a
+  // report file and exit 86, by design of the sanitized run), not a signal or bad_alloc the
+  // guard could see; the normal build runs the rest of this test.
+  GTEST_SKIP() << "MRPT's crashes in the child are AddressSanitizer's to report in this build";
+#endif
   // Inputs the rawlog fuzz target found: MRPT dereferences null on the first two (SIGSEGV in
   // this very process with read_rawlog) and asks for gigabytes on the third.
   const fs::path upstream = fs::path(ACTIVESLAM_FUZZ_DIR) / "upstream" / "rawlog";
