@@ -106,7 +106,7 @@ activeslam_module(sim DEPS sensors common
   PRIVATE box2d::box2d yaml-cpp)
 activeslam_module(slam DEPS sensors common
   SOURCES src/slam/dead_reckoning.cpp src/slam/rbpf_slam.cpp src/slam/rawlog.cpp
-          src/slam/scan_noise.cpp
+          src/slam/scan_noise.cpp src/slam/grid_insertion.cpp
   PRIVATE mrpt::slam Eigen3::Eigen yaml-cpp)
 activeslam_module(policy DEPS sensors common
   SOURCES src/policy/observation.cpp src/policy/actions.cpp src/policy/q_policy.cpp

@@ -35,8 +35,10 @@ add_executable(activeslam_tests
   slam/rbpf_slam_test.cpp
   slam/rbpf_robustness_test.cpp
   slam/simlog_test.cpp
+  slam/grid_insertion_test.cpp
 )
-target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main)
+target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main
+  mrpt::slam)  # mrpt: grid_insertion_test holds the slam module's insertion to MRPT's own
 target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"

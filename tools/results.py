@@ -739,10 +739,10 @@ def soak(root):
                 + (f", {len(out)} episodes reach out by up to {fixed(max(out), 2)} m" if out else "")
                 + (f"; the widest, {fixed(w['mapped_side_m'], 2)} m in {fixed(w['world_side_m'], 2)} m, "
                    f"in `{w['world']}`" if w else "") + "). "
-                f"The grid the filter allocates is larger, at most {fixed(a['max_allocated_over_world'], 2)}x "
-                f"its world's side ({'pass' if a['pass'] else 'FAIL'} for no larger than the world): it "
-                f"starts as a 10 m square round the start and grows by MRPT's 4 m margin each side it "
-                f"grows; the largest was {fixed(j['grid_max_side_m'], 2)} m ({j['grid_max_side_cells']} "
+                f"The grid the filter allocates reaches at most {fixed(a['max_allocated_over_world'], 2)}x "
+                f"its world's side (every episode's inside its world's extent within "
+                f"{fixed(a.get('tolerance_m', g['tolerance_m']), 2)} m: {'pass' if a['pass'] else 'FAIL'}); "
+                f"the largest was {fixed(j['grid_max_side_m'], 2)} m ({j['grid_max_side_cells']} "
                 f"cells) against a largest world of {fixed(j['world_max_side_m'], 2)} m.")
     return head + [
         "`bash tools/soak.sh` runs each soak on one pinned core (`taskset -c 0`). Resident memory "

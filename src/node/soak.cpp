@@ -202,8 +202,7 @@ SoakResult Soak::run(const SoakObserver& observer) const {
     out.mapped_within_world = out.mapped_within_world &&
                               inside(e.mapped_extent, e.world_extent, params_.mapped_tolerance_m);
     out.allocated_within_world = out.allocated_within_world &&
-                                 e.grid_extent.side_x_m() <= e.world_extent.side_x_m() &&
-                                 e.grid_extent.side_y_m() <= e.world_extent.side_y_m();
+                                 inside(e.grid_extent, e.world_extent, params_.mapped_tolerance_m);
   }
   return out;
 }
@@ -285,7 +284,8 @@ nlohmann::json to_json(const SoakResult& r, const SoakParams& p, const nlohmann:
                              {"tolerance_m", p.mapped_tolerance_m},
                              {"max_mapped_over_world", r.max_mapped_over_world},
                              {"pass", r.mapped_within_world}}},
-      {"allocated_grid_within_world", {{"what", "every episode's allocated grid no larger than its world"},
+      {"allocated_grid_within_world", {{"what", "every episode's allocated grid inside its world's extent"},
+                                       {"tolerance_m", p.mapped_tolerance_m},
                                        {"max_allocated_over_world", r.max_allocated_over_world},
                                        {"pass", r.allocated_within_world}}}};
   j["per_episode"] = episodes;

@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "../common/yaml_reader.hpp"
+#include "grid_insertion.hpp"
 #include "activeslam/slam/scan_noise.hpp"
 
 namespace activeslam::slam {
@@ -37,6 +38,9 @@ namespace {
 // So the filter gets a scan laid out for scoring, and the grids get the same ranges laid out
 // for insertion, inserted by us (the filter's own insertion is disabled).
 enum class Layout { kScoring, kInsertion };
+
+// A grid grows to its scans' ray ends plus this many cells (insert_scan_tight).
+constexpr int kGrowCells = 1;
 
 CObservation2DRangeScan::Ptr to_mrpt(const sensors::LaserScan& s, const Pose2& X_RL,
                                      Layout layout, double range_max_m) {
@@ -230,11 +234,12 @@ void RbpfSlam::Impl::build_filter() {
 
   COccupancyGridMap2D::TMapDefinition g;
   g.resolution = static_cast<float>(p.resolution_m);
-  g.min_x = static_cast<float>(X_FR0.x - 5.0);
-  g.max_x = static_cast<float>(X_FR0.x + 5.0);
-  g.min_y = static_cast<float>(X_FR0.y - 5.0);
-  g.max_y = static_cast<float>(X_FR0.y + 5.0);
-  g.insertionOpts.maxDistanceInsertion = 0.0f;  // the filter's own insertion: off (see above)
+  // A grid starts as the square metre round the start; the scans grow it (insert_scan_tight).
+  g.min_x = static_cast<float>(X_FR0.x - 0.5);
+  g.max_x = static_cast<float>(X_FR0.x + 0.5);
+  g.min_y = static_cast<float>(X_FR0.y - 0.5);
+  g.max_y = static_cast<float>(X_FR0.y + 0.5);
+  g.genericMapParams.enableObservationInsertion = false;  // we insert (see Layout)
   g.insertionOpts.maxOccupancyUpdateCertainty = static_cast<float>(p.max_occupancy_certainty);
   g.insertionOpts.considerInvalidRangesAsFreeSpace = false;
   g.likelihoodOpts.likelihoodMethod = COccupancyGridMap2D::lmLikelihoodField_Thrun;
@@ -419,12 +424,10 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   // Is the scan usable?
   const int n = static_cast<int>(scan.ranges_m.size());
   int valid = 0, valid_sampled = 0, sampled = 0;
-  float farthest_m = 0.0f;  // the farthest return that insertion will take
   for (int i = 0; i < n; ++i) {
     const float r = scan.ranges_m[static_cast<size_t>(i)];
     const bool ok = std::isfinite(r) && r >= scan.range_min_m && r <= scan.range_max_m;
     valid += ok;
-    if (ok && r <= I.p.max_insert_distance_m) farthest_m = std::max(farthest_m, r);
     // The likelihood field reads every lf_decimation-th beam only (from MRPT's first beam);
     // a scan valid elsewhere but not there leaves every particle without a likelihood, and
     // the weights fall apart.
@@ -511,28 +514,13 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
   if (I.builder->m_statsLastIteration.observationsInserted && sf.size() > 0 && !unfit) {
     // Our insertion, with the beams where they really are.
     const auto ins = to_mrpt(scan, I.p.X_RL, Layout::kInsertion, I.p.max_insert_distance_m);
-    // How far this scan reaches from the robot: its farthest inserted return and the mount.
-    const double reach = farthest_m + std::hypot(I.p.X_RL.x, I.p.X_RL.y);
+    const auto max_dist = static_cast<float>(I.p.max_insert_distance_m);
     for (size_t i = 0; i < pdf.particlesCount(); ++i) {
       auto grid = I.grid_of(i);
-      const auto& pose = pdf.m_particles[i].d->robotPath.back();
-      // Insertion grows the grid to take in the scan, and MRPT adds 4 m (rounded out to whole
-      // metres) on each side it grows: a particle gone astray must not make it grow without
-      // bound.
-      auto grown = [](double lo, double hi, double need_lo, double need_hi) {
-        if (need_lo < lo) lo = std::floor(need_lo - 4.0);
-        if (need_hi > hi) hi = std::ceil(need_hi + 4.0);
-        return hi - lo;
-      };
-      const double side_x = grown(grid->getXMin(), grid->getXMax(), pose.x - reach, pose.x + reach);
-      const double side_y = grown(grid->getYMin(), grid->getYMax(), pose.y - reach, pose.y + reach);
-      if (side_x > I.p.max_map_side_m || side_y > I.p.max_map_side_m) {
+      const CPose3D X_FR(pdf.m_particles[i].d->robotPath.back());
+      // A particle gone astray must not make its grid grow without bound.
+      if (!insert_scan_tight(*grid, *ins, X_FR, max_dist, kGrowCells, I.p.max_map_side_m))
         ++stats_.grid_limit_skips;
-        continue;
-      }
-      grid->insertionOptions.maxDistanceInsertion = static_cast<float>(I.p.max_insert_distance_m);
-      grid->insertObservation(*ins, CPose3D(pose));
-      grid->insertionOptions.maxDistanceInsertion = 0.0f;
     }
   }
 

@@ -144,8 +144,11 @@ TEST(RbpfSlam, ScansThatStopFittingTheMapAreADivergence) {
   EXPECT_EQ(slam.stats().divergences, 0u);
   EXPECT_FALSE(slam.stats().diverged);
   ASSERT_FALSE(slam.stats().scan_fit.empty());
-  for (double f : slam.stats().scan_fit)
-    if (std::isfinite(f)) EXPECT_GT(f, RbpfParams{}.divergence_fit);
+  for (double f : slam.stats().scan_fit) {
+    if (std::isfinite(f)) {
+      EXPECT_GT(f, RbpfParams{}.divergence_fit);
+    }
+  }
   const sim::WorldSpec corridor = test::corridor_like(w);
   sim::Simulator sim2(corridor, 2);
   drive(slam, sim2, 80);
@@ -155,9 +158,9 @@ TEST(RbpfSlam, ScansThatStopFittingTheMapAreADivergence) {
   EXPECT_GT(slam.stats().unfit_scans, 0u);  // the room's map was not painted over
 }
 
-TEST(RbpfSlam, AGridNeverGrowsPastItsLimit) {
+TEST(RbpfSlam, AGridCoversItsRoomAndNeverGrowsPastItsLimit) {
   sim::WorldSpec w = world("four_static");
-  for (double limit : {400.0, 14.0}) {
+  for (double limit : {400.0, 4.0}) {
     RbpfParams p;
     p.max_map_side_m = limit;
     p.max_insert_distance_m = w.lidar.range_max_m;
@@ -167,13 +170,22 @@ TEST(RbpfSlam, AGridNeverGrowsPastItsLimit) {
     drive(slam, sim, 30);
     const auto m = slam.map();
     ASSERT_TRUE(m.has_value());
-    if (limit < 100) {
+    const double res = m->resolution_m;
+    if (limit < 100) {  // the room is 6 m: every scan would grow the grid past the limit
       EXPECT_GT(slam.stats().grid_limit_skips, 0u);
-      EXPECT_LE(m->width * m->resolution_m, limit + 1e-6);
-      EXPECT_LE(m->height * m->resolution_m, limit + 1e-6);
+      EXPECT_LE(m->width * res, limit + 1e-6);
+      EXPECT_LE(m->height * res, limit + 1e-6);
     } else {
+      // The 12 m lidar sees the whole room: the grid covers it, out to the walls' outer faces
+      // (the rays end on their inner faces) and a cell's slack, and no more.
       EXPECT_EQ(slam.stats().grid_limit_skips, 0u);
-      EXPECT_GT(m->width * m->resolution_m, 14.0);  // the 12 m lidar grows it past 14 m
+      const double t = w.room.wall_thickness_m, slack = 2 * res;
+      EXPECT_GE(m->origin_x_m, -t - slack);
+      EXPECT_GE(m->origin_y_m, -t - slack);
+      EXPECT_LE(m->origin_x_m + m->width * res, w.room.width_m + t + slack);
+      EXPECT_LE(m->origin_y_m + m->height * res, w.room.height_m + t + slack);
+      EXPECT_GT(m->width * res, w.room.width_m - 2 * t);
+      EXPECT_GT(m->height * res, w.room.height_m - 2 * t);
     }
   }
 }
