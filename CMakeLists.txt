@@ -131,6 +131,12 @@ activeslam_module(node DEPS report bus nav sim slam sensors common
   PRIVATE yaml-cpp)
 activeslam_module(training DEPS sim policy sensors common
   SOURCES src/training/training_env.cpp src/training/camera_frames.cpp)
+# Turtlebot2 drivers: the Kobuki and RPLIDAR serial protocols, odometry, scan assembly, the
+# serial port (docs/turtlebot2.md); plain C++, the LCM wiring is in their executables.
+activeslam_module(drivers DEPS common
+  SOURCES src/drivers/kobuki_protocol.cpp src/drivers/kobuki_base.cpp src/drivers/rplidar_protocol.cpp
+          src/drivers/scan_assembler.cpp src/drivers/serial_port.cpp src/drivers/drivers_config.cpp
+  PRIVATE yaml-cpp)
 # The executables' shared command line (header-only, include/activeslam/app/).
 add_library(activeslam_app INTERFACE)
 set(app_stage ${CMAKE_BINARY_DIR}/include/app)

@@ -35,8 +35,13 @@ add_executable(activeslam_tests
   slam/rbpf_slam_test.cpp
   slam/rbpf_robustness_test.cpp
   slam/simlog_test.cpp
+  drivers/kobuki_test.cpp
+  drivers/rplidar_test.cpp
+  drivers/serial_port_test.cpp
+  drivers/drivers_config_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main)
+target_link_libraries(activeslam_tests PRIVATE activeslam_drivers_lib)
 target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
