@@ -159,6 +159,11 @@ target_link_libraries(activeslam_nav PRIVATE activeslam_app)
 add_executable(activeslam_robot src/app/robot_main.cpp)
 target_link_libraries(activeslam_robot PRIVATE activeslam_app)
 
+foreach(d kobuki rplidar)
+  add_executable(activeslam_${d} src/app/${d}_main.cpp)
+  target_link_libraries(activeslam_${d} PRIVATE activeslam_drivers_lib activeslam_bus_lib CLI11::CLI11)
+endforeach()
+
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
 target_link_libraries(activeslam_rawlog PRIVATE activeslam_app nlohmann_json::nlohmann_json)
 
