@@ -221,3 +221,15 @@ endif()
 add_executable(activeslam_robot_probe app/robot_probe.cpp)
 target_link_libraries(activeslam_robot_probe PRIVATE activeslam_bus_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(activeslam_robot_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Turtlebot2's two devices emulated on pseudo-terminals for the drivers' tests
+# (docs/turtlebot2.md), and the drivers with activeslam_robot driving the emulated robot to
+# its goal through their byte streams, faults injected on the way.
+add_executable(activeslam_turtlebot_emulator drivers/turtlebot_emulator.cpp)
+target_link_libraries(activeslam_turtlebot_emulator PRIVATE activeslam_sim_lib CLI11::CLI11)
+target_include_directories(activeslam_turtlebot_emulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(activeslam_turtlebot_emulator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_test(NAME drivers.turtlebot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/drivers/turtlebot_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(drivers.turtlebot PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS netns)
+add_test(NAME drivers.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/drivers/drivers_cli_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(drivers.cli PROPERTIES TIMEOUT 60 LABELS cli)
