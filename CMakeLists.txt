@@ -216,3 +216,10 @@ if(ACTIVESLAM_BUILD_BENCH)
     ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
     ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 endif()
+
+if(ACTIVESLAM_BUILD_BENCH)
+  # The Turtlebot2 drivers' latency, serial byte to LCM publish (tests/drivers/drivers_bench.cpp).
+  add_executable(activeslam_drivers_bench tests/drivers/drivers_bench.cpp)
+  target_link_libraries(activeslam_drivers_bench PRIVATE activeslam_drivers_lib activeslam_bus_lib benchmark::benchmark)
+  target_include_directories(activeslam_drivers_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+endif()

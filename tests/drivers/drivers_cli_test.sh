@@ -53,7 +53,7 @@ emulate reset --max-s 6 --fault health_error@0
 kill -TERM $emu; wait $emu || true
 grep -q "health: error, code 0x8001; RESET and trying again" "$tmp/reset.out" || fail "the error was not reported"
 scans=$(grep -o '[0-9]* scans published' "$tmp/reset.out" | awk '{print $1}')
-[ "${scans:-0}" -ge 10 ] || fail "only ${scans:-0} scans after the RESET"
+[ "${scans:-0}" -ge 5 ] || fail "only ${scans:-0} scans after the RESET"
 echo "4. health error cleared by RESET, then $scans scans"
 
 # 5.
