@@ -162,7 +162,7 @@ add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_m
 # own, which must build, and one including the upper module's, which must fail for want of it.
 set(layering_probes)
 foreach(pair sensors:sim sim:slam slam:policy policy:nav nav:bus bus:report report:node
-             training:node sim:training common:sensors)
+             training:node sim:training common:sensors drivers:bus)
   string(REPLACE ":" ";" p ${pair})
   list(GET p 0 lower)
   list(GET p 1 upper)
