@@ -131,6 +131,12 @@ activeslam_module(node DEPS report bus nav sim slam sensors common
   PRIVATE yaml-cpp)
 activeslam_module(training DEPS sim policy sensors common
   SOURCES src/training/training_env.cpp src/training/camera_frames.cpp)
+# Turtlebot2 drivers: the Kobuki and RPLIDAR serial protocols, odometry, scan assembly, the
+# serial port (docs/turtlebot2.md); plain C++, the LCM wiring is in their executables.
+activeslam_module(drivers DEPS common
+  SOURCES src/drivers/kobuki_protocol.cpp src/drivers/kobuki_base.cpp src/drivers/rplidar_protocol.cpp
+          src/drivers/scan_assembler.cpp src/drivers/serial_port.cpp src/drivers/drivers_config.cpp
+  PRIVATE yaml-cpp)
 # The executables' shared command line (header-only, include/activeslam/app/).
 add_library(activeslam_app INTERFACE)
 set(app_stage ${CMAKE_BINARY_DIR}/include/app)
@@ -152,6 +158,11 @@ add_executable(activeslam_nav src/app/nav_main.cpp)
 target_link_libraries(activeslam_nav PRIVATE activeslam_app)
 add_executable(activeslam_robot src/app/robot_main.cpp)
 target_link_libraries(activeslam_robot PRIVATE activeslam_app)
+
+foreach(d kobuki rplidar)
+  add_executable(activeslam_${d} src/app/${d}_main.cpp)
+  target_link_libraries(activeslam_${d} PRIVATE activeslam_drivers_lib activeslam_bus_lib CLI11::CLI11)
+endforeach()
 
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
 target_link_libraries(activeslam_rawlog PRIVATE activeslam_app nlohmann_json::nlohmann_json)
@@ -204,4 +215,11 @@ if(ACTIVESLAM_BUILD_BENCH)
   target_compile_definitions(activeslam_bench PRIVATE
     ACTIVESLAM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/worlds"
     ACTIVESLAM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+endif()
+
+if(ACTIVESLAM_BUILD_BENCH)
+  # The Turtlebot2 drivers' latency, serial byte to LCM publish (tests/drivers/drivers_bench.cpp).
+  add_executable(activeslam_drivers_bench tests/drivers/drivers_bench.cpp)
+  target_link_libraries(activeslam_drivers_bench PRIVATE activeslam_drivers_lib activeslam_bus_lib benchmark::benchmark)
+  target_include_directories(activeslam_drivers_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
 endif()

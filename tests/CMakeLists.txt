@@ -36,8 +36,13 @@ add_executable(activeslam_tests
   slam/rbpf_robustness_test.cpp
   slam/simlog_test.cpp
   slam/grid_insertion_test.cpp
+  drivers/kobuki_test.cpp
+  drivers/rplidar_test.cpp
+  drivers/serial_port_test.cpp
+  drivers/drivers_config_test.cpp
 )
-target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main
+target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib
+  activeslam_drivers_lib GTest::gtest_main
   mrpt::slam)  # mrpt: grid_insertion_test holds the slam module's insertion to MRPT's own
 target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(activeslam_tests PRIVATE
@@ -159,7 +164,7 @@ add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_m
 # own, which must build, and one including the upper module's, which must fail for want of it.
 set(layering_probes)
 foreach(pair sensors:sim sim:slam slam:policy policy:nav nav:bus bus:report report:node
-             training:node sim:training common:sensors)
+             training:node sim:training common:sensors drivers:bus)
   string(REPLACE ":" ";" p ${pair})
   list(GET p 0 lower)
   list(GET p 1 upper)
@@ -218,3 +223,15 @@ endif()
 add_executable(activeslam_robot_probe app/robot_probe.cpp)
 target_link_libraries(activeslam_robot_probe PRIVATE activeslam_bus_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(activeslam_robot_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Turtlebot2's two devices emulated on pseudo-terminals for the drivers' tests
+# (docs/turtlebot2.md), and the drivers with activeslam_robot driving the emulated robot to
+# its goal through their byte streams, faults injected on the way.
+add_executable(activeslam_turtlebot_emulator drivers/turtlebot_emulator.cpp)
+target_link_libraries(activeslam_turtlebot_emulator PRIVATE activeslam_sim_lib CLI11::CLI11)
+target_include_directories(activeslam_turtlebot_emulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(activeslam_turtlebot_emulator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_test(NAME drivers.turtlebot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/drivers/turtlebot_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(drivers.turtlebot PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS netns)
+add_test(NAME drivers.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/drivers/drivers_cli_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(drivers.cli PROPERTIES TIMEOUT 60 LABELS cli)
