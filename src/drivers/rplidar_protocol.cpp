@@ -7,7 +7,11 @@ namespace activeslam::drivers::rplidar {
 std::vector<std::uint8_t> encode_request(std::uint8_t cmd) { return {kSync, cmd}; }
 
 std::vector<std::uint8_t> encode_request(std::uint8_t cmd, const std::vector<std::uint8_t>& payload) {
-  std::vector<std::uint8_t> r{kSync, cmd, static_cast<std::uint8_t>(payload.size())};
+  std::vector<std::uint8_t> r;
+  r.reserve(payload.size() + 4);
+  r.push_back(kSync);
+  r.push_back(cmd);
+  r.push_back(static_cast<std::uint8_t>(payload.size()));
   r.insert(r.end(), payload.begin(), payload.end());
   std::uint8_t cs = 0;
   for (std::uint8_t b : r) cs ^= b;
