@@ -14,7 +14,9 @@ set(ACTIVESLAM_FUZZ_TARGETS
   network:policy
   robot_config:nav
   rawlog:slam
-  lcm:bus)
+  lcm:bus
+  kobuki:drivers
+  rplidar:drivers)
 
 # robot.yaml's reader is compiled into its target rather than through the node library,
 # whose other sources (the nodes, the controller) the target does not need.
