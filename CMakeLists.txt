@@ -69,6 +69,7 @@ target_link_libraries(activeslam_lcmtypes INTERFACE lcm::lcm)
 # --- one library per module, linked along the layering ------------------------------------
 #   common <- sensors <- {sim, slam, policy} <- nav <- bus <- report <- node <- app
 #   {sim, policy, sensors} <- training <- app
+#   interop (ROS messages and files, no other module) <- bus
 # Each library publishes only its own headers, through a folder of its own in the build tree
 # (include/<module>/activeslam/<module> -> include/activeslam/<module>), so a module sees the
 # headers of the modules it links and no others: an include that runs up the layering fails
@@ -117,9 +118,20 @@ set_source_files_properties(src/policy/observation.cpp PROPERTIES COMPILE_OPTION
 activeslam_module(nav DEPS policy slam sensors common
   SOURCES src/nav/goal_seeker.cpp src/nav/planner.cpp src/nav/grid_path.cpp src/nav/dwa.cpp
           src/nav/obstacle_tracker.cpp src/nav/safety.cpp)
-activeslam_module(bus DEPS sim slam sensors common
+# ROS messages, MCAP and bag files (docs/ros.md): plain structs, no LCM.
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_library(ZSTD_LIBRARY zstd REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
+activeslam_module(interop
+  SOURCES src/interop/ros_msgs.cpp src/interop/ros_serialize.cpp src/interop/mcap.cpp
+          src/interop/compression.cpp src/interop/ros1_bag.cpp src/interop/bag.cpp
+  PRIVATE ZLIB::ZLIB BZip2::BZip2 SQLite::SQLite3 ${ZSTD_LIBRARY} ${LZ4_LIBRARY})
+activeslam_module(bus DEPS sim slam sensors common interop
   PUBLIC_EXTERNAL activeslam_lcmtypes
-  SOURCES src/bus/bus.cpp src/bus/messages.cpp src/bus/log.cpp src/bus/staleness.cpp)
+  SOURCES src/bus/bus.cpp src/bus/messages.cpp src/bus/log.cpp src/bus/staleness.cpp
+          src/bus/ros_export.cpp src/bus/ros_import.cpp)
 activeslam_module(report DEPS bus sim slam common
   SOURCES src/report/outputs.cpp src/report/map_quality.cpp
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
@@ -155,6 +167,9 @@ target_link_libraries(activeslam_robot PRIVATE activeslam_app)
 
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
 target_link_libraries(activeslam_rawlog PRIVATE activeslam_app nlohmann_json::nlohmann_json)
+
+add_executable(activeslam_export src/app/export_main.cpp)
+target_link_libraries(activeslam_export PRIVATE activeslam_app)
 
 add_executable(activeslam_simlog src/app/simlog_main.cpp)
 target_link_libraries(activeslam_simlog PRIVATE activeslam_app)

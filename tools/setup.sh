@@ -11,6 +11,8 @@ PKGS=(
   libcli11-dev libspdlog-dev nlohmann-json3-dev
   iproute2 util-linux xvfb xauth
   pybind11-dev python3-dev python3-venv
+  # the interop module (docs/ros.md): MCAP and bag chunk codecs, CRCs, rosbag2 sqlite3
+  zlib1g-dev libzstd-dev liblz4-dev libbz2-dev libsqlite3-dev
   # tools/fuzz.sh: libFuzzer and the sanitizer runtimes come with Debian's clang, not gcc
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
 )

@@ -1,5 +1,6 @@
-// activeslam_rawlog: runs the SLAM component on an MRPT rawlog dataset (real or simulated
-// robot data recorded by others) and writes the map, the trajectories and their figures.
+// activeslam_rawlog: runs the SLAM component on an MRPT rawlog dataset or a ROS bag (real or
+// simulated robot data recorded by others) and writes the map, the trajectories and their
+// figures.
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "activeslam/bus/ros_import.hpp"
 #include "activeslam/report/metrics.hpp"
 #include "activeslam/report/outputs.hpp"
 #include "activeslam/slam/rawlog.hpp"
@@ -20,12 +22,24 @@ using namespace activeslam;
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
-  CLI::App cli{"activeslam_rawlog: FastSLAM on an MRPT rawlog"};
-  std::string rawlog_path, out_dir, gt_path, slam_config;
+  CLI::App cli{"activeslam_rawlog: FastSLAM on an MRPT rawlog or a ROS bag"};
+  std::string rawlog_path, bag_path, out_dir, gt_path, slam_config;
   std::uint64_t seed = 1;
   double max_range_m = 0.0;
   std::size_t max_scans = 0;
-  cli.add_option("--rawlog", rawlog_path, "MRPT rawlog file")->required();
+  bus::RosImportParams ros;
+  std::vector<double> lidar_mount;
+  cli.add_option("--rawlog", rawlog_path, "MRPT rawlog file");
+  auto* bag_opt = cli.add_option("--bag", bag_path,
+                                 "ROS 1 bag, MCAP file or rosbag2 folder (docs/ros.md)");
+  cli.add_option("--scan-topic", ros.scan_topic, "with --bag: the sensor_msgs/LaserScan topic")
+      ->capture_default_str()->needs(bag_opt);
+  cli.add_option("--odom-topic", ros.odom_topic, "with --bag: the nav_msgs/Odometry topic")
+      ->capture_default_str()->needs(bag_opt);
+  cli.add_option("--lidar-mount", lidar_mount,
+                 "with --bag: the laser in base_link, X,Y,YAW (m, m, rad), when the bag's /tf "
+                 "and /tf_static do not give it")
+      ->delimiter(',')->expected(3)->needs(bag_opt);
   cli.add_option("--out", out_dir, "output folder")->required();
   cli.add_option("--gt", gt_path, "ground truth 'timestamp x y yaw' (default: RAWLOG.GT.txt if present)");
   cli.add_option("--slam-config", slam_config, "particle filter settings (YAML, docs/slam.md)");
@@ -34,26 +48,47 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--max-scans", max_scans, "use only the first N scans (0: all)");
   CLI11_PARSE(cli, argc, argv);
+  if (rawlog_path.empty() == bag_path.empty()) {
+    std::cerr << "activeslam_rawlog: give one input, --rawlog FILE or --bag FILE\n";
+    return 2;
+  }
+  if (!lidar_mount.empty()) ros.lidar_mount = Pose2{lidar_mount[0], lidar_mount[1], lidar_mount[2]};
 
   slam::Rawlog log;
   slam::RbpfParams params;
-  // Recorded datasets step farther between scans than the 0.2 s control period, their
-  // odometry is worse than the simulated Turtlebot's, and nobody plans on the map while it
-  // is built: the scan matching and map insertion of MRPT's own rbpf-slam configurations.
-  params.max_step_translation_m = 3.0;
-  params.max_step_rotation_rad = 3.0;
-  params.icp_threshold_dist_m = 1.0;
-  params.icp_threshold_ang_rad = 5.0 * kPi / 180;
-  params.icp_max_iterations = 60;
-  params.icp_decimation = 5;
-  params.insert_lin_m = 2.0;
-  params.insert_ang_rad = 30.0 * kPi / 180;
+  if (!rawlog_path.empty()) {
+    // Recorded datasets step farther between scans than the 0.2 s control period, their
+    // odometry is worse than the simulated Turtlebot's, and nobody plans on the map while it
+    // is built: the scan matching and map insertion of MRPT's own rbpf-slam configurations.
+    // A bag keeps the settings activeslam_run and activeslam_robot use on the Turtlebot.
+    params.max_step_translation_m = 3.0;
+    params.max_step_rotation_rad = 3.0;
+    params.icp_threshold_dist_m = 1.0;
+    params.icp_threshold_ang_rad = 5.0 * kPi / 180;
+    params.icp_max_iterations = 60;
+    params.icp_decimation = 5;
+    params.insert_lin_m = 2.0;
+    params.insert_ang_rad = 30.0 * kPi / 180;
+  }
   std::vector<std::pair<double, Pose2>> gt;
+  Pose2 X_MR_start{};  // MRPT's datasets start at the origin
+  bus::RosImport imported;
+  const std::string input = rawlog_path.empty() ? bag_path : rawlog_path;
   try {
     if (!slam_config.empty()) params = slam::load_rbpf_params(slam_config, params);
-    log = slam::read_rawlog_guarded(rawlog_path);
-    if (gt_path.empty() && fs::exists(rawlog_path + ".GT.txt")) gt_path = rawlog_path + ".GT.txt";
-    if (!gt_path.empty()) gt = slam::read_ground_truth_txt(gt_path);
+    if (!rawlog_path.empty()) {
+      log = slam::read_rawlog_guarded(rawlog_path);
+      if (gt_path.empty() && fs::exists(rawlog_path + ".GT.txt")) gt_path = rawlog_path + ".GT.txt";
+    } else {
+      imported = bus::import_bag(interop::read_bag(bag_path), ros);
+      log = imported.log;
+      if (imported.X_MR_start) X_MR_start = *imported.X_MR_start;
+      if (gt_path.empty() && !imported.ground_truth.empty()) {
+        gt = imported.ground_truth;
+        gt_path = bag_path + ":" + ros.ground_truth_topic;
+      }
+    }
+    if (!gt_path.empty() && gt.empty()) gt = slam::read_ground_truth_txt(gt_path);
     if (!gt_path.empty()) slam::check_ground_truth_covers(log, gt, gt_path);
     fs::create_directories(out_dir);
   } catch (const std::exception& e) {
@@ -67,7 +102,7 @@ int main(int argc, char** argv) {
 
   const auto t0 = std::chrono::steady_clock::now();
   slam::RbpfSlam slam(params, seed);
-  slam.initialize({0, 0, 0});  // MRPT's datasets start at the origin
+  slam.initialize(X_MR_start);
   std::vector<std::int64_t> utime;
   std::vector<Pose2> odom;
   for (const auto& st : log.steps) {
@@ -76,7 +111,10 @@ int main(int argc, char** argv) {
       if (r > max_range_m) r = std::numeric_limits<float>::infinity();
     slam.update(scan, st.odom);
     utime.push_back(st.odom.utime);
-    odom.push_back(st.odom.X_OR);
+    // A bag's odometry frame starts wherever the driver began; drawn from the start pose,
+    // the odometry trajectory shares the map frame with SLAM's and the ground truth.
+    odom.push_back(bag_path.empty() ? st.odom.X_OR
+                                    : X_MR_start * (log.steps.front().odom.X_OR.inverse() * st.odom.X_OR));
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -107,7 +145,7 @@ int main(int argc, char** argv) {
     if (!gt_at.empty()) report::write_tum(out_dir + "/trajectory_gt.tum", utime, gt_at);
     if (auto m = slam.map()) report::write_map(out_dir, *m);
     nlohmann::json j = {
-        {"rawlog", rawlog_path},
+        {rawlog_path.empty() ? "bag" : "rawlog", input},
         {"first_utime", log.first_utime},
         {"format", log.format},
         {"scans", log.steps.size()},
@@ -131,13 +169,23 @@ int main(int argc, char** argv) {
                         {"first_utime", slam.stats().first_divergence_utime}}},
         {"wall_time_s", wall_s},
     };
+    if (!bag_path.empty()) {
+      j["scan_topic"] = ros.scan_topic;
+      j["odom_topic"] = ros.odom_topic;
+      j["scans_on_topic"] = imported.scans;
+      j["scans_without_odometry"] = imported.scans_unpaired;
+      j["lidar_mount"] = {{"x_m", log.X_RL.x}, {"y_m", log.X_RL.y}, {"yaw_rad", log.X_RL.yaw},
+                          {"from", imported.mount_from_tf ? "tf" : "--lidar-mount"}};
+      j["start_pose"] = {{"x_m", X_MR_start.x}, {"y_m", X_MR_start.y}, {"yaw_rad", X_MR_start.yaw},
+                         {"from", imported.X_MR_start ? ros.initial_pose_topic : "origin"}};
+    }
     if (!gt_at.empty()) {
       j["ground_truth"] = gt_path;
       j["ate_rmse_m"] = ate;
       j["odom_ate_rmse_m"] = odom_ate;
     }
     std::ofstream(out_dir + "/metrics.json") << j.dump(2) << '\n';
-    std::cout << rawlog_path << ": " << log.steps.size() << " scans, "
+    std::cout << input << ": " << log.steps.size() << " scans, "
               << slam.stats().filter_updates << " filter updates; final pose (" << last.x << ", "
               << last.y << ", " << last.yaw * 180 / kPi << " deg)";
     if (!gt_at.empty()) std::cout << "; ATE RMSE " << ate << " m (odometry " << odom_ate << " m)";

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "activeslam/app/cli.hpp"
+#include "activeslam/bus/ros_export.hpp"
 #include "activeslam/node/episode.hpp"
 #include "activeslam/report/live_view.hpp"
 #include "activeslam/report/map_quality.hpp"
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
   app::NavOptions nav_options;
   nav_options.add_to(cli, nav, /*with_seed=*/false);  // --seed seeds the whole run
   cli.add_flag("--no-log", no_log, "do not record run.lcmlog (recorded by default)");
+  bool mcap = false;
+  cli.add_flag("--mcap", mcap, "also write run.mcap: the log as ROS 2 messages (docs/ros.md)")
+      ->excludes("--no-log");
   cli.add_option("--lcm-url", mirror_url,
                  "the components talk in-process (memq://, lock-step); also publish all their "
                  "traffic on this URL, e.g. to watch with lcm-spy (default: none)");
@@ -233,6 +237,9 @@ int main(int argc, char** argv) {
         {"map_coverage", mq.coverage},
     };
     std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
+    if (mcap)
+      bus::export_mcap(bus::read_log(options.log_path), (fs::path(out_dir) / "run.mcap").string(),
+                       {world.lidar.X_RL});
   } catch (const std::exception& e) {
     std::cerr << "activeslam_run: cannot write outputs to " << out_dir << ": " << e.what() << '\n';
     return 1;
