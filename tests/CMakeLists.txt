@@ -35,6 +35,7 @@ add_executable(activeslam_tests
   slam/rbpf_slam_test.cpp
   slam/rbpf_robustness_test.cpp
   slam/simlog_test.cpp
+  interop/interop_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib GTest::gtest_main)
 target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -116,6 +117,9 @@ set_tests_properties(slam.simlog PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME slam.make_logs COMMAND bash -c "d=$(mktemp -d) && tools/make_slam_logs.sh $d ${CMAKE_BINARY_DIR} && [ $(ls $d/*.rawlog.GT.txt | wc -l) -eq 9 ]; rc=$?; rm -rf $d; exit $rc"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# lcmlog -> MCAP -> SLAM on the bag gives the run's trajectory; bad bags named (docs/ros.md).
+add_test(NAME cli.ros_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/ros_roundtrip_test.sh ${CMAKE_BINARY_DIR})
+
 # The Python binding under Gymnasium's env checker, with the venv tools/setup.sh makes.
 if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.env COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_env.py)
@@ -130,6 +134,12 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.import COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_import.py)
   set_tests_properties(python.import PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
+  # ROS interop checked with readers and writers written elsewhere (docs/ros.md).
+  foreach(t ros_export ros_import)
+    add_test(NAME python.${t} COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_${t}.py)
+    set_tests_properties(python.${t} PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
+      FAIL_REGULAR_EXPRESSION "FAIL ")
+  endforeach()
   add_test(NAME python.soak_vecenv COMMAND ${PROJECT_SOURCE_DIR}/tools/soak_vecenv_test.sh ${CMAKE_BINARY_DIR})
   # Train (dqn, ddqn, d3qn), resume, export and run in C++: the learning pipeline, small.
   add_test(NAME python.train_smoke COMMAND ${PROJECT_SOURCE_DIR}/tools/smoke_test.sh ${CMAKE_BINARY_DIR})
@@ -157,7 +167,7 @@ add_test(NAME policy.bad_models COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy/bad_m
 # own, which must build, and one including the upper module's, which must fail for want of it.
 set(layering_probes)
 foreach(pair sensors:sim sim:slam slam:policy policy:nav nav:bus bus:report report:node
-             training:node sim:training common:sensors)
+             training:node sim:training common:sensors interop:bus)
   string(REPLACE ":" ";" p ${pair})
   list(GET p 0 lower)
   list(GET p 1 upper)

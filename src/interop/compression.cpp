@@ -11,16 +11,23 @@
 namespace activeslam::interop::detail {
 
 namespace {
-// A chunk's size comes from the file: refuse what no recording of scans needs before
-// allocating it.
-void check_size(std::uint64_t size) {
-  if (size > (std::uint64_t{1} << 34))
-    throw std::runtime_error("a chunk claiming " + std::to_string(size) + " bytes uncompressed");
+// A chunk's size comes from the file: refuse, before allocating it, a size beyond what the
+// compressed bytes can hold (max_ratio) or beyond 1 GiB (rosbag2 and rosbag write chunks of
+// 1 to 768 KiB by default).
+void check_size(std::uint64_t size, std::size_t n, std::uint64_t max_ratio) {
+  if (size > (std::uint64_t{1} << 30) || size > max_ratio * n + 4096)
+    throw std::runtime_error("a chunk of " + std::to_string(n) + " bytes claiming " +
+                             std::to_string(size) + " bytes uncompressed");
 }
 }  // namespace
 
 Bytes zstd_decompress(const std::uint8_t* p, std::size_t n, std::uint64_t size) {
-  check_size(size);
+  const unsigned long long framed = ZSTD_getFrameContentSize(p, n);
+  if (framed == ZSTD_CONTENTSIZE_ERROR) throw std::runtime_error("zstd: not a zstd frame");
+  if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != size)
+    throw std::runtime_error("a zstd frame of " + std::to_string(framed) + " bytes in a chunk of " +
+                             std::to_string(size));
+  check_size(size, n, std::uint64_t{1} << 20);
   Bytes out(size);
   const std::size_t r = ZSTD_decompress(out.data(), out.size(), p, n);
   if (ZSTD_isError(r)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(r));
@@ -30,7 +37,7 @@ Bytes zstd_decompress(const std::uint8_t* p, std::size_t n, std::uint64_t size) 
 }
 
 Bytes lz4_frame_decompress(const std::uint8_t* p, std::size_t n, std::uint64_t size) {
-  check_size(size);
+  check_size(size, n, 256);  // LZ4's best ratio is about 255
   Bytes out(size);
   LZ4F_dctx* ctx = nullptr;
   if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
@@ -53,7 +60,7 @@ Bytes lz4_frame_decompress(const std::uint8_t* p, std::size_t n, std::uint64_t s
 }
 
 Bytes bz2_decompress(const std::uint8_t* p, std::size_t n, std::uint64_t size) {
-  check_size(size);
+  check_size(size, n, std::uint64_t{1} << 20);
   if (size > std::numeric_limits<unsigned>::max() || n > std::numeric_limits<unsigned>::max())
     throw std::runtime_error("a bz2 chunk over 4 GiB");
   Bytes out(size);

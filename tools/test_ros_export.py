@@ -1,0 +1,141 @@
+"""activeslam_run --mcap read back by readers written elsewhere (ctest python.ros_export):
+the rosbags reader and the mcap reader (with mcap-ros2-support's decoder, which builds its
+types from the schemas in the file) decode every message of a short run; the chunk CRCs and
+the indexes check out; and the values are the run's: /ground_truth is trajectory_gt.tum,
+map -> odom -> base_link on /tf is /pose, base_link -> laser is the world's lidar mount."""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+from collections import Counter
+
+from mcap.reader import NonSeekingReader, SeekingReader
+from mcap_ros2.decoder import DecoderFactory
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+TOOLS = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, TOOLS)
+from testing import run_tests  # noqa: E402
+
+BUILD = os.environ.get("ACTIVESLAM_BUILD_DIR", os.path.join(TOOLS, "..", "build"))
+TMP = tempfile.mkdtemp(prefix="activeslam_ros_export_")
+RUN = os.path.join(TMP, "run")
+STEPS = 30
+TOPICS = {"/scan": "sensor_msgs/msg/LaserScan", "/odom": "nav_msgs/msg/Odometry",
+          "/pose": "geometry_msgs/msg/PoseWithCovarianceStamped",
+          "/initialpose": "geometry_msgs/msg/PoseWithCovarianceStamped",
+          "/map": "nav_msgs/msg/OccupancyGrid", "/tf": "tf2_msgs/msg/TFMessage",
+          "/cmd_vel": "geometry_msgs/msg/Twist", "/ground_truth": "nav_msgs/msg/Odometry"}
+
+r = subprocess.run([os.path.join(BUILD, "activeslam_run"), "--world", "four_static", "--seed", "3",
+                    "--max-steps", str(STEPS), "--quiet", "--mcap", "--out", RUN],
+                   capture_output=True, text=True)
+if r.returncode != 0:
+    print("FAIL activeslam_run --mcap:", r.stdout, r.stderr)
+    sys.exit(1)
+MCAP = os.path.join(RUN, "run.mcap")
+
+
+def rosbags_messages(typestore):
+    """(topic, stamp ns, message) of every message, decoded with `typestore`."""
+    out = []
+    with Reader(MCAP) as reader:
+        for conn, t, raw in reader.messages():
+            out.append((conn.topic, t, typestore.deserialize_cdr(raw, conn.msgtype)))
+    return out
+
+
+def stamp_s(header) -> float:
+    return header.stamp.sec + header.stamp.nanosec * 1e-9
+
+
+def yaw(q) -> float:
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+def compose(a, b):
+    """Planar a * b of (x, y, yaw)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
+
+
+def test_rosbags_reads_every_message_with_its_own_types():
+    with Reader(MCAP) as reader:
+        topics = {c.topic: c.msgtype for c in reader.connections}
+        count = reader.message_count
+    assert topics == TOPICS, topics
+    msgs = rosbags_messages(get_typestore(Stores.ROS2_HUMBLE))
+    assert len(msgs) == count, (len(msgs), count)
+    n = Counter(t for t, _, _ in msgs)
+    gt_lines = sum(1 for _ in open(os.path.join(RUN, "trajectory_gt.tum")))
+    assert n["/scan"] == n["/odom"] == n["/ground_truth"] == n["/pose"], n
+    assert n["/scan"] >= STEPS, n
+    assert gt_lines == n["/ground_truth"] + 1, (gt_lines, n)  # the TUM file ends after the last step
+    assert n["/initialpose"] == 1 and n["/map"] >= 1 and n["/cmd_vel"] >= STEPS, n
+    assert n["/tf"] == n["/odom"] + n["/pose"], n
+    print("rosbags:", dict(n))
+
+
+def test_schemas_in_the_file_decode_every_message():
+    """The ros2msg text each schema carries, and nothing built in, decodes the messages."""
+    store = get_typestore(Stores.EMPTY)
+    with Reader(MCAP) as reader:
+        for c in reader.connections:
+            store.register(get_types_from_msg(c.msgdef.data, c.msgtype))
+    msgs = rosbags_messages(store)
+    assert len(msgs) > 0
+    scan = next(m for t, _, m in msgs if t == "/scan")
+    assert len(scan.ranges) == 360 and scan.header.frame_id == "laser", scan.header
+
+
+def test_mcap_reader_checks_crcs_indexes_and_decodes():
+    with open(MCAP, "rb") as f:
+        seeking = SeekingReader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
+        summary = seeking.get_summary()
+        assert summary is not None and summary.statistics is not None
+        assert summary.chunk_indexes, "no chunk indexes"
+        by_index = Counter(ch.topic for _, ch, _, m in seeking.iter_decoded_messages())
+        expected = {summary.channels[c].topic: k
+                    for c, k in summary.statistics.channel_message_counts.items()}
+        assert dict(by_index) == expected, (by_index, expected)
+    with open(MCAP, "rb") as f:  # front to back, checking the data section's CRC too
+        linear = NonSeekingReader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
+        n = sum(1 for _ in linear.iter_decoded_messages())
+    assert n == summary.statistics.message_count, (n, summary.statistics.message_count)
+    print("mcap:", n, "messages in", len(summary.chunk_indexes), "chunks")
+
+
+def test_values_are_the_runs():
+    msgs = rosbags_messages(get_typestore(Stores.ROS2_HUMBLE))
+    gt = [list(map(float, line.split())) for line in open(os.path.join(RUN, "trajectory_gt.tum"))]
+    truth = [m for t, _, m in msgs if t == "/ground_truth"]
+    for row, m in zip(gt, truth):
+        p = m.pose.pose.position
+        assert abs(stamp_s(m.header) - row[0]) < 1e-6, (stamp_s(m.header), row[0])
+        assert abs(p.x - row[1]) < 2e-6 and abs(p.y - row[2]) < 2e-6, (p, row)
+    # map -> odom (with each /pose) composed with odom -> base_link (with each /odom) is
+    # the pose estimate; base_link -> laser is the mount (the shipped worlds': identity).
+    tf = {}
+    for t, _, m in msgs:
+        if t == "/tf":
+            for x in m.transforms:
+                tf[(x.header.frame_id, x.child_frame_id, stamp_s(x.header))] = (
+                    x.transform.translation.x, x.transform.translation.y, yaw(x.transform.rotation))
+    poses = [m for t, _, m in msgs if t == "/pose"]
+    for m in poses:
+        s = stamp_s(m.header)
+        X_MR = compose(tf[("map", "odom", s)], tf[("odom", "base_link", s)])
+        p = m.pose.pose
+        assert abs(X_MR[0] - p.position.x) < 1e-9 and abs(X_MR[1] - p.position.y) < 1e-9, (X_MR, p)
+        assert abs(math.remainder(X_MR[2] - yaw(p.orientation), 2 * math.pi)) < 1e-9
+        assert tf[("base_link", "laser", s)] == (0.0, 0.0, 0.0)
+    grid = [m for t, _, m in msgs if t == "/map"][-1]
+    assert len(grid.data) == grid.info.width * grid.info.height > 0
+    assert set(int(v) for v in grid.data) <= set(range(-1, 101))
+    print("checked", len(poses), "poses against /tf and", len(truth), "ground-truth poses")
+
+
+if __name__ == "__main__":
+    run_tests(globals())
