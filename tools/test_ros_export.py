@@ -2,7 +2,8 @@
 the rosbags reader and the mcap reader (with mcap-ros2-support's decoder, which builds its
 types from the schemas in the file) decode every message of a short run; the chunk CRCs and
 the indexes check out; and the values are the run's: /ground_truth is trajectory_gt.tum,
-map -> odom -> base_link on /tf is /pose, base_link -> laser is the world's lidar mount."""
+map -> odom -> base_link on /tf is /pose, base_link -> laser is the world's lidar mount; a
+camera run's frames are rgb8 images."""
 import math
 import os
 import subprocess
@@ -22,12 +23,13 @@ from testing import run_tests  # noqa: E402
 BUILD = os.environ.get("ACTIVESLAM_BUILD_DIR", os.path.join(TOOLS, "..", "build"))
 TMP = tempfile.mkdtemp(prefix="activeslam_ros_export_")
 RUN = os.path.join(TMP, "run")
-STEPS = 30
+STEPS = 60  # about 1.5 MB: two chunks of the 1 MiB the writer cuts at
 TOPICS = {"/scan": "sensor_msgs/msg/LaserScan", "/odom": "nav_msgs/msg/Odometry",
           "/pose": "geometry_msgs/msg/PoseWithCovarianceStamped",
           "/initialpose": "geometry_msgs/msg/PoseWithCovarianceStamped",
           "/map": "nav_msgs/msg/OccupancyGrid", "/tf": "tf2_msgs/msg/TFMessage",
-          "/cmd_vel": "geometry_msgs/msg/Twist", "/ground_truth": "nav_msgs/msg/Odometry"}
+          "/cmd_vel": "geometry_msgs/msg/Twist", "/ground_truth": "nav_msgs/msg/Odometry",
+          "/goal_pose": "geometry_msgs/msg/PoseStamped"}
 
 r = subprocess.run([os.path.join(BUILD, "activeslam_run"), "--world", "four_static", "--seed", "3",
                     "--max-steps", str(STEPS), "--quiet", "--mcap", "--out", RUN],
@@ -73,7 +75,8 @@ def test_rosbags_reads_every_message_with_its_own_types():
     assert n["/scan"] == n["/odom"] == n["/ground_truth"] == n["/pose"], n
     assert n["/scan"] >= STEPS, n
     assert gt_lines == n["/ground_truth"] + 1, (gt_lines, n)  # the TUM file ends after the last step
-    assert n["/initialpose"] == 1 and n["/map"] >= 1 and n["/cmd_vel"] >= STEPS, n
+    assert n["/initialpose"] == 1 and n["/goal_pose"] == 1, n  # latched: sent once
+    assert n["/map"] >= 1 and n["/cmd_vel"] >= STEPS, n
     assert n["/tf"] == n["/odom"] + n["/pose"], n
     print("rosbags:", dict(n))
 
@@ -95,7 +98,7 @@ def test_mcap_reader_checks_crcs_indexes_and_decodes():
         seeking = SeekingReader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
         summary = seeking.get_summary()
         assert summary is not None and summary.statistics is not None
-        assert summary.chunk_indexes, "no chunk indexes"
+        assert len(summary.chunk_indexes) >= 2, summary.chunk_indexes
         by_index = Counter(ch.topic for _, ch, _, m in seeking.iter_decoded_messages())
         expected = {summary.channels[c].topic: k
                     for c, k in summary.statistics.channel_message_counts.items()}
@@ -135,6 +138,30 @@ def test_values_are_the_runs():
     assert len(grid.data) == grid.info.width * grid.info.height > 0
     assert set(int(v) for v in grid.data) <= set(range(-1, 101))
     print("checked", len(poses), "poses against /tf and", len(truth), "ground-truth poses")
+
+
+def test_camera_frames_are_images():
+    out = os.path.join(TMP, "cam")
+    r = subprocess.run([os.path.join(BUILD, "activeslam_run"), "--world", "four_static", "--sensor", "camera",
+                        "--seed", "3", "--max-steps", "5", "--quiet", "--mcap", "--out", out],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    images, scans = [], 0
+    with Reader(os.path.join(out, "run.mcap")) as reader:
+        for conn, _, raw in reader.messages():
+            if conn.topic == "/camera/image_raw":
+                images.append(store.deserialize_cdr(raw, conn.msgtype))
+            scans += conn.topic == "/scan"
+    assert len(images) == scans >= 5, (len(images), scans)
+    im = images[0]
+    assert im.encoding == "rgb8" and im.step == 3 * im.width, (im.encoding, im.step, im.width)
+    assert len(im.data) == im.step * im.height > 0 and im.data.max() > im.data.min()
+    with open(os.path.join(out, "run.mcap"), "rb") as f:
+        decoded = [m for _, ch, _, m in SeekingReader(f, decoder_factories=[DecoderFactory()])
+                   .iter_decoded_messages(topics=["/camera/image_raw"])]
+    assert bytes(decoded[0].data) == bytes(im.data)
+    print("camera:", len(images), "frames of", im.width, "x", im.height)
 
 
 if __name__ == "__main__":

@@ -70,6 +70,7 @@ RosExportReport export_mcap(const LogContents& log, const std::string& mcap_path
   };
   std::optional<activeslam::odometry_t> odom;  // the latest, for map -> odom
   std::optional<std::int64_t> initial_pose_utime;
+  std::optional<activeslam::goal_t> goal;  // the latest, to drop latched repeats
   std::string laser_frame = "laser";  // the scans' frame, once one has come
   std::uint64_t last_ns = 0;
   for (const auto& ev : log.events) {
@@ -154,6 +155,26 @@ RosExportReport export_mcap(const LogContents& log, const std::string& mcap_path
       o.twist.twist.linear.x = m.v_mps;
       o.twist.twist.angular.z = m.omega_radps;
       out("/ground_truth", ros::RosType::kOdometry, t_ns, ros::encode_cdr(o));
+    } else if (ev.channel == ch::kGoal) {
+      activeslam::goal_t m;
+      if (!check(ev, m)) continue;
+      if (goal && goal->utime == m.utime && goal->x_m == m.x_m && goal->y_m == m.y_m) continue;
+      goal = m;
+      ros::PoseStamped g;  // as RViz's and Foxglove's goal tools publish it
+      g.header = header(m.utime, m.frame_id);
+      g.pose = ros_pose({m.x_m, m.y_m, 0.0});
+      out("/goal_pose", ros::RosType::kPoseStamped, t_ns, ros::encode_cdr(g));
+    } else if (ev.channel == ch::kCamera) {
+      activeslam::camera_image_t m;
+      if (!check(ev, m)) continue;
+      ros::Image im;
+      im.header = header(m.utime, m.frame_id);
+      im.height = static_cast<std::uint32_t>(m.height_px);
+      im.width = static_cast<std::uint32_t>(m.width_px);
+      im.encoding = "rgb8";
+      im.step = im.width * 3;
+      im.data = m.data;
+      out("/camera/image_raw", ros::RosType::kImage, t_ns, ros::encode_cdr(im));
     } else {
       ++report.skipped[ev.channel];
     }

@@ -117,7 +117,12 @@ RosImport import_bag(const ros::Bag& bag, const RosImportParams& p) {
 
   // Scans paired with the odometry at their stamps.
   const std::int64_t max_gap_us = static_cast<std::int64_t>(p.max_odom_gap_s * 1e6);
-  for (std::size_t i = 0; i < scans.size(); ++i) {
+  // In stamp order: a bag is in the order messages arrived, which drivers' stamps need not be.
+  std::vector<std::size_t> scan_order(scans.size());
+  for (std::size_t i = 0; i < scan_order.size(); ++i) scan_order[i] = i;
+  std::stable_sort(scan_order.begin(), scan_order.end(),
+                   [&](std::size_t a, std::size_t b) { return scan_us[a] < scan_us[b]; });
+  for (std::size_t i : scan_order) {
     const ros::LaserScan& m = scans[i].second;
     if (m.ranges.empty()) bad_value(bag, p.scan_topic, i, "ranges.size()", 0, "(a scan needs beams)");
     if (!std::isfinite(m.angle_min)) bad_value(bag, p.scan_topic, i, "angle_min", m.angle_min, "is not finite");

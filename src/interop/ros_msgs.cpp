@@ -42,6 +42,8 @@ TypeInfo info(RosType t) {
     case RosType::kOccupancyGrid: return {"nav_msgs", "OccupancyGrid"};
     case RosType::kTFMessage: return {"tf2_msgs", "TFMessage"};
     case RosType::kTwist: return {"geometry_msgs", "Twist"};
+    case RosType::kPoseStamped: return {"geometry_msgs", "PoseStamped"};
+    case RosType::kImage: return {"sensor_msgs", "Image"};
   }
   throw std::logic_error("interop: a RosType without a name");
 }
@@ -106,6 +108,15 @@ std::string build(RosType t) {
              section("geometry_msgs/Quaternion", kQuaternion);
     case RosType::kTwist:
       return std::string(kTwist) + section("geometry_msgs/Vector3", kVector3);
+    case RosType::kPoseStamped:
+      return std::string("std_msgs/Header header\nPose pose\n") + section("std_msgs/Header", kHeader) +
+             section("builtin_interfaces/Time", kTime) + section("geometry_msgs/Pose", kPose) +
+             section("geometry_msgs/Point", kPoint) + section("geometry_msgs/Quaternion", kQuaternion);
+    case RosType::kImage:
+      return std::string(
+                 "std_msgs/Header header\nuint32 height\nuint32 width\nstring encoding\n"
+                 "uint8 is_bigendian\nuint32 step\nuint8[] data\n") +
+             section("std_msgs/Header", kHeader) + section("builtin_interfaces/Time", kTime);
   }
   throw std::logic_error("interop: a RosType without a definition");
 }
@@ -128,7 +139,8 @@ const std::string& ros2msg_definition(RosType t) {
   static const std::string defs[] = {build(RosType::kLaserScan), build(RosType::kOdometry),
                                      build(RosType::kPoseWithCovarianceStamped),
                                      build(RosType::kOccupancyGrid), build(RosType::kTFMessage),
-                                     build(RosType::kTwist)};
+                                     build(RosType::kTwist), build(RosType::kPoseStamped),
+                                     build(RosType::kImage)};
   return defs[static_cast<int>(t)];
 }
 

@@ -268,6 +268,46 @@ Bytes encode_cdr(const Twist& m) {
   return w.take();
 }
 
+Bytes encode_cdr(const PoseStamped& m) {
+  Writer w(Encoding::kCdr);
+  w.put_header(m.header);
+  w.put_pose(m.pose);
+  return w.take();
+}
+
+Bytes encode_cdr(const Image& m) {
+  Writer w(Encoding::kCdr);
+  w.put_header(m.header);
+  w.put(m.height);
+  w.put(m.width);
+  w.put_string(m.encoding);
+  w.put(m.is_bigendian);
+  w.put(m.step);
+  w.put_seq(m.data);
+  return w.take();
+}
+
+void decode(const std::uint8_t* data, std::size_t size, Encoding e, PoseStamped& m) {
+  Reader r(data, size, e);
+  m = PoseStamped{};
+  m.header = r.get_header();
+  m.pose = r.get_pose();
+  r.finish();
+}
+
+void decode(const std::uint8_t* data, std::size_t size, Encoding e, Image& m) {
+  Reader r(data, size, e);
+  m = Image{};
+  m.header = r.get_header();
+  m.height = r.get<std::uint32_t>();
+  m.width = r.get<std::uint32_t>();
+  m.encoding = r.get_string();
+  m.is_bigendian = r.get<std::uint8_t>();
+  m.step = r.get<std::uint32_t>();
+  m.data = r.get_seq<std::uint8_t>();
+  r.finish();
+}
+
 void decode(const std::uint8_t* data, std::size_t size, Encoding e, LaserScan& m) {
   Reader r(data, size, e);
   m = LaserScan{};

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -151,6 +152,29 @@ TEST(Cdr, RoundTripsEveryType) {
   const Bytes bp = encode_cdr(p);
   decode(bp.data(), bp.size(), Encoding::kCdr, p2);
   EXPECT_EQ(p2.pose.covariance[35], 0.25);
+
+  PoseStamped ps;
+  ps.header.frame_id = "map";
+  ps.pose.position.x = 3.5;
+  PoseStamped ps2;
+  const Bytes bgp = encode_cdr(ps);
+  decode(bgp.data(), bgp.size(), Encoding::kCdr, ps2);
+  EXPECT_EQ(ps2.pose.position.x, 3.5);
+  EXPECT_EQ(ps2.pose.orientation.w, 1.0);
+
+  Image im;
+  im.header.frame_id = "camera";
+  im.width = 2;
+  im.height = 1;
+  im.encoding = "rgb8";
+  im.step = 6;
+  im.data = {1, 2, 3, 4, 5, 6};
+  Image im2;
+  const Bytes bim = encode_cdr(im);
+  decode(bim.data(), bim.size(), Encoding::kCdr, im2);
+  EXPECT_EQ(im2.encoding, "rgb8");
+  EXPECT_EQ(im2.step, 6u);
+  EXPECT_EQ(im2.data, im.data);
 
   Twist t{{0.4, 0, 0}, {0, 0, -0.7}};
   Twist t2;
@@ -324,6 +348,16 @@ TEST(RosImport, InterpolatesOdometryAtScanStampsAndChainsTf) {
   // REP-117 values kept.
   EXPECT_EQ(r.log.steps[0].scan.ranges_m[2], INFINITY);
   EXPECT_EQ(r.log.steps[0].scan.ranges_m[3], -INFINITY);
+}
+
+TEST(RosImport, TakesScansAndOdometryInStampOrder) {
+  Bag bag = synthetic_bag(true);
+  std::reverse(bag.messages.begin(), bag.messages.end());  // arrived in the opposite order
+  const auto r = bus::import_bag(bag, {});
+  ASSERT_EQ(r.log.steps.size(), 10u);
+  for (std::size_t k = 1; k < r.log.steps.size(); ++k)
+    EXPECT_GT(r.log.steps[k].scan.utime, r.log.steps[k - 1].scan.utime);
+  EXPECT_NEAR(r.log.steps[3].odom.X_OR.x, 0.5 * r.log.steps[3].scan.utime * 1e-6, 1e-12);
 }
 
 TEST(RosImport, ErrorsNameTheTopic) {

@@ -4,6 +4,7 @@
 //   POSE -> /pose (geometry_msgs/PoseWithCovarianceStamped), INITIAL_POSE -> /initialpose,
 //   MAP -> /map (nav_msgs/OccupancyGrid), CMD_VEL -> /cmd_vel (geometry_msgs/Twist),
 //   GROUND_TRUTH -> /ground_truth (nav_msgs/Odometry, base_link in map),
+//   GOAL -> /goal_pose (geometry_msgs/PoseStamped), CAMERA -> /camera/image_raw (rgb8),
 //   and /tf (tf2_msgs/TFMessage): map -> odom with each POSE, odom -> base_link and
 //   base_link -> laser with each ODOM (REP-105).
 // Header stamps are the messages' utime; log times are the LCM log's event times.

@@ -70,6 +70,22 @@ struct PoseWithCovarianceStamped {
   PoseWithCovariance pose;
 };
 
+/// geometry_msgs/PoseStamped
+struct PoseStamped {
+  Header header;
+  Pose pose;
+};
+
+/// sensor_msgs/Image
+struct Image {
+  Header header;
+  std::uint32_t height = 0, width = 0;
+  std::string encoding;          ///< "rgb8", ...
+  std::uint8_t is_bigendian = 0;
+  std::uint32_t step = 0;        ///< bytes per row
+  std::vector<std::uint8_t> data;
+};
+
 /// nav_msgs/OccupancyGrid (info: nav_msgs/MapMetaData)
 struct OccupancyGrid {
   Header header;
@@ -100,6 +116,8 @@ enum class RosType {
   kOccupancyGrid,
   kTFMessage,
   kTwist,
+  kPoseStamped,
+  kImage,
 };
 
 /// "sensor_msgs/msg/LaserScan"

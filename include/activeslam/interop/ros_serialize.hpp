@@ -28,6 +28,8 @@ Bytes encode_cdr(const PoseWithCovarianceStamped& m);
 Bytes encode_cdr(const OccupancyGrid& m);
 Bytes encode_cdr(const TFMessage& m);
 Bytes encode_cdr(const Twist& m);
+Bytes encode_cdr(const PoseStamped& m);
+Bytes encode_cdr(const Image& m);
 
 /// ROS 1 serialization, for tests and tools that write ROS 1 bags (Header seq 0).
 Bytes encode_ros1(const LaserScan& m);
@@ -40,5 +42,7 @@ void decode(const std::uint8_t* data, std::size_t size, Encoding e, PoseWithCova
 void decode(const std::uint8_t* data, std::size_t size, Encoding e, OccupancyGrid& out);
 void decode(const std::uint8_t* data, std::size_t size, Encoding e, TFMessage& out);
 void decode(const std::uint8_t* data, std::size_t size, Encoding e, Twist& out);
+void decode(const std::uint8_t* data, std::size_t size, Encoding e, PoseStamped& out);
+void decode(const std::uint8_t* data, std::size_t size, Encoding e, Image& out);
 
 }  // namespace activeslam::interop
