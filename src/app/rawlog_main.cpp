@@ -36,6 +36,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()->needs(bag_opt);
   cli.add_option("--odom-topic", ros.odom_topic, "with --bag: the nav_msgs/Odometry topic")
       ->capture_default_str()->needs(bag_opt);
+  cli.add_option("--initial-pose-topic", ros.initial_pose_topic,
+                 "with --bag: where the robot starts (PoseWithCovarianceStamped; absent: the origin)")
+      ->capture_default_str()->needs(bag_opt);
+  cli.add_option("--gt-topic", ros.ground_truth_topic,
+                 "with --bag: ground truth (nav_msgs/Odometry in map; optional, --gt overrides)")
+      ->capture_default_str()->needs(bag_opt);
   cli.add_option("--lidar-mount", lidar_mount,
                  "with --bag: the laser in base_link, X,Y,YAW (m, m, rad), when the bag's /tf "
                  "and /tf_static do not give it")
