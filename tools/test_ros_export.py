@@ -140,6 +140,24 @@ def test_values_are_the_runs():
     print("checked", len(poses), "poses against /tf and", len(truth), "ground-truth poses")
 
 
+def test_rosbag2_folder_opens_by_its_metadata():
+    """activeslam_export to a folder: metadata.yaml beside the MCAP file, as ros2 bag plays."""
+    folder = os.path.join(TMP, "run_bag")
+    r = subprocess.run([os.path.join(BUILD, "activeslam_export"), "--quiet", "--log",
+                        os.path.join(RUN, "run.lcmlog"), "--out", folder], capture_output=True, text=True)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    assert sorted(os.listdir(folder)) == ["metadata.yaml", "run_bag_0.mcap"], os.listdir(folder)
+    with Reader(MCAP) as single:
+        want = {c.topic: c.msgcount for c in single.connections}
+    with Reader(folder) as reader:  # rosbags' DirectoryReader: topics and counts from the YAML
+        got = {c.topic: c.msgcount for c in reader.connections}
+        qos = {c.topic: c.ext.offered_qos_profiles[0].durability.name for c in reader.connections}
+        n = sum(1 for _ in reader.messages())
+    assert got == want, (got, want)
+    assert n == sum(want.values())
+    assert qos["/map"] == "TRANSIENT_LOCAL" and qos["/scan"] == "VOLATILE", qos
+
+
 def test_camera_frames_are_images():
     out = os.path.join(TMP, "cam")
     r = subprocess.run([os.path.join(BUILD, "activeslam_run"), "--world", "four_static", "--sensor", "camera",

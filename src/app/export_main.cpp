@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
   std::string log_path, out_path, world_arg;
   bool quiet = false;
   cli.add_option("--log", log_path, "LCM event log (run.lcmlog)")->required();
-  cli.add_option("--out", out_path, "MCAP file to write (run.mcap)")->required();
+  cli.add_option("--out", out_path,
+                 "MCAP file to write (run.mcap), or a rosbag2 folder (a path not ending in .mcap: "
+                 "FOLDER/FOLDER_0.mcap and metadata.yaml)")
+      ->required();
   cli.add_option("--world", world_arg,
                  "world the log was recorded in, for the lidar mount (default: the shipped "
                  "worlds' mount)");

@@ -1,6 +1,7 @@
 #include "activeslam/bus/ros_export.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <optional>
 
 #include "activeslam/bus/channels.hpp"
@@ -10,6 +11,7 @@
 namespace activeslam::bus {
 
 namespace ch = channel;
+namespace fs = std::filesystem;
 namespace ros = interop;
 
 namespace {
@@ -55,7 +57,22 @@ ros::PoseWithCovarianceStamped pose_msg(const activeslam::pose_estimate_t& m) {
 RosExportReport export_mcap(const LogContents& log, const std::string& mcap_path,
                             const RosExportParams& params) {
   RosExportReport report;
-  ros::McapWriter w(mcap_path);
+  // A path without ".mcap" is a rosbag2 folder: FOLDER/FOLDER_0.mcap and metadata.yaml.
+  const bool folder = fs::path(mcap_path).extension() != ".mcap";
+  std::string file = mcap_path, file_name;
+  if (folder) {
+    std::error_code ec;
+    if (fs::exists(mcap_path, ec) && !(fs::is_directory(mcap_path, ec) && fs::is_empty(mcap_path, ec)))
+      throw std::runtime_error("cannot write the rosbag2 folder " + mcap_path +
+                               ": it exists and is not an empty folder");
+    fs::create_directories(mcap_path, ec);
+    if (ec) throw std::runtime_error("cannot create the rosbag2 folder " + mcap_path + ": " + ec.message());
+    file_name = fs::path(mcap_path).lexically_normal().filename().string();
+    if (file_name.empty()) file_name = fs::path(mcap_path).lexically_normal().parent_path().filename().string();
+    file_name += "_0.mcap";
+    file = (fs::path(mcap_path) / file_name).string();
+  }
+  ros::McapWriter w(file);
   std::map<std::string, std::uint16_t> channel;
   auto out = [&](const std::string& topic, ros::RosType type, std::uint64_t t_ns, const ros::Bytes& b) {
     auto it = channel.find(topic);
@@ -180,6 +197,7 @@ RosExportReport export_mcap(const LogContents& log, const std::string& mcap_path
     }
   }
   w.close();
+  if (folder) ros::write_rosbag2_metadata(mcap_path, file_name, w);
   return report;
 }
 

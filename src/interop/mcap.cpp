@@ -66,6 +66,8 @@ struct McapWriter::Impl {
   struct ChannelInfo {
     std::uint16_t id, schema_id;
     std::string topic;
+    RosType type;
+    std::string qos;
   };
   std::map<RosType, std::uint16_t> schema_of;
   std::vector<ChannelInfo> channels;
@@ -195,7 +197,7 @@ std::uint16_t McapWriter::add_channel(const std::string& topic, RosType t) {
   const Bytes r = record(kChannel, c.b);
   m.emit(r);
   m.channel_records.insert(m.channel_records.end(), r.begin(), r.end());
-  m.channels.push_back({id, it->second, topic});
+  m.channels.push_back({id, it->second, topic, t, qos});
   m.channel_counts[id] = 0;
   return id;
 }
@@ -283,6 +285,57 @@ void McapWriter::close() {
   m.emit(ft.b, false);
   if (std::fflush(m.f) != 0 || std::ferror(m.f))
     throw std::runtime_error("cannot write the MCAP file " + m.path);
+}
+
+std::vector<McapWriter::Topic> McapWriter::topics() const {
+  std::vector<Topic> out;
+  for (const auto& c : impl_->channels)
+    out.push_back({c.topic, ros2_name(c.type), c.qos, impl_->channel_counts.at(c.id)});
+  return out;
+}
+std::uint64_t McapWriter::first_time_ns() const { return impl_->count ? impl_->first_time : 0; }
+std::uint64_t McapWriter::last_time_ns() const { return impl_->count ? impl_->last_time : 0; }
+
+namespace {
+// A YAML double-quoted scalar.
+std::string quoted(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '\n') q += "\\n";
+    else if (c == '"' || c == '\\') q += std::string("\\") + c;
+    else q += c;
+  }
+  return q + "\"";
+}
+}  // namespace
+
+void write_rosbag2_metadata(const std::string& folder, const std::string& mcap_name,
+                            const McapWriter& w) {
+  const std::string path = folder + "/metadata.yaml";
+  std::ofstream y(path);
+  const std::uint64_t start = w.first_time_ns(), duration = w.last_time_ns() - w.first_time_ns();
+  y << "rosbag2_bagfile_information:\n"
+    << "  version: 5\n"
+    << "  storage_identifier: mcap\n"
+    << "  duration:\n    nanoseconds: " << duration << "\n"
+    << "  starting_time:\n    nanoseconds_since_epoch: " << start << "\n"
+    << "  message_count: " << w.messages() << "\n"
+    << "  topics_with_message_count:\n";
+  for (const auto& t : w.topics())
+    y << "    - topic_metadata:\n"
+      << "        name: " << t.name << "\n"
+      << "        type: " << t.type << "\n"
+      << "        serialization_format: cdr\n"
+      << "        offered_qos_profiles: " << quoted(t.offered_qos_profiles) << "\n"
+      << "      message_count: " << t.messages << "\n";
+  y << "  compression_format: \"\"\n"
+    << "  compression_mode: \"\"\n"
+    << "  relative_file_paths:\n    - " << mcap_name << "\n"
+    << "  files:\n    - path: " << mcap_name << "\n"
+    << "      starting_time:\n        nanoseconds_since_epoch: " << start << "\n"
+    << "      duration:\n        nanoseconds: " << duration << "\n"
+    << "      message_count: " << w.messages() << "\n";
+  if (!y.flush()) throw std::runtime_error("cannot write " + path);
 }
 
 // --- reading -----------------------------------------------------------------------------

@@ -28,6 +28,13 @@ paste -d' ' "$a" "$b" | awk '
     d = sqrt(($2 - $10)^2 + ($3 - $11)^2); if (d > max) max = d }
   END { if (bad) exit 1; printf "round trip: %d poses, largest position difference %.6f m\n", NR, max
         exit !(max <= 0.001) }' || fail "the trajectory from the bag is not the run's within 1 mm"
+# The same as a rosbag2 folder (metadata.yaml and FOLDER_0.mcap): the same trajectory.
+"$B/activeslam_export" --quiet --log "$tmp/run/run.lcmlog" --out "$tmp/bag2" ||
+  fail "activeslam_export to a folder"
+cmp -s "$tmp/x.mcap" "$tmp/bag2/bag2_0.mcap" || fail "the folder's MCAP file differs from the single file"
+"$B/activeslam_rawlog" --bag "$tmp/bag2" --seed 3 --out "$tmp/imp2" > "$tmp/imp2.txt" 2>&1 ||
+  fail "activeslam_rawlog --bag FOLDER: $(cat "$tmp/imp2.txt")"
+cmp -s "$b" "$tmp/imp2/trajectory_slam.tum" || fail "the folder gives another trajectory than the file"
 grep -q '"from": "tf"' "$tmp/imp/metrics.json" || fail "the lidar mount did not come from /tf"
 grep -q '"from": "/initialpose"' "$tmp/imp/metrics.json" || fail "the start did not come from /initialpose"
 grep -q '"ate_rmse_m"' "$tmp/imp/metrics.json" || fail "no ATE against /ground_truth"

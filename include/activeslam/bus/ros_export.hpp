@@ -28,8 +28,10 @@ struct RosExportReport {
   std::map<std::string, std::uint64_t> invalid;   ///< per LCM channel: events that failed the checks
 };
 
-/// Writes `log` to `mcap_path`. Throws std::runtime_error naming the file when it cannot be
-/// written. Events that fail decode_checked are counted in `invalid` and left out.
+/// Writes `log` to `mcap_path`; a path not ending in ".mcap" is a rosbag2 folder (created, or
+/// empty), written as FOLDER/NAME_0.mcap and FOLDER/metadata.yaml. Throws std::runtime_error
+/// naming the file when it cannot be written. Events that fail decode_checked are counted in
+/// `invalid` and left out.
 RosExportReport export_mcap(const LogContents& log, const std::string& mcap_path,
                             const RosExportParams& params);
 

@@ -34,11 +34,27 @@ class McapWriter {
 
   std::uint64_t messages() const { return message_count_; }
 
+  struct Topic {
+    std::string name, type, offered_qos_profiles;
+    std::uint64_t messages = 0;
+  };
+  /// What rosbag2's metadata.yaml lists: the topics in the order they were added, and the
+  /// log times of the first and last message (0 when there are none).
+  std::vector<Topic> topics() const;
+  std::uint64_t first_time_ns() const;
+  std::uint64_t last_time_ns() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::uint64_t message_count_ = 0;
 };
+
+/// Writes `folder`/metadata.yaml (rosbag2 format version 5, storage "mcap") for the one file
+/// `mcap_name` in it that `w` wrote and closed, so that ros2 bag play and info open the folder
+/// on every ROS 2 distribution. Throws std::runtime_error naming the file when it cannot.
+void write_rosbag2_metadata(const std::string& folder, const std::string& mcap_name,
+                            const McapWriter& w);
 
 struct McapSchema {
   std::uint16_t id = 0;
