@@ -23,7 +23,7 @@ from testing import run_tests  # noqa: E402
 BUILD = os.environ.get("ACTIVESLAM_BUILD_DIR", os.path.join(TOOLS, "..", "build"))
 TMP = tempfile.mkdtemp(prefix="activeslam_ros_export_")
 RUN = os.path.join(TMP, "run")
-STEPS = 60  # about 1.5 MB: two chunks of the 1 MiB the writer cuts at
+STEPS = 60
 TOPICS = {"/scan": "sensor_msgs/msg/LaserScan", "/odom": "nav_msgs/msg/Odometry",
           "/pose": "geometry_msgs/msg/PoseWithCovarianceStamped",
           "/initialpose": "geometry_msgs/msg/PoseWithCovarianceStamped",
@@ -94,16 +94,28 @@ def test_schemas_in_the_file_decode_every_message():
 
 
 def test_mcap_reader_checks_crcs_indexes_and_decodes():
-    with open(MCAP, "rb") as f:
+    # The run again in chunks of 64 KiB, for the indexes of several chunks.
+    chunked = os.path.join(TMP, "chunked.mcap")
+    r = subprocess.run([os.path.join(BUILD, "activeslam_export"), "--quiet", "--chunk-kib", "64", "--log",
+                        os.path.join(RUN, "run.lcmlog"), "--out", chunked], capture_output=True, text=True)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    check_with_mcap_reader(MCAP, 1)
+    check_with_mcap_reader(chunked, 4)
+    with Reader(chunked) as reader:  # rosbags through the chunk indexes
+        assert sum(1 for _ in reader.messages()) == reader.message_count
+
+
+def check_with_mcap_reader(path, min_chunks):
+    with open(path, "rb") as f:
         seeking = SeekingReader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
         summary = seeking.get_summary()
         assert summary is not None and summary.statistics is not None
-        assert len(summary.chunk_indexes) >= 2, summary.chunk_indexes
+        assert len(summary.chunk_indexes) >= min_chunks, (path, len(summary.chunk_indexes))
         by_index = Counter(ch.topic for _, ch, _, m in seeking.iter_decoded_messages())
         expected = {summary.channels[c].topic: k
                     for c, k in summary.statistics.channel_message_counts.items()}
         assert dict(by_index) == expected, (by_index, expected)
-    with open(MCAP, "rb") as f:  # front to back, checking the data section's CRC too
+    with open(path, "rb") as f:  # front to back, checking the data section's CRC too
         linear = NonSeekingReader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
         n = sum(1 for _ in linear.iter_decoded_messages())
     assert n == summary.statistics.message_count, (n, summary.statistics.message_count)

@@ -22,11 +22,15 @@ int main(int argc, char** argv) {
   cli.add_option("--world", world_arg,
                  "world the log was recorded in, for the lidar mount (default: the shipped "
                  "worlds' mount)");
+  std::size_t chunk_kib = 1024;
+  cli.add_option("--chunk-kib", chunk_kib, "MCAP chunk size, KiB")
+      ->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
   cli.add_flag("--quiet", quiet, "print nothing but errors and warnings");
   CLI11_PARSE(cli, argc, argv);
 
   bus::RosExportParams params;
   params.X_RL = sensors::LidarParams{}.X_RL;
+  params.chunk_bytes = chunk_kib * 1024;
   if (!world_arg.empty()) {
     const auto world = app::load_world_or_report(world_arg, "activeslam_export");
     if (!world) return 2;

@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
     std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
     if (mcap)
       bus::export_mcap(bus::read_log(options.log_path), (fs::path(out_dir) / "run.mcap").string(),
-                       {world.lidar.X_RL});
+                       {world.lidar.X_RL, 1 << 20});
   } catch (const std::exception& e) {
     std::cerr << "activeslam_run: cannot write outputs to " << out_dir << ": " << e.what() << '\n';
     return 1;

@@ -72,7 +72,7 @@ RosExportReport export_mcap(const LogContents& log, const std::string& mcap_path
     file_name += "_0.mcap";
     file = (fs::path(mcap_path) / file_name).string();
   }
-  ros::McapWriter w(file);
+  ros::McapWriter w(file, params.chunk_bytes);
   std::map<std::string, std::uint16_t> channel;
   auto out = [&](const std::string& topic, ros::RosType type, std::uint64_t t_ns, const ros::Bytes& b) {
     auto it = channel.find(topic);

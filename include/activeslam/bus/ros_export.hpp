@@ -20,6 +20,7 @@ namespace activeslam::bus {
 
 struct RosExportParams {
   Pose2 X_RL;  ///< the lidar's mount in base_link, for base_link -> laser
+  std::size_t chunk_bytes = 1 << 20;  ///< MCAP chunks are cut at this size
 };
 
 struct RosExportReport {
