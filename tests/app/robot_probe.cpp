@@ -60,7 +60,7 @@ class Probe {
     // Stamped with LCM's own reception time (its receive thread's), on the monotonic clock,
     // so the probe's own scheduling does not show as the robot's jitter.
     bus_.subscribe_raw(ch_.cmd_vel, [this](const bus::RawMessage& m) {
-      activeslam::velocity_command_t c;
+      activeslam::velocity_command_t c{};
       if (c.decode(m.data, 0, static_cast<int>(m.size)) < 0) return;
       cmds_.push_back({m.recv_utime - wall_minus_steady_us_, c.v_mps, c.omega_radps});
       v_ = c.v_mps;
