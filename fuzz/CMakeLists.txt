@@ -16,7 +16,8 @@ set(ACTIVESLAM_FUZZ_TARGETS
   rawlog:slam
   lcm:bus
   kobuki:drivers
-  rplidar:drivers)
+  rplidar:drivers
+  bag:interop)
 
 # robot.yaml's reader is compiled into its target rather than through the node library,
 # whose other sources (the nodes, the controller) the target does not need.
@@ -25,6 +26,9 @@ function(activeslam_fuzz_extra t name)
     target_sources(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src/node/robot_config.cpp)
     target_include_directories(${t} PRIVATE ${CMAKE_BINARY_DIR}/include/node)
     target_link_libraries(${t} PRIVATE activeslam_bus_lib yaml-cpp)
+  endif()
+  if(name STREQUAL "bag")  # fuzz_common.hpp's ConfigError; the interop module needs no common
+    target_link_libraries(${t} PRIVATE activeslam_common_lib)
   endif()
 endfunction()
 

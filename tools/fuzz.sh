@@ -32,7 +32,7 @@ done
 [[ $SECONDS_PER_TARGET =~ ^[0-9]+$ ]] && ((SECONDS_PER_TARGET > 0)) ||
   { echo "fuzz.sh: --seconds takes a whole number > 0, got '$SECONDS_PER_TARGET'" >&2; exit 2; }
 
-TARGETS=(world model_card network robot_config rawlog lcm kobuki rplidar)
+TARGETS=(world model_card network robot_config rawlog lcm kobuki rplidar bag)
 if [ -n "$ONLY" ]; then
   [[ " ${TARGETS[*]} " == *" $ONLY "* ]] ||
     { echo "fuzz.sh: no target '$ONLY' (known: ${TARGETS[*]})" >&2; exit 2; }
