@@ -36,9 +36,11 @@ fi
 # Python tools (training, tests of the Python binding): a virtual environment in .venv,
 # on Debian's python3, which the binding is built for.
 cd "$(dirname "$0")/.."
-if [ ! -x .venv/bin/python ]; then
+# A venv left without pip (its creation interrupted) is made again.
+if [ ! -x .venv/bin/python ] || [ ! -x .venv/bin/pip ]; then
   echo "setup: creating .venv"
-  /usr/bin/python3 -m venv .venv
+  /usr/bin/python3 -m venv --clear .venv
+  rm -f .venv/.installed
 fi
 if [ ! -e .venv/.installed ] || [ tools/requirements.txt -nt .venv/.installed ]; then
   echo "setup: installing tools/requirements.txt into .venv"
