@@ -150,7 +150,9 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.soak_vecenv COMMAND ${PROJECT_SOURCE_DIR}/tools/soak_vecenv_test.sh ${CMAKE_BINARY_DIR})
   # Train (dqn, ddqn, d3qn), resume, export and run in C++: the learning pipeline, small.
   add_test(NAME python.train_smoke COMMAND ${PROJECT_SOURCE_DIR}/tools/smoke_test.sh ${CMAKE_BINARY_DIR})
-  set_tests_properties(python.train_smoke PROPERTIES TIMEOUT 300)
+  # A hang guard, not a speed bar: on a machine shared with other jobs the four trainings
+  # take over 5 min.
+  set_tests_properties(python.train_smoke PROPERTIES TIMEOUT 900)
   # The same, small, on the wait action table: a card of 13 actions the C++ loader accepts.
   add_test(NAME python.train_smoke_wait COMMAND ${PROJECT_SOURCE_DIR}/tools/smoke_actions_test.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(python.train_smoke_wait PROPERTIES TIMEOUT 300)
