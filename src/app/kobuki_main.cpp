@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "activeslam/bus/bus.hpp"
+#include "activeslam/bus/messages.hpp"
 #include "activeslam/common/config_error.hpp"
 #include "activeslam/drivers/drivers_config.hpp"
 #include "activeslam/drivers/kobuki_protocol.hpp"
@@ -35,16 +36,7 @@ std::int64_t mono_us() {
 }
 
 activeslam::odometry_t to_msg(const drivers::OdomSample& o) {
-  activeslam::odometry_t m;
-  m.utime = o.utime;
-  m.x_m = o.x_m;
-  m.y_m = o.y_m;
-  m.yaw_rad = o.yaw_rad;
-  m.v_mps = o.v_mps;
-  m.omega_radps = o.omega_radps;
-  m.frame_id = "odom";
-  m.child_frame_id = "base_link";
-  return m;
+  return bus::to_lcm(sensors::OdometryReading{o.utime, {o.x_m, o.y_m, o.yaw_rad}, o.v_mps, o.omega_radps});
 }
 
 }  // namespace
