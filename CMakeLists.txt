@@ -133,7 +133,8 @@ activeslam_module(bus DEPS sim slam sensors common interop
   SOURCES src/bus/bus.cpp src/bus/messages.cpp src/bus/log.cpp src/bus/staleness.cpp
           src/bus/ros_export.cpp src/bus/ros_import.cpp)
 activeslam_module(report DEPS bus sim slam common
-  SOURCES src/report/outputs.cpp src/report/map_quality.cpp
+  SOURCES src/report/outputs.cpp src/report/map_quality.cpp src/report/shards.cpp
+  PUBLIC_EXTERNAL nlohmann_json::nlohmann_json
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 activeslam_module(node DEPS report bus nav sim slam sensors common
   SOURCES src/node/sim_node.cpp src/node/nav_node.cpp src/node/episode.cpp src/node/robot_config.cpp

@@ -41,6 +41,7 @@ add_executable(activeslam_tests
   drivers/serial_port_test.cpp
   drivers/drivers_config_test.cpp
   interop/interop_test.cpp
+  report/shards_test.cpp
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib
   activeslam_drivers_lib GTest::gtest_main
@@ -138,6 +139,11 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.distill COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_distill.py)
   set_tests_properties(python.distill PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
+  # tools/ray_pipeline.py on a local Ray of 2 CPUs: the tiny model pipeline, sharded
+  # evaluations equal to the single-process ones, a killed worker's shard run again.
+  add_test(NAME python.ray_pipeline COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_ray_pipeline.py)
+  set_tests_properties(python.ray_pipeline PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    FAIL_REGULAR_EXPRESSION "FAIL " TIMEOUT 900)
   add_test(NAME python.import COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_import.py)
   set_tests_properties(python.import PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")

@@ -655,14 +655,19 @@ def pipeline(root):
                 "`bash tools/make_models.sh` has not timed a stage on this tree yet "
                 f"(it writes `{rel}`).", ""]
     d = need(read_json(root, rel), rel, "stages", "commit", "machine")
-    rows, train, rest = [], {}, {}
+    rows, train, rest, batch = [], {}, {}, set()
     for st in d["stages"]:
         need(st, rel, "model", "stage", "wall_s", "how")
         rows.append(f"| `{st['model']}` | {st['stage']} | {minutes(st['wall_s'])} | {st['how']} |")
-        # A model's runs train side by side (the longest counts), its later stages one by one.
+        # A model's runs train at once (`all trainings`: the first start to the last end, or
+        # without it the longest run), its later stages one by one.
         m, t = st["model"], int(st["wall_s"])
-        if st["stage"].startswith("train"):
-            train[m] = max(train.get(m, 0), t)
+        if st["stage"] == "all trainings":
+            train[m] = t
+            batch.add(m)
+        elif st["stage"].startswith("train"):
+            if m not in batch:
+                train[m] = max(train.get(m, 0), t)
         else:
             rest[m] = rest.get(m, 0) + t
     models = list(dict.fromkeys(st["model"] for st in d["stages"]))
@@ -672,9 +677,10 @@ def pipeline(root):
         "## The model pipeline",
         "",
         f"`bash tools/make_models.sh` (`{rel}`), commit `{d['commit']}`, {d['machine']}: each "
-        "stage's wall time (runs of one model train side by side, each timed to its end; "
-        "`kept`: done before, 0 s; `resumed`: continued from its checkpoint, the time of the "
-        f"last part). Wall time by model: {sums}.",
+        "stage's wall time (the stages are Ray tasks, `tools/ray_pipeline.py`: runs of one model "
+        "train at once, as many as there are CPUs, each timed on its own, `all trainings` from "
+        "the first start to the last end; `kept`: done before, 0 s; `resumed`: continued from "
+        f"its checkpoint, the time of the last part). Wall time by model: {sums}.",
         "",
         "| model | stage | wall time | how |",
         "|---|---|---|---|",

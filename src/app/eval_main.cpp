@@ -7,7 +7,9 @@
 //
 // Workers are processes, not threads: MRPT's particle filter draws from MRPT's one global
 // random generator, which two filters in one process would share. Episode i is seeded from
-// (seed, i) alone, so the results do not depend on the number of workers.
+// (seed, i) alone, so the results do not depend on the number of workers, nor on --shard:
+// shards run anywhere (tools/ray_pipeline.py runs them on Ray) and --merge writes the result
+// of the unsplit run from their files.
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -27,6 +29,7 @@
 #include "activeslam/node/episode.hpp"
 #include "activeslam/common/hash.hpp"
 #include "activeslam/common/rng.hpp"
+#include "activeslam/report/shards.hpp"
 #include "activeslam/sim/oracle.hpp"
 #include "activeslam/sim/random_world.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -147,19 +150,71 @@ void print_row(std::ostream& out, const std::string& world, const std::string& m
       << s["mean_ate_rmse_m"].get<double>() << " |\n";
 }
 
+// The table and eval.json / suite.json of a run from its header and every task's row.
+int report_results(const nlohmann::json& header, const std::vector<nlohmann::json>& rows,
+                   const std::string& out_dir) {
+  const nlohmann::json& settings = header["settings"];
+  const nlohmann::json& worlds = header["worlds"];
+  const int episodes = header["episodes_per_world"];
+  const bool suite = header["suite"];
+  const std::string mode = settings["mode"].get<std::string>() +
+                           (settings["sensor"] == "camera" ? " (camera)" : "");
+  std::cout << "| world | mode | episodes | success | success (avoidable) | collision static | "
+               "collision person | timeout | unavoidable | SPL | time s | path m | ATE m |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  nlohmann::json per_world = nlohmann::json::array();
+  std::vector<const nlohmann::json*> all;
+  for (size_t w = 0; w < worlds.size(); ++w) {
+    std::vector<const nlohmann::json*> mine;
+    for (int i = 0; i < episodes; ++i) mine.push_back(&rows[w * static_cast<size_t>(episodes) + i]);
+    all.insert(all.end(), mine.begin(), mine.end());
+    nlohmann::json j = summarize(mine);
+    print_row(std::cout, worlds[w]["name"], mode, j);
+    j["world"] = worlds[w]["name"];
+    j["description"] = worlds[w]["description"];
+    j["file"] = worlds[w]["file"];
+    j["per_episode"] = nlohmann::json::array();
+    for (const auto* r : mine) j["per_episode"].push_back(*r);
+    per_world.push_back(std::move(j));
+  }
+  const nlohmann::json overall = summarize(all);
+  if (suite) print_row(std::cout, "all " + std::to_string(worlds.size()) + " worlds", mode, overall);
+  if (out_dir.empty()) return 0;
+  fs::create_directories(out_dir);
+  nlohmann::json j = settings;
+  fs::path file;
+  if (suite) {
+    j["suite"] = header["suite_dir"];
+    j["episodes_per_world"] = episodes;
+    j["overall"] = overall;
+    j["worlds"] = per_world;
+    file = fs::path(out_dir) / "suite.json";
+  } else {
+    j.update(per_world[0]);
+    file = fs::path(out_dir) / "eval.json";
+  }
+  std::ofstream f(file);
+  f << j.dump(2) << '\n';
+  if (!f) {
+    std::cerr << "activeslam_eval: cannot write " << file.string() << '\n';
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"activeslam_eval: many jittered episodes of each world, the full stack each"};
-  std::vector<std::string> world_args;
-  std::string suite_dir, out_dir, failures_dir;
+  std::vector<std::string> world_args, merge_files;
+  std::string suite_dir, out_dir, failures_dir, shard_text;
   int episodes = 100, workers = 2;
   std::uint64_t seed = 1;
   sim::JitterParams jitter;
   node::NavParams nav;
   app::NavOptions nav_options;
   auto* world_opt = cli.add_option("--world", world_args, "world file, or a name in worlds/ (repeatable)");
-  cli.add_option("--suite", suite_dir, "every *.yaml in this directory (e.g. worlds/benchmark)")
+  auto* suite_opt = cli.add_option("--suite", suite_dir, "every *.yaml in this directory (e.g. worlds/benchmark)")
       ->excludes(world_opt);
   cli.add_option("--episodes", episodes, "episodes per world")->capture_default_str()->check(CLI::Range(1, 100000));
   cli.add_option("--seed", seed, "seeds the jitter and every episode")->capture_default_str();
@@ -168,12 +223,42 @@ int main(int argc, char** argv) {
   cli.add_option("--jitter-start-goal-m", jitter.start_goal_m, "start and goal jitter per axis, m")
       ->capture_default_str();
   cli.add_option("--out", out_dir,
-                 "write eval.json (one world) or suite.json (a suite) here (default: print only)");
+                 "write eval.json (one world) or suite.json (a suite) here, or with --shard "
+                 "shard_K_of_N.json (default: print only)");
   cli.add_option("--save-failures", failures_dir,
                  "write the world of every episode that missed the goal here, with the "
                  "activeslam_run command that replays it (in the json's per_episode)");
+  auto* shard_opt = cli.add_option("--shard", shard_text,
+                                   "run shard K/N only: the tasks (world, episode) numbered t with "
+                                   "t % N == K; needs --out");
+  cli.add_option("--merge", merge_files,
+                 "run nothing: merge the shard files of one run (every K of N) into the result "
+                 "of the unsplit run")
+      ->excludes(world_opt)->excludes(suite_opt)->excludes(shard_opt);
   nav_options.add_to(cli, nav, /*with_seed=*/false);
   CLI11_PARSE(cli, argc, argv);
+  if (!merge_files.empty()) {
+    try {
+      const auto m = report::merge_shards("activeslam_eval", merge_files);
+      return report_results(m.header, m.rows, out_dir);
+    } catch (const std::exception& e) {
+      std::cerr << "activeslam_eval: --merge: " << e.what() << '\n';
+      return 2;
+    }
+  }
+  report::ShardSpec shard;
+  if (!shard_text.empty()) {
+    try {
+      shard = report::parse_shard(shard_text);
+    } catch (const std::exception& e) {
+      std::cerr << "activeslam_eval: --shard: " << e.what() << '\n';
+      return 2;
+    }
+    if (out_dir.empty()) {
+      std::cerr << "activeslam_eval: --shard " << shard_text << " needs --out DIR for its shard file\n";
+      return 2;
+    }
+  }
   if (!suite_dir.empty()) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(suite_dir, ec))
@@ -223,10 +308,29 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  const nlohmann::json header = {
+      {"settings",
+       {{"mode", nav::to_string(nav.planner.mode)}, {"sensor", sensors::to_string(nav.planner.sensor)},
+        {"estimator", slam::to_string(nav.estimator)}, {"model", nav.planner.model},
+        {"seed", seed},
+        {"jitter", {{"start_goal_m", jitter.start_goal_m}, {"start_yaw_rad", jitter.start_yaw_rad},
+                    {"obstacle_m", jitter.obstacle_m}}}}},
+      {"suite", suite},
+      {"suite_dir", suite_dir},
+      {"episodes_per_world", episodes},
+      {"worlds", [&] {
+         nlohmann::json a = nlohmann::json::array();
+         for (const auto& w : worlds) a.push_back({{"name", w.name}, {"description", w.description}, {"file", w.source}});
+         return a;
+       }()}};
   const fs::path tmp = fs::temp_directory_path() / ("activeslam_eval_" + std::to_string(getpid()));
   fs::create_directories(tmp);
   // One task per (world, episode); episode i of a world has the same seed in a suite as alone.
   const int tasks = static_cast<int>(worlds.size()) * episodes;
+  std::vector<int> mine;
+  for (int t = 0; t < tasks; ++t)
+    if (shard.contains(t)) mine.push_back(t);
+  const int n_mine = static_cast<int>(mine.size());
   std::vector<pid_t> pids;
   for (int k = 0; k < workers; ++k) {
     const pid_t pid = fork();
@@ -237,12 +341,13 @@ int main(int argc, char** argv) {
     if (pid == 0) {
       std::ofstream f(tmp / (std::to_string(k) + ".jsonl"));
       try {
-        for (int t = k; t < tasks; t += workers) {
+        for (int j = k; j < n_mine; j += workers) {
+          const int t = mine[static_cast<size_t>(j)];
           nlohmann::json row = run_one(worlds[static_cast<size_t>(t / episodes)], jitter, nav,
                                        nav_options, seed, t % episodes, failures_dir);
           row["task"] = t;
           f << row.dump() << '\n' << std::flush;
-          if (k == 0) std::cerr << "\r" << t + 1 << "/" << tasks << std::flush;
+          if (k == 0) std::cerr << "\r" << j + 1 << "/" << n_mine << std::flush;
         }
       } catch (const std::exception& e) {
         std::cerr << "\nactiveslam_eval: worker " << k << ": " << e.what() << '\n';
@@ -260,11 +365,13 @@ int main(int argc, char** argv) {
   }
   std::cerr << '\n';
   std::vector<nlohmann::json> rows(static_cast<size_t>(tasks));
+  std::vector<nlohmann::json> shard_rows;
   for (int k = 0; k < workers; ++k) {
     std::ifstream f(tmp / (std::to_string(k) + ".jsonl"));
     for (std::string line; std::getline(f, line);) {
       auto j = nlohmann::json::parse(line);
       const auto t = j["task"].get<size_t>();
+      if (!shard_text.empty()) shard_rows.push_back(j);
       j.erase("task");
       rows[t] = std::move(j);
     }
@@ -274,56 +381,25 @@ int main(int argc, char** argv) {
     std::cerr << "activeslam_eval: a worker failed\n";
     return 1;
   }
-
-  const std::string mode = std::string(nav::to_string(nav.planner.mode)) +
-                           (nav.planner.sensor == sensors::SensorKind::kCamera ? " (camera)" : "");
-  const nlohmann::json settings = {
-      {"mode", nav::to_string(nav.planner.mode)}, {"sensor", sensors::to_string(nav.planner.sensor)},
-      {"estimator", slam::to_string(nav.estimator)}, {"model", nav.planner.model},
-      {"seed", seed},
-      {"jitter", {{"start_goal_m", jitter.start_goal_m}, {"start_yaw_rad", jitter.start_yaw_rad},
-                  {"obstacle_m", jitter.obstacle_m}}}};
-  std::cout << "| world | mode | episodes | success | success (avoidable) | collision static | "
-               "collision person | timeout | unavoidable | SPL | time s | path m | ATE m |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  nlohmann::json per_world = nlohmann::json::array();
-  std::vector<const nlohmann::json*> all;
-  for (size_t w = 0; w < worlds.size(); ++w) {
-    std::vector<const nlohmann::json*> mine;
-    for (int i = 0; i < episodes; ++i) mine.push_back(&rows[w * static_cast<size_t>(episodes) + i]);
-    all.insert(all.end(), mine.begin(), mine.end());
-    nlohmann::json j = summarize(mine);
-    print_row(std::cout, worlds[w].name, mode, j);
-    j["world"] = worlds[w].name;
-    j["description"] = worlds[w].description;
-    j["file"] = worlds[w].source;
-    j["per_episode"] = nlohmann::json::array();
-    for (const auto* r : mine) j["per_episode"].push_back(*r);
-    per_world.push_back(std::move(j));
+  if (!shard_text.empty()) {
+    std::sort(shard_rows.begin(), shard_rows.end(),
+              [](const nlohmann::json& a, const nlohmann::json& b) { return a["task"] < b["task"]; });
+    fs::create_directories(out_dir);
+    const fs::path file = fs::path(out_dir) / ("shard_" + std::to_string(shard.index) + "_of_" +
+                                                std::to_string(shard.count) + ".json");
+    // Written whole under another name and renamed: a lost worker leaves no half shard.
+    const fs::path part = file.string() + ".part";
+    std::ofstream f(part);
+    f << report::make_shard("activeslam_eval", shard, tasks, header, std::move(shard_rows)).dump() << '\n';
+    f.close();
+    if (!f) {
+      std::cerr << "activeslam_eval: cannot write " << part.string() << '\n';
+      return 1;
+    }
+    fs::rename(part, file);
+    std::cout << "shard " << shard.index << "/" << shard.count << ": " << n_mine << " of " << tasks
+              << " tasks -> " << file.string() << '\n';
+    return 0;
   }
-  const nlohmann::json overall = summarize(all);
-  if (suite) print_row(std::cout, "all " + std::to_string(worlds.size()) + " worlds", mode, overall);
-  if (out_dir.empty()) return 0;
-  fs::create_directories(out_dir);
-  nlohmann::json j;
-  fs::path file;
-  if (suite) {
-    j = settings;
-    j["suite"] = suite_dir;
-    j["episodes_per_world"] = episodes;
-    j["overall"] = overall;
-    j["worlds"] = per_world;
-    file = fs::path(out_dir) / "suite.json";
-  } else {
-    j = settings;
-    j.update(per_world[0]);
-    file = fs::path(out_dir) / "eval.json";
-  }
-  std::ofstream f(file);
-  f << j.dump(2) << '\n';
-  if (!f) {
-    std::cerr << "activeslam_eval: cannot write " << file.string() << '\n';
-    return 1;
-  }
-  return 0;
+  return report_results(header, rows, out_dir);
 }
