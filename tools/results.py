@@ -688,6 +688,45 @@ def pipeline(root):
         "",
     ]
 
+def ray(root):
+    """The sharded evaluation on Ray beside activeslam_eval's process pool
+    (tools/ray_eval_bench.py, results/ray_eval.json); nothing measured yet says so."""
+    rel = "results/ray_eval.json"
+    head = ["## Ray", ""]
+    if not os.path.exists(os.path.join(root, rel)):
+        return head + ["`tools/ray_eval_bench.py` has not run on this tree yet (it writes "
+                       f"`{rel}`).", ""]
+    d = need(read_json(root, rel), rel, "commit", "machine", "settings", "tasks", "wall_s", "median_wall_s",
+             "ray_shards_median_wall_s", "speedup_ray_2_over_1", "speedup_ray_shards_2_over_1",
+             "speedup_pool_2_over_1", "identical_results")
+    st = d["settings"]
+    rows = []
+    for c, med in d["median_wall_s"].items():
+        shard = d["ray_shards_median_wall_s"].get(c)
+        rows.append(f"| {c} | {sig(med)} s | {'-' if shard is None else sig(shard) + ' s'} | "
+                    f"{', '.join(sig(w) for w in d['wall_s'][c])} |")
+    same = ("the same in every run (the measured wall times aside)" if d["identical_results"]
+            else "NOT the same in every run")
+    return head + [
+        f"`.venv/bin/python tools/ray_eval_bench.py` (`{rel}`), commit `{d['commit']}`, {d['machine']}: "
+        f"one `activeslam_eval` run of {d['tasks']} episodes (worlds {st['worlds'].replace(',', ', ')}, "
+        f"{st['episodes']} each, seed {st['seed']}, the full stack each) as {st['shards']} Ray shards on a "
+        f"local Ray of 1 and of 2 CPUs (`tools/ray_pipeline.py eval`), beside `activeslam_eval --workers 1` "
+        f"and `2`, alternated, {st['repeats']} times each; medians. The wall time counts from the command's "
+        "start to its end, the Ray start included; the shards' column from the first shard submitted "
+        f"to the last one back. Results: {same}.",
+        "",
+        "| run | wall time | shards on Ray | each run |",
+        "|---|---|---|---|",
+        *rows,
+        "",
+        f"2 CPUs over 1 on Ray: {d['speedup_ray_2_over_1']:.2f}x end to end, "
+        f"{d['speedup_ray_shards_2_over_1']:.2f}x for the shards; the process pool's 2 workers over 1: "
+        f"{d['speedup_pool_2_over_1']:.2f}x.",
+        "",
+    ]
+
+
 def wall_text(s):
     return f"{sig(s)} s ({s / 60:.0f} min)" if s >= 60 else f"{sig(s)} s"
 
@@ -795,7 +834,7 @@ def wrap(lines, width=100):
 
 def render(root):
     lines = (stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + robot_deadlines(root) + camera(root)
-             + models(root) + pipeline(root) + bench(root) + soak(root) + footer())
+             + models(root) + pipeline(root) + ray(root) + bench(root) + soak(root) + footer())
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
 
