@@ -207,6 +207,36 @@ def test_the_action_table_is_chosen_by_name():
             assert str(e) == "unknown action set 'stop' (paper or wait)", str(e)
 
 
+def test_world_and_reward_params_reach_the_env():
+    """random_world and reward_params go through a vector of one: with the defaults it plays
+    the one-robot env's episode, and its worlds are those of VecEnv's params."""
+    def trace(**kw):
+        env = ActiveSlamEnv(world="", sectors=72, motion_compensated=True, **kw)
+        obs, _ = env.reset(seed=5)
+        out, rews = [obs], []
+        for k in range(300):
+            obs, r, term, trunc, info = env.step(k % 10)
+            out.append(obs); rews.append(r)
+            if term or trunc:
+                return np.concatenate(out), rews, info["outcome"]
+        return np.concatenate(out), rews, ""
+    plain = trace()
+    via_vec = trace(reward_params=dict(activeslam_py.default_reward_params))
+    assert np.array_equal(plain[0], via_vec[0]) and plain[1] == via_vec[1] and plain[2] == via_vec[2]
+    harsher = trace(reward_params=dict(collision_penalty=-3.0, step_cost=-0.5))
+    assert harsher[1] != plain[1]
+    # Two to three people in every world: its observations differ from the default world's.
+    crowded = trace(random_world=dict(people_min=2, people_max=3))
+    assert not np.array_equal(crowded[0][:len(plain[0])], plain[0][:len(crowded[0])])
+    check_env(ActiveSlamEnv(world="", sectors=72, motion_compensated=True,
+                            random_world=dict(people_min=1, people_max=2)), skip_render_check=True)
+    try:
+        ActiveSlamEnv(random_world=dict(people=3))
+        raise AssertionError("accepted an unknown random-world key")
+    except ValueError as e:
+        assert "people" in str(e), str(e)
+
+
 def test_bad_input_is_a_clear_error():
     env = ActiveSlamEnv(world="four_static")
     env.reset(seed=0)
