@@ -141,6 +141,10 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.import COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_import.py)
   set_tests_properties(python.import PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
+  # The project learner beside Stable-Baselines3's DQN, tiny: both train, validate and score.
+  add_test(NAME python.sb3_compare COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_sb3_compare.py)
+  set_tests_properties(python.sb3_compare PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    FAIL_REGULAR_EXPRESSION "FAIL ")
   # ROS interop checked with readers and writers written elsewhere (docs/ros.md).
   foreach(t ros_export ros_import)
     add_test(NAME python.${t} COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_${t}.py)
