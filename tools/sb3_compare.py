@@ -30,7 +30,10 @@ Both are validated by train_dqn.validate (the same worlds from 2^61, greedy) eve
 --validate-steps, SB3's through a callback; the best network of each is kept, and both best
 networks are scored by one evaluator: the Python greedy loop over train_dqn's make_envs
 (training=False: contact is a collision) on the held-out test worlds activeslam_policy_eval
-uses (seeds from 2^62, its default world distribution). The result goes to --json.
+uses (seeds from 2^62, its default world distribution). The result goes to --json; a
+learner's env_steps_per_s is its steps over the wall time from the start of training to its
+last validation, the validations included (the same worlds and count for both), and
+wall_s_to_goal_rate_0_90 that wall time at the first validation of 0.90 goals or more.
 """
 from __future__ import annotations
 
