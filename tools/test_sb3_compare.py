@@ -1,10 +1,12 @@
 """tools/sb3_compare.py end to end, tiny (ctest python.sb3_compare): both learners train 6,400
 steps (updates from step 5,000), validate twice on 8 worlds and are scored on 8 test worlds;
 the JSON holds both with their curves, rates and settings, and bad flags are refused."""
+import atexit
 import csv
 import glob
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -14,6 +16,7 @@ sys.path.insert(0, TOOLS)
 from testing import run_tests  # noqa: E402
 
 TMP = tempfile.mkdtemp(prefix="activeslam_sb3_compare_")
+atexit.register(shutil.rmtree, TMP, ignore_errors=True)  # two replay buffers' worth of runs
 OUT, JSON = os.path.join(TMP, "run"), os.path.join(TMP, "compare.json")
 STEPS, EVERY, EPISODES = 6400, 3200, 8
 run = subprocess.run([sys.executable, os.path.join(TOOLS, "sb3_compare.py"), "--total-steps", str(STEPS),
