@@ -16,7 +16,7 @@ sys.path.insert(0, TOOLS)
 from testing import run_tests  # noqa: E402
 
 TMP = tempfile.mkdtemp(prefix="activeslam_sb3_compare_")
-atexit.register(shutil.rmtree, TMP, ignore_errors=True)  # two replay buffers' worth of runs
+atexit.register(shutil.rmtree, TMP, ignore_errors=True)  # the two runs' checkpoints and logs
 OUT, JSON = os.path.join(TMP, "run"), os.path.join(TMP, "compare.json")
 STEPS, EVERY, EPISODES = 6400, 3200, 8
 run = subprocess.run([sys.executable, os.path.join(TOOLS, "sb3_compare.py"), "--total-steps", str(STEPS),
