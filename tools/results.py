@@ -727,6 +727,62 @@ def ray(root):
     ]
 
 
+def sb3(root):
+    """The project's learner beside Stable-Baselines3's DQN (tools/sb3_compare.py,
+    results/sb3_compare*.json, one file per seed); nothing measured yet says so."""
+    rels = sorted(r for r in os.listdir(os.path.join(root, "results"))
+                  if r.startswith("sb3_compare") and r.endswith(".json"))
+    head = ["## The project's learner beside Stable-Baselines3", ""]
+    if not rels:
+        return head + ["`tools/sb3_compare.py` has not run on this tree yet (it writes "
+                       "`results/sb3_compare.json`).", ""]
+    rows, notes, ratios = [], [], []
+    for rel in rels:
+        rel = "results/" + rel
+        d = need(read_json(root, rel), rel, "commit", "machine", "settings", "learners", "goal_rate_target")
+        st = need(d["settings"], rel, "total_steps", "seed", "num_envs", "validate_steps", "validation_episodes",
+                  "test_episodes")
+        m = d["machine"]
+        notes.append(f"seed {st['seed']}: `{rel}`, commit `{d['commit']}`, {m.get('cpu', '?')}, "
+                     f"{m.get('cores', '?')} cores")
+        target = d["goal_rate_target"]
+        by = {}
+        for key, name in (("project", "`train_dqn.py` (D3QN)"), ("sb3", "SB3 `DQN` (MlpPolicy)")):
+            r = need(d["learners"].get(key, {}), rel, "env_steps_per_s", "train_wall_s", "wall_s_to_goal_rate_0_90",
+                     "step_to_goal_rate_0_90", "best_validation", "test")
+            by[key] = r
+            reach = ("never" if r["wall_s_to_goal_rate_0_90"] is None else
+                     f"{si(r['step_to_goal_rate_0_90'])} steps, {sig(r['wall_s_to_goal_rate_0_90'])} s")
+            t = r["test"]
+            rows.append(f"| {name} | {st['seed']} | {sig(r['env_steps_per_s'])} | {sig(r['train_wall_s'])} s | "
+                        f"{reach} | {fixed(r['best_validation']['score'], 3)} | {pct(t['goal'])} | "
+                        f"{pct(t['collision'])} | {pct(t['timeout'])} |")
+        p, b = by["project"], by["sb3"]
+        to = ("-" if p["wall_s_to_goal_rate_0_90"] is None or b["wall_s_to_goal_rate_0_90"] is None else
+              f"{b['wall_s_to_goal_rate_0_90'] / p['wall_s_to_goal_rate_0_90']:.2f}x")
+        ratios.append(f"seed {st['seed']}: steps/s {b['env_steps_per_s'] / p['env_steps_per_s']:.2f}x, "
+                      f"wall time to {target:.2f} {to}")
+    return head + [
+        f"`.venv/bin/python tools/sb3_compare.py --total-steps {st['total_steps']} --seed K` runs both "
+        f"learners side by side, one core each, on the same Gymnasium env (`tools/activeslam_env.py`: "
+        f"the same observation, reward, worlds, {st['num_envs']} environments, one update per vector step "
+        "and the hyperparameters they share). Both are validated by `train_dqn.validate` every "
+        f"{si(st['validate_steps'])} steps on {st['validation_episodes']} validation worlds, and both best "
+        f"networks are scored by one greedy loop on {st['test_episodes']} held-out worlds from seed 2^62. "
+        "Steps/s counts from the start to the last validation, validations included; compare speeds "
+        "within a seed. SB3's DQN has neither dueling streams nor the double-Q target. Runs: "
+        + "; ".join(notes) + ".",
+        "",
+        f"| learner | seed | env steps/s | training | first validation >= {target:.2f} | best validation | "
+        "test goal | test collision | test timeout |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        "SB3 over `train_dqn.py`: " + "; ".join(ratios) + ".",
+        "",
+    ]
+
+
 def wall_text(s):
     return f"{sig(s)} s ({s / 60:.0f} min)" if s >= 60 else f"{sig(s)} s"
 
@@ -834,7 +890,7 @@ def wrap(lines, width=100):
 
 def render(root):
     lines = (stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + robot_deadlines(root) + camera(root)
-             + models(root) + pipeline(root) + ray(root) + bench(root) + soak(root) + footer())
+             + models(root) + pipeline(root) + ray(root) + sb3(root) + bench(root) + soak(root) + footer())
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
 
