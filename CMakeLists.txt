@@ -65,6 +65,10 @@ add_library(activeslam_lcmtypes INTERFACE)
 add_dependencies(activeslam_lcmtypes activeslam_lcmgen)
 target_include_directories(activeslam_lcmtypes INTERFACE ${LCM_GEN_DIR})
 target_link_libraries(activeslam_lcmtypes INTERFACE lcm::lcm)
+# LCM 1.3.1's generated decode writes a double through an int64_t pointer: under strict
+# aliasing gcc 12 keeps a value-initialised message's doubles at zero. Every target that
+# includes the generated types compiles without that assumption.
+target_compile_options(activeslam_lcmtypes INTERFACE -fno-strict-aliasing)
 
 # --- one library per module, linked along the layering ------------------------------------
 #   common <- sensors <- {sim, slam, policy} <- nav <- bus <- report <- node <- app

@@ -244,10 +244,6 @@ endif()
 # tools/robot_deadlines.sh).
 add_executable(activeslam_robot_probe app/robot_probe.cpp)
 target_link_libraries(activeslam_robot_probe PRIVATE activeslam_bus_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
-# LCM 1.3.1's generated decode writes a double through an int64_t pointer: under strict
-# aliasing gcc 12 keeps a value-initialised message's doubles at zero (the probe then saw every
-# CMD_VEL as a stop).
-target_compile_options(activeslam_robot_probe PRIVATE -fno-strict-aliasing)
 set_target_properties(activeslam_robot_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The Turtlebot2's two devices emulated on pseudo-terminals for the drivers' tests
