@@ -4,7 +4,8 @@ activeslam_eval's own process pool (--workers 1 and 2), alternated, each repeate
 the ratios, and whether every run's results are the same (the measured wall times aside).
 A benchmark, not a test (python.ray_pipeline tests the same code small).
 
-  .venv/bin/python tools/ray_eval_bench.py [--episodes 6] [--repeats 3] [--out results/ray_eval.json]
+  .venv/bin/python tools/ray_eval_bench.py [--episodes 100] [--repeats 2] [--out results/ray_eval.json]
+(about 20 min on 2 cores)
 """
 from __future__ import annotations
 
@@ -26,11 +27,11 @@ TIMING = {"wall_time_s", "policy_forward_us_median", "mean_policy_forward_us"}
 
 @dataclasses.dataclass
 class Settings:
-    worlds: str = "four_static,dynamic"  # worlds/ names, comma-separated
-    episodes: int = 6                   # per world
+    worlds: str = "four_static,dynamic,two_static"  # worlds/ names, comma-separated
+    episodes: int = 100                 # per world (activeslam_eval's default)
     seed: int = 1
-    shards: int = 4                     # the same split on 1 and 2 CPUs
-    repeats: int = 3
+    shards: int = 8                     # the same split on 1 and 2 CPUs
+    repeats: int = 2
     build_dir: str = "build"
     out: str = "results/ray_eval.json"
 
