@@ -365,13 +365,11 @@ int main(int argc, char** argv) {
   }
   std::cerr << '\n';
   std::vector<nlohmann::json> rows(static_cast<size_t>(tasks));
-  std::vector<nlohmann::json> shard_rows;
   for (int k = 0; k < workers; ++k) {
     std::ifstream f(tmp / (std::to_string(k) + ".jsonl"));
     for (std::string line; std::getline(f, line);) {
       auto j = nlohmann::json::parse(line);
       const auto t = j["task"].get<size_t>();
-      if (!shard_text.empty()) shard_rows.push_back(j);
       j.erase("task");
       rows[t] = std::move(j);
     }
@@ -382,21 +380,20 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!shard_text.empty()) {
-    std::sort(shard_rows.begin(), shard_rows.end(),
-              [](const nlohmann::json& a, const nlohmann::json& b) { return a["task"] < b["task"]; });
-    fs::create_directories(out_dir);
+    std::vector<nlohmann::json> shard_rows;  // in task order: `mine` is
+    for (const int t : mine) {
+      shard_rows.push_back(std::move(rows[static_cast<size_t>(t)]));
+      shard_rows.back()["task"] = t;
+    }
     const fs::path file = fs::path(out_dir) / ("shard_" + std::to_string(shard.index) + "_of_" +
                                                 std::to_string(shard.count) + ".json");
-    // Written whole under another name and renamed: a lost worker leaves no half shard.
-    const fs::path part = file.string() + ".part";
-    std::ofstream f(part);
-    f << report::make_shard("activeslam_eval", shard, tasks, header, std::move(shard_rows)).dump() << '\n';
-    f.close();
-    if (!f) {
-      std::cerr << "activeslam_eval: cannot write " << part.string() << '\n';
+    try {
+      fs::create_directories(out_dir);
+      report::write_shard(file.string(), "activeslam_eval", shard, tasks, header, std::move(shard_rows));
+    } catch (const std::exception& e) {
+      std::cerr << "activeslam_eval: " << e.what() << '\n';
       return 1;
     }
-    fs::rename(part, file);
     std::cout << "shard " << shard.index << "/" << shard.count << ": " << n_mine << " of " << tasks
               << " tasks -> " << file.string() << '\n';
     return 0;

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -251,13 +250,10 @@ int main(int argc, char** argv) {
     if (!shard_text.empty()) rows.back()["task"] = mine[k];
   }
   if (!shard_text.empty()) {
-    // Written whole under another name and renamed: a lost worker leaves no half shard.
-    const std::string part = out + ".part";
-    std::ofstream f(part);
-    f << report::make_shard("activeslam_policy_eval", shard, episodes, header, std::move(rows)).dump() << '\n';
-    f.close();
-    if (!f || std::rename(part.c_str(), out.c_str()) != 0) {
-      std::cerr << "activeslam_policy_eval: cannot write " << out << '\n';
+    try {
+      report::write_shard(out, "activeslam_policy_eval", shard, episodes, header, std::move(rows));
+    } catch (const std::exception& e) {
+      std::cerr << "activeslam_policy_eval: " << e.what() << '\n';
       return 1;
     }
     std::cout << "shard " << shard.index << "/" << shard.count << ": " << n_mine << " of " << episodes

@@ -1,5 +1,6 @@
 #include "activeslam/report/shards.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -29,6 +30,16 @@ nlohmann::json make_shard(const std::string& tool, const ShardSpec& s, int tasks
           {"tasks", tasks},
           {"header", header},
           {"rows", std::move(rows)}};
+}
+
+void write_shard(const std::string& path, const std::string& tool, const ShardSpec& s, int tasks,
+                 const nlohmann::json& header, std::vector<nlohmann::json> rows) {
+  const std::string part = path + ".part";
+  std::ofstream f(part);
+  f << make_shard(tool, s, tasks, header, std::move(rows)).dump() << '\n';
+  f.close();
+  if (!f) throw ShardError("cannot write " + part);
+  if (std::rename(part.c_str(), path.c_str()) != 0) throw ShardError("cannot rename " + part + " to " + path);
 }
 
 namespace {

@@ -28,13 +28,19 @@ struct ShardSpec {
 /// "K/N" with 0 <= K < N <= 100000; throws std::invalid_argument naming the text otherwise.
 ShardSpec parse_shard(const std::string& text);
 
+class ShardError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// The shard file of `rows` (each with a "task" field) for shard `s` of a run of `tasks`.
 nlohmann::json make_shard(const std::string& tool, const ShardSpec& s, int tasks,
                           const nlohmann::json& header, std::vector<nlohmann::json> rows);
 
-class ShardError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Writes make_shard(...) to `path` whole: into path + ".part", renamed once complete, so a
+/// lost worker leaves no half shard. Throws ShardError naming the file it could not write.
+void write_shard(const std::string& path, const std::string& tool, const ShardSpec& s, int tasks,
+                 const nlohmann::json& header, std::vector<nlohmann::json> rows);
+
 
 struct MergedShards {
   nlohmann::json header;
