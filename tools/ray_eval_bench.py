@@ -13,7 +13,6 @@ import argparse
 import dataclasses
 import json
 import os
-import platform
 import re
 import statistics
 import subprocess
@@ -21,8 +20,7 @@ import sys
 import tempfile
 import time
 
-REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-TIMING = {"wall_time_s", "policy_forward_us_median", "mean_policy_forward_us"}
+from ray_pipeline import REPO, stamp, strip_timing
 
 
 @dataclasses.dataclass
@@ -34,14 +32,6 @@ class Settings:
     repeats: int = 2
     build_dir: str = "build"
     out: str = "results/ray_eval.json"
-
-
-def strip_timing(x):
-    if isinstance(x, dict):
-        return {k: strip_timing(v) for k, v in x.items() if k not in TIMING}
-    if isinstance(x, list):
-        return [strip_timing(v) for v in x]
-    return x
 
 
 def eval_args(s: Settings) -> list[str]:
@@ -89,13 +79,7 @@ def main() -> int:
                 print(f"repeat {rep + 1}/{s.repeats}  {c}: {w:.1f} s", file=sys.stderr, flush=True)
     med = {c: statistics.median(v) for c, v in walls.items()}
     shard_med = {c: statistics.median(v) for c, v in shard_walls.items()}
-    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")),
-               platform.processor() or "unknown CPU")
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
-                            text=True).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--", ".", ":!results"], cwd=REPO,
-                           capture_output=True, text=True).stdout.strip()
-    d = {"commit": commit + ("-dirty" if dirty else ""), "machine": f"{cpu}, {os.cpu_count()} cores",
+    d = {**stamp(),
          "settings": dataclasses.asdict(s), "tasks": len(s.worlds.split(",")) * s.episodes,
          "wall_s": walls, "median_wall_s": med,
          "ray_shards_median_wall_s": shard_med,

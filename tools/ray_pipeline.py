@@ -29,7 +29,6 @@ import ctypes
 import dataclasses
 import json
 import os
-import platform
 import shlex
 import signal
 import subprocess
@@ -167,7 +166,6 @@ def check_eval_args(s: Settings, tool: str, args: list[str]):
 
 
 def sharded_eval(s: Settings, ray, tool: str, args: list[str]) -> int:
-    check_eval_args(s, tool, args)
     args, out = split_out(args)
     n = s.shards or max(1, int(ray.cluster_resources().get("CPU", 1)))
     task = ray.remote(num_cpus=1, max_retries=s.max_retries, retry_exceptions=False)(eval_shard)
@@ -295,15 +293,34 @@ def record(s: Settings, model: str, stage: str, wall_s: float, how: str):
         d["stages"].append(new)
     elif how != "kept":
         d["stages"][old[0]] = new
-    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")),
-               platform.processor() or "unknown CPU")
-    d["machine"] = f"{cpu}, {os.cpu_count()} cores"
+    d["machine"] = stamp()["machine"]
     d["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
                                  text=True).stdout.strip()
     os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
     with open(path + ".tmp", "w") as f:
         json.dump(d, f, indent=2)
     os.replace(path + ".tmp", path)
+
+
+def stamp() -> dict:
+    """tools/stamp.sh's commit (-dirty for changes outside the results) and machine."""
+    out = subprocess.run(["bash", "-c", 'source tools/stamp.sh && printf "%s\\n%s\\n" "$commit" "$machine"'],
+                         cwd=REPO, capture_output=True, text=True, check=True).stdout.splitlines()
+    return {"commit": out[0], "machine": out[1]}
+
+
+# What an evaluation measures of the machine rather than computes: its sharded and unsharded
+# results differ only here.
+TIMING = {"wall_time_s", "policy_forward_us_median", "mean_policy_forward_us"}
+
+
+def strip_timing(x):
+    """An evaluation's JSON without the TIMING fields."""
+    if isinstance(x, dict):
+        return {k: strip_timing(v) for k, v in x.items() if k not in TIMING}
+    if isinstance(x, list):
+        return [strip_timing(v) for v in x]
+    return x
 
 
 def torch_threads(flags: list[str]) -> int:
@@ -333,8 +350,6 @@ def build_model(s: Settings, ray, name: str) -> None:
             if not s.dry_run:
                 ray.get(stage.options(num_cpus=1).remote(cmd, None))
         return
-    if name not in RECIPES:
-        raise SystemExit(f"ray_pipeline.py models: unknown model '{name}' ({', '.join(ALL_MODELS)}, tiny)")
     r = RECIPES[name]()
     fill = lambda text: text.replace("{runs}", runs)
     # Trainings: every unfinished run at once, each a task of one CPU.
@@ -443,10 +458,6 @@ def start_ray(s: Settings):
 
 def main(argv=None) -> int:
     s, rest = parse(sys.argv[1:] if argv is None else argv)
-    if s.command == "models" and s.dry_run:
-        for name in rest or ALL_MODELS:
-            build_model(s, None, name)
-        return 0
     tool = {"eval": "activeslam_eval", "policy-eval": "activeslam_policy_eval"}.get(s.command)
     if tool:
         check_eval_args(s, tool, rest)
@@ -454,6 +465,10 @@ def main(argv=None) -> int:
         for name in rest:
             if name not in RECIPES and name != "fcrn":
                 raise SystemExit(f"ray_pipeline.py models: unknown model '{name}' ({', '.join(ALL_MODELS)}, tiny)")
+    if s.command == "models" and s.dry_run:
+        for name in rest or ALL_MODELS:
+            build_model(s, None, name)
+        return 0
     ray = start_ray(s)
     try:
         if tool:

@@ -10,12 +10,12 @@ import sys
 import tempfile
 import time
 
+from ray_pipeline import strip_timing
 from testing import run_tests
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 BUILD = os.environ.get("ACTIVESLAM_BUILD_DIR", os.path.join(REPO, "build"))
 PY = sys.executable
-TIMING = {"wall_time_s", "policy_forward_us_median", "mean_policy_forward_us"}
 
 
 def pipeline(args, tmp, **kw):
@@ -55,14 +55,6 @@ def cmdline(pid):
 def parent(pid):
     with open(f"/proc/{pid}/stat") as f:
         return int(f.read().rsplit(")", 1)[1].split()[1])
-
-
-def strip_timing(x):
-    if isinstance(x, dict):
-        return {k: strip_timing(v) for k, v in x.items() if k not in TIMING}
-    if isinstance(x, list):
-        return [strip_timing(v) for v in x]
-    return x
 
 
 def short_world(tmp):
