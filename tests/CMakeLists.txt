@@ -21,6 +21,7 @@ add_executable(activeslam_tests
   nav/obstacle_tracker_test.cpp
   nav/planner_test.cpp
   nav/safety_test.cpp
+  nav/explorer_test.cpp
   policy/observation_test.cpp
   policy/actions_test.cpp
   policy/q_policy_test.cpp

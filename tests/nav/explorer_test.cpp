@@ -1,0 +1,154 @@
+#include "activeslam/nav/explorer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace activeslam::nav {
+namespace {
+
+// Grids at 5 cm, built from rectangles in metres.
+struct GridBuilder {
+  slam::OccupancyGrid g;
+  GridBuilder(double w_m, double h_m, std::int8_t fill) {
+    g.resolution_m = 0.05;
+    g.width = static_cast<int>(std::lround(w_m / g.resolution_m));
+    g.height = static_cast<int>(std::lround(h_m / g.resolution_m));
+    g.cells.assign(static_cast<size_t>(g.width * g.height), fill);
+  }
+  GridBuilder& rect(double x0, double y0, double x1, double y1, std::int8_t v) {
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x) {
+        const double cx = (x + 0.5) * g.resolution_m, cy = (y + 0.5) * g.resolution_m;
+        if (cx >= x0 && cx < x1 && cy >= y0 && cy < y1) g.cells[static_cast<size_t>(y * g.width + x)] = v;
+      }
+    return *this;
+  }
+};
+
+TEST(Frontiers, OneEdgeBetweenTheKnownAndTheUnknownHalf) {
+  // 3 x 2 m: walls all round; x < 1.5 m seen free, the rest unknown.
+  const auto g = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 1.5, 1.95, 0).rect(1.5, 0.05, 2.95, 1.95, -1).g;
+  const auto fs = find_frontiers(g, {0.5, 1.0});
+  ASSERT_EQ(fs.size(), 1u);
+  const Frontier& f = fs[0];
+  EXPECT_EQ(f.cells, 38);  // the column x in [1.45, 1.5) between the walls
+  EXPECT_NEAR(f.centroid_M.x, 1.475, 1e-9);
+  EXPECT_NEAR(f.centroid_M.y, 1.0, 1e-9);
+  EXPECT_TRUE(f.reachable);
+  EXPECT_NEAR(f.viewpoint_M.x, 1.475, 1e-9);
+  // Straight across from the start, about 0.975 m.
+  EXPECT_NEAR(f.travel_m, 0.975, 0.06);
+}
+
+TEST(Frontiers, BehindAWallOrAGapTooNarrowIsUnreachableAndSpecksAreDropped) {
+  // Two rooms split by a wall at x in [1.4, 1.6) with a 20 cm gap (narrower than the robot);
+  // the right room's far half unknown; one unknown cell in the left room.
+  auto b = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 2.95, 1.95, 0);
+  b.rect(1.4, 0.05, 1.6, 1.95, 100).rect(1.4, 0.9, 1.6, 1.1, 0);
+  b.rect(2.2, 0.05, 2.95, 1.95, -1);
+  b.rect(0.5, 0.5, 0.55, 0.55, -1);
+  const auto fs = find_frontiers(b.g, {0.5, 1.0});
+  ASSERT_EQ(fs.size(), 1u) << "the speck is below min_frontier_cells";
+  EXPECT_FALSE(fs[0].reachable);
+  EXPECT_TRUE(std::isinf(fs[0].travel_m));
+  // Widen the gap to 80 cm and the frontier can be reached.
+  b.rect(1.4, 0.6, 1.6, 1.4, 0);
+  const auto wide = find_frontiers(b.g, {0.5, 1.0});
+  ASSERT_EQ(wide.size(), 1u);
+  EXPECT_TRUE(wide[0].reachable);
+  EXPECT_GT(wide[0].travel_m, 1.6);
+}
+
+TEST(Frontiers, ARobotStartingBesideAWallGetsOut) {
+  const auto g = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 1.5, 1.95, 0).rect(1.5, 0.05, 2.95, 1.95, -1).g;
+  const auto fs = find_frontiers(g, {0.12, 1.0});  // 7 cm from the wall, inside its radius
+  ASSERT_EQ(fs.size(), 1u);
+  EXPECT_TRUE(fs[0].reachable);
+}
+
+// A corridor y in [2, 3), x in [0.5, 7) seen free; a small unknown closet (0.5 x 0.5 m) off it
+// at x in [1.5, 2) just past the start, a big unknown room (4 x 4 m) at its far end.
+slam::OccupancyGrid corridor(bool with_closet) {
+  auto b = GridBuilder(12.0, 5.0, 100).rect(0.5, 2.0, 7.0, 3.0, 0).rect(7.0, 0.5, 11.0, 4.5, -1);
+  if (with_closet) b.rect(1.5, 3.0, 2.0, 3.5, -1);
+  return b.g;
+}
+
+TEST(ExplorerUtility, ABigRoomFarAwayBeatsASmallClosetNear) {
+  const auto g = corridor(true);
+  const Vec2 start{1.0, 2.5};
+  ExplorerParams p;
+  const auto ranked = rank_candidates(g, start, {}, {}, 0.0, p);
+  ASSERT_EQ(ranked.size(), 2u);
+  EXPECT_GT(ranked[0].viewpoint_M.x, 6.5) << "information: the big room";
+  EXPECT_GT(ranked[0].gain_m2, 5.0);
+  EXPECT_LT(ranked[1].gain_m2, 0.3);  // the closet's 0.25 m^2
+  EXPECT_GT(ranked[0].travel_m, ranked[1].travel_m);
+
+  p.strategy = ExploreStrategy::kNearest;
+  const auto nearest = rank_candidates(g, start, {}, {}, 0.0, p);
+  ASSERT_EQ(nearest.size(), 2u);
+  EXPECT_LT(nearest[0].viewpoint_M.x, 2.1) << "nearest: the closet";
+  EXPECT_NEAR(nearest[0].viewpoint_M.y, 2.975, 1e-9);
+}
+
+TEST(ExplorerUtility, HighUncertaintyPrefersClosingTheLoop) {
+  const auto g = corridor(false);
+  const Vec2 here{6.0, 2.5};
+  // Passed along the corridor, 10 m of path ago at the far end.
+  const std::vector<std::pair<Vec2, double>> visited{{{1.0, 2.5}, 0.0}, {{3.0, 2.5}, 4.0}, {{6.0, 2.5}, 10.0}};
+  ExplorerParams p;
+  PoseUncertainty certain;  // a tight filter
+  const auto calm = rank_candidates(g, here, certain, visited, 10.0, p);
+  ASSERT_FALSE(calm.empty());
+  EXPECT_FALSE(calm[0].loop_closure);
+  for (const auto& c : calm) EXPECT_FALSE(c.loop_closure) << "no loop closures offered below the threshold";
+
+  PoseUncertainty lost;
+  lost.position_std_m = 0.2;  // 4 x the reference
+  lost.ess_fraction = 0.3;
+  ASSERT_GT(lost.level(p), p.loop_threshold);
+  const auto ranked = rank_candidates(g, here, lost, visited, 10.0, p);
+  ASSERT_FALSE(ranked.empty());
+  EXPECT_TRUE(ranked[0].loop_closure);
+  // The loop closure is a place passed at least loop_min_path_m ago, in the known corridor.
+  EXPECT_LT(ranked[0].viewpoint_M.x, 3.5);
+  EXPECT_LT(ranked[0].novelty, 0.05);
+}
+
+TEST(ExplorerUtility, TheFormulaWeighsGainTravelAndUncertainty) {
+  ExplorerParams p;
+  Candidate c;
+  c.gain_m2 = 3.0;
+  c.travel_m = 2.0;
+  c.novelty = 0.5;
+  PoseUncertainty u;
+  u.position_std_m = 0.05;  // level 1
+  EXPECT_NEAR(utility(c, u, p), 3.0 - 2.0 - 4.0 * 1.0 * 0.5, 1e-12);
+  c.loop_closure = true;
+  u.position_std_m = 0.15;  // level 3
+  EXPECT_NEAR(utility(c, u, p), 3.0 * (3.0 - 1.0) * 0.5 - 2.0, 1e-12);
+}
+
+TEST(Explorer, NothingLeftInAClosedRoomAndPathIsCounted) {
+  const auto g = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 2.95, 1.95, 0).g;
+  Explorer e;
+  e.observe({0.5, 1.0});
+  e.observe({1.5, 1.0});
+  EXPECT_DOUBLE_EQ(e.path_m(), 1.0);
+  EXPECT_FALSE(e.choose(g, {1.5, 1.0}, {}));
+  const auto open = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 1.5, 1.95, 0).rect(1.5, 0.05, 2.95, 1.95, -1).g;
+  const auto next = e.choose(open, {0.5, 1.0}, {});
+  ASSERT_TRUE(next);
+  EXPECT_NEAR(next->viewpoint_M.x, 1.475, 1e-9);
+}
+
+TEST(ExploreStrategy, NamesRoundTrip) {
+  EXPECT_STREQ(to_string(ExploreStrategy::kNearest), "nearest");
+  EXPECT_EQ(common::parse_enum(kExploreStrategyNames, "information", "strategy"), ExploreStrategy::kInformation);
+  EXPECT_THROW(common::parse_enum(kExploreStrategyNames, "largest", "strategy"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace activeslam::nav
