@@ -85,6 +85,13 @@ add_test(NAME cli.run.default_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/defau
 add_test(NAME cli.run.view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/view_test.sh $<TARGET_FILE:activeslam_run>)
 add_test(NAME cli.run.realtime COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/realtime_run_test.sh $<TARGET_FILE:activeslam_run>)
 set_tests_properties(cli.run.realtime PROPERTIES RUN_SERIAL TRUE)
+# Explore mode on a small world without a goal: full coverage, its outputs, and the goal
+# modes' refusal of such a world.
+foreach(strategy information nearest)
+  add_test(NAME cli.explore.two_rooms.${strategy} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/explore_test.sh
+    $<TARGET_FILE:activeslam_run> $<TARGET_FILE:activeslam_eval>
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/explore_two_rooms.yaml ${strategy})
+endforeach()
 # Bad world files: each names in its first line what the error must say.
 file(GLOB bad_worlds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/bad_*.yaml)
 foreach(f ${bad_worlds})

@@ -29,6 +29,7 @@
 #include "activeslam/node/episode.hpp"
 #include "activeslam/common/hash.hpp"
 #include "activeslam/common/rng.hpp"
+#include "activeslam/report/map_quality.hpp"
 #include "activeslam/report/shards.hpp"
 #include "activeslam/sim/oracle.hpp"
 #include "activeslam/sim/random_world.hpp"
@@ -39,17 +40,51 @@ using namespace activeslam;
 
 namespace {
 
+// Explore mode's row: coverage, its times and paths, map quality, ATE and collisions.
+nlohmann::json explore_row(const sim::WorldSpec& base, const sim::WorldSpec& w, const node::EpisodeRecord& r,
+                           std::uint64_t episode_seed, int i) {
+  const node::ExploreSummary ex = node::summarize_exploration(r);
+  report::MapQuality mq;
+  if (r.map) mq = report::evaluate_map(*r.map, w, r.X_WR_true, w.lidar.beams);
+  const auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
+  const bool person_hit = r.outcome == sim::Outcome::kCollision &&
+                          r.collided_with.find("(person)") != std::string::npos;
+  return {{"world", base.name},
+          {"episode", i},
+          {"seed", episode_seed},
+          {"outcome", r.explored ? "explored" : sim::to_string(r.outcome)},
+          {"collided_with", r.collided_with},
+          {"collision", r.outcome != sim::Outcome::kCollision ? "" : person_hit ? "person" : "static"},
+          {"steps", r.steps},
+          {"trajectory_hash", hex64(r.trajectory_hash)},
+          {"time_s", r.sim_time_s},
+          {"wall_time_s", r.wall_time_s},
+          {"path_length_m", r.path_length_m},
+          {"coverage", ex.coverage},
+          {"explored_m2", ex.explored_m2},
+          {"reachable_m2", ex.reachable_m2},
+          {"time_to_90_coverage_s", or_null(ex.time_to_90_coverage_s)},
+          {"time_to_95_coverage_s", or_null(ex.time_to_95_coverage_s)},
+          {"path_to_95_coverage_m", or_null(ex.path_to_95_coverage_m)},
+          {"map_precision", mq.precision},
+          {"map_recall", mq.recall},
+          {"ate_rmse_m", r.ate_rmse_m},
+          {"explore_loop_closures", r.explore_loop_closures}};
+}
+
 nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitter,
                        const node::NavParams& nav_cli, const app::NavOptions& nav_options,
                        std::uint64_t seed, int i,
-                       const std::string& failures_dir) {
+                       const std::string& failures_dir, double coverage_target) {
   const std::uint64_t episode_seed = mix_seed(seed, 1000 + static_cast<std::uint64_t>(i));
   const sim::WorldSpec w = sim::jitter_world(base, jitter, episode_seed);
   node::NavParams nav = nav_options.for_world(w, nav_cli);
   nav.seed = episode_seed;
   node::LockstepOptions o;
   o.nav = nav;
+  o.stop_at_coverage = coverage_target;
   const node::EpisodeRecord r = node::run_lockstep_episode(w, episode_seed, o);
+  if (nav.planner.mode == nav::PlannerMode::kExplore) return explore_row(base, w, r, episode_seed, i);
   // SPL's shortest path: the geodesic on the true map from the start to the goal disc.
   const sim::TrueMapField field(w);
   const double shortest = field.start_goal_distance_m();
@@ -133,6 +168,71 @@ nlohmann::json summarize(const std::vector<const nlohmann::json*>& rows) {
           {"mean_policy_forward_us", fwd / n}};
 }
 
+// Explore mode over a set of episodes: the means, and the share that met the coverage bar.
+nlohmann::json summarize_explore(const std::vector<const nlohmann::json*>& rows) {
+  double cov = 0, cov_min = 1, reached95 = 0, m2 = 0, t90 = 0, n90 = 0, p95 = 0, n95 = 0, path = 0,
+         prec = 0, prec_min = 1, rec = 0, ate = 0, ate_max = 0, coll_static = 0, coll_person = 0, done = 0;
+  for (const auto* r : rows) {
+    const double c = (*r)["coverage"];
+    cov += c;
+    cov_min = std::min(cov_min, c);
+    reached95 += c >= 0.95;
+    m2 += (*r)["explored_m2"].get<double>();
+    if (!(*r)["time_to_90_coverage_s"].is_null()) {
+      t90 += (*r)["time_to_90_coverage_s"].get<double>();
+      ++n90;
+    }
+    if (!(*r)["path_to_95_coverage_m"].is_null()) {
+      p95 += (*r)["path_to_95_coverage_m"].get<double>();
+      ++n95;
+    }
+    path += (*r)["path_length_m"].get<double>();
+    prec += (*r)["map_precision"].get<double>();
+    prec_min = std::min(prec_min, (*r)["map_precision"].get<double>());
+    rec += (*r)["map_recall"].get<double>();
+    ate += (*r)["ate_rmse_m"].get<double>();
+    ate_max = std::max(ate_max, (*r)["ate_rmse_m"].get<double>());
+    coll_static += (*r)["collision"] == "static";
+    coll_person += (*r)["collision"] == "person";
+    done += (*r)["outcome"] == "explored";
+  }
+  const double n = static_cast<double>(rows.size());
+  const auto mean_or_null = [](double sum, double k) { return k > 0 ? nlohmann::json(sum / k) : nlohmann::json(nullptr); };
+  return {{"episodes", rows.size()},
+          {"mean_coverage", cov / n},
+          {"min_coverage", cov_min},
+          {"coverage_95_rate", reached95 / n},
+          {"explored_rate", done / n},
+          {"mean_explored_m2", m2 / n},
+          {"mean_time_to_90_coverage_s", mean_or_null(t90, n90)},
+          {"mean_path_to_95_coverage_m", mean_or_null(p95, n95)},
+          {"episodes_reaching_95", static_cast<int>(n95)},
+          {"mean_path_length_m", path / n},
+          {"mean_map_precision", prec / n},
+          {"min_map_precision", prec_min},
+          {"mean_map_recall", rec / n},
+          {"mean_ate_rmse_m", ate / n},
+          {"max_ate_rmse_m", ate_max},
+          {"collision_static_rate", coll_static / n},
+          {"collision_person_rate", coll_person / n}};
+}
+
+void print_explore_row(std::ostream& out, const std::string& world, const std::string& mode,
+                       const nlohmann::json& s) {
+  const auto num = [](const nlohmann::json& v, int digits) {
+    std::ostringstream o;
+    if (v.is_null()) o << "-";
+    else o << std::fixed << std::setprecision(digits) << v.get<double>();
+    return o.str();
+  };
+  out << "| " << world << " | " << mode << " | " << s["episodes"] << " | " << num(s["mean_coverage"], 3)
+      << " | " << num(s["min_coverage"], 3) << " | " << num(s["coverage_95_rate"], 3) << " | "
+      << num(s["mean_time_to_90_coverage_s"], 1) << " | " << num(s["mean_path_to_95_coverage_m"], 2)
+      << " | " << num(s["mean_path_length_m"], 2) << " | " << num(s["min_map_precision"], 3) << " | "
+      << num(s["mean_ate_rmse_m"], 3) << " | " << num(s["max_ate_rmse_m"], 3) << " | "
+      << num(s["collision_static_rate"], 3) << " |\n";
+}
+
 void print_row(std::ostream& out, const std::string& world, const std::string& mode,
                const nlohmann::json& s) {
   const auto rate = [](const nlohmann::json& v) {
@@ -157,19 +257,34 @@ int report_results(const nlohmann::json& header, const std::vector<nlohmann::jso
   const nlohmann::json& worlds = header["worlds"];
   const int episodes = header["episodes_per_world"];
   const bool suite = header["suite"];
-  const std::string mode = settings["mode"].get<std::string>() +
-                           (settings["sensor"] == "camera" ? " (camera)" : "");
-  std::cout << "| world | mode | episodes | success | success (avoidable) | collision static | "
-               "collision person | timeout | unavoidable | SPL | time s | path m | ATE m |\n"
-            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const bool explore = settings["mode"] == "explore";
+  const std::string mode =
+      explore ? "explore/" + settings["explore_strategy"].get<std::string>() + " (" +
+                    settings["explore_drive"].get<std::string>() + ")"
+              : settings["mode"].get<std::string>() + (settings["sensor"] == "camera" ? " (camera)" : "");
+  const auto summary = [&](const std::vector<const nlohmann::json*>& rs) {
+    return explore ? summarize_explore(rs) : summarize(rs);
+  };
+  const auto row_out = [&](const std::string& world, const nlohmann::json& s) {
+    if (explore) print_explore_row(std::cout, world, mode, s);
+    else print_row(std::cout, world, mode, s);
+  };
+  if (explore)
+    std::cout << "| world | mode | episodes | coverage | min coverage | >= 95% | time to 90% s | "
+                 "path to 95% m | path m | min precision | ATE m | max ATE m | collision static |\n"
+              << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  else
+    std::cout << "| world | mode | episodes | success | success (avoidable) | collision static | "
+                 "collision person | timeout | unavoidable | SPL | time s | path m | ATE m |\n"
+              << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json per_world = nlohmann::json::array();
   std::vector<const nlohmann::json*> all;
   for (size_t w = 0; w < worlds.size(); ++w) {
     std::vector<const nlohmann::json*> mine;
     for (int i = 0; i < episodes; ++i) mine.push_back(&rows[w * static_cast<size_t>(episodes) + i]);
     all.insert(all.end(), mine.begin(), mine.end());
-    nlohmann::json j = summarize(mine);
-    print_row(std::cout, worlds[w]["name"], mode, j);
+    nlohmann::json j = summary(mine);
+    row_out(worlds[w]["name"], j);
     j["world"] = worlds[w]["name"];
     j["description"] = worlds[w]["description"];
     j["file"] = worlds[w]["file"];
@@ -177,8 +292,8 @@ int report_results(const nlohmann::json& header, const std::vector<nlohmann::jso
     for (const auto* r : mine) j["per_episode"].push_back(*r);
     per_world.push_back(std::move(j));
   }
-  const nlohmann::json overall = summarize(all);
-  if (suite) print_row(std::cout, "all " + std::to_string(worlds.size()) + " worlds", mode, overall);
+  const nlohmann::json overall = summary(all);
+  if (suite) row_out("all " + std::to_string(worlds.size()) + " worlds", overall);
   if (out_dir.empty()) return 0;
   fs::create_directories(out_dir);
   nlohmann::json j = settings;
@@ -236,6 +351,11 @@ int main(int argc, char** argv) {
                  "of the unsplit run")
       ->excludes(world_opt)->excludes(suite_opt)->excludes(shard_opt);
   nav_options.add_to(cli, nav, /*with_seed=*/false);
+  double coverage_target = 0.0;
+  cli.add_option("--coverage-target", coverage_target,
+                 "explore: also end an episode once the map covers this fraction of the reachable "
+                 "free area (default: when no reachable frontier is left)")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(cli, argc, argv);
   if (!merge_files.empty()) {
     try {
@@ -291,6 +411,13 @@ int main(int argc, char** argv) {
     worlds.push_back(*w);
   }
   if (!nav_options.apply(nav, "activeslam_eval")) return 2;
+  const bool explore = nav.planner.mode == nav::PlannerMode::kExplore;
+  for (const auto& w : worlds)
+    if (!explore && !w.has_goal) {
+      std::cerr << "activeslam_eval: invalid world: " << w.source << ": goal: missing, and --mode "
+                << nav::to_string(nav.planner.mode) << " drives to it (--mode explore needs none)\n";
+      return 2;
+    }
   for (const auto& w : worlds) {
     try {
       sim::jitter_world(w, jitter, seed);
@@ -312,6 +439,9 @@ int main(int argc, char** argv) {
       {"settings",
        {{"mode", nav::to_string(nav.planner.mode)}, {"sensor", sensors::to_string(nav.planner.sensor)},
         {"estimator", slam::to_string(nav.estimator)}, {"model", nav.planner.model},
+        {"explore_strategy", explore ? nlohmann::json(nav::to_string(nav.planner.explore.explorer.strategy)) : nlohmann::json(nullptr)},
+        {"explore_drive", explore ? nlohmann::json(nav::to_string(nav.planner.explore.drive)) : nlohmann::json(nullptr)},
+        {"coverage_target", coverage_target},
         {"seed", seed},
         {"jitter", {{"start_goal_m", jitter.start_goal_m}, {"start_yaw_rad", jitter.start_yaw_rad},
                     {"obstacle_m", jitter.obstacle_m}}}}},
@@ -344,7 +474,7 @@ int main(int argc, char** argv) {
         for (int j = k; j < n_mine; j += workers) {
           const int t = mine[static_cast<size_t>(j)];
           nlohmann::json row = run_one(worlds[static_cast<size_t>(t / episodes)], jitter, nav,
-                                       nav_options, seed, t % episodes, failures_dir);
+                                       nav_options, seed, t % episodes, failures_dir, coverage_target);
           row["task"] = t;
           f << row.dump() << '\n' << std::flush;
           if (k == 0) std::cerr << "\r" << j + 1 << "/" << n_mine << std::flush;

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -30,6 +32,18 @@ int main(int argc, char** argv) {
   cli.add_option("--config", config_path, "robot settings (robot.yaml documents every key)")
       ->required();
   cli.add_option("--goal", goal_xy, "goal X Y in the map frame, m (or send GOAL)")->expected(2);
+  std::optional<nav::PlannerMode> mode;
+  nav::ExploreStrategy strategy = nav::ExploreParams{}.explorer.strategy;
+  bool return_home = false;
+  std::vector<std::string> mode_names;
+  for (const auto& [v, n] : nav::kPlannerModeNames) mode_names.emplace_back(n);
+  cli.add_option_function<std::string>(
+         "--mode", [&mode](const std::string& s) { mode = nav::parse_planner_mode(s); },
+         "planner, overriding the configuration's planner.mode; explore maps without a goal")
+      ->check(CLI::IsMember(mode_names));
+  app::add_enum_option(cli, "--explore-strategy", strategy, nav::kExploreStrategyNames,
+                       "explore: information or nearest (docs/exploration.md)");
+  cli.add_flag("--return-home", return_home, "explore: drive back to the start once nothing is left to explore");
   cli.add_option("--map-out", map_out, "map and trajectory folder (overrides map.dir)");
   cli.add_option("--max-s", max_s, "exit after this many seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
@@ -52,9 +66,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!map_out.empty()) cfg.map_dir = map_out;
+  if (mode) cfg.mode = *mode;
   node::NavParams params;
   try {
     params = node::robot_nav_params(cfg);
+    params.planner.explore.explorer.strategy = strategy;
+    params.planner.explore.return_home = return_home;
   } catch (const std::exception& e) {
     std::cerr << "activeslam_robot: " << cfg.source << ": " << e.what() << '\n';
     return 2;

@@ -61,8 +61,9 @@ std::string action_label(const policy::Action& a) {
 // actions.png's legend: the table of the network that drives when it is not the paper's
 // (empty: the paper's ten, which the other modes and the hybrid mode's path follower use).
 std::vector<std::string> action_labels(const nav::PlannerParams& p) {
-  if (p.mode != nav::PlannerMode::kD3qn && p.mode != nav::PlannerMode::kHybrid) return {};
-  const std::string model = p.model.empty() ? nav::default_model(p.mode, p.sensor) : p.model;
+  const nav::PlannerMode mode = p.mode == nav::PlannerMode::kExplore ? p.explore.drive : p.mode;
+  if (mode != nav::PlannerMode::kD3qn && mode != nav::PlannerMode::kHybrid) return {};
+  const std::string model = p.model.empty() ? nav::default_model(mode, p.sensor) : p.model;
   const policy::ModelCard card = policy::load_model_card(policy::card_path_for(model));
   std::vector<std::string> labels;
   if (card.action_set != policy::ActionSet::kPaper)
@@ -100,6 +101,11 @@ int main(int argc, char** argv) {
   bool mcap = false;
   cli.add_flag("--mcap", mcap, "also write run.mcap: the log as ROS 2 messages (docs/ros.md)")
       ->excludes("--no-log");
+  double coverage_target = 0.0;
+  cli.add_option("--coverage-target", coverage_target,
+                 "explore: also end once the map covers this fraction of the reachable free area "
+                 "(measured against the world file; default: when no reachable frontier is left)")
+      ->check(CLI::Range(0.0, 1.0));
   cli.add_option("--lcm-url", mirror_url,
                  "the components talk in-process (memq://, lock-step); also publish all their "
                  "traffic on this URL, e.g. to watch with lcm-spy (default: none)");
@@ -108,6 +114,12 @@ int main(int argc, char** argv) {
   const auto loaded = app::load_world_or_report(world_arg, "activeslam_run");
   if (!loaded) return 2;
   sim::WorldSpec world = *loaded;
+  // Which modes a world can run: the goal modes need its goal.
+  if (nav::needs_goal(nav.planner.mode) && !world.has_goal) {
+    std::cerr << "activeslam_run: invalid world: " << world.source << ": goal: missing, and --mode "
+              << nav::to_string(nav.planner.mode) << " drives to it (--mode explore needs none)\n";
+    return 2;
+  }
   if (validate) {
     if (!quiet)
       std::cout << world.source << ": valid (" << world.obstacles.size() << " obstacles, room "
@@ -115,6 +127,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (max_steps > 0) world.max_steps = max_steps;
+
   nav.seed = seed;
   nav = node::nav_params_for(world, nav);
   if (!nav_options.apply(nav, "activeslam_run")) return 2;
@@ -146,7 +159,7 @@ int main(int argc, char** argv) {
     const auto& p = s.ground_truth().X_WR;
     std::fprintf(stderr, "%sstep %4d  t %6.1f s  to goal %5.2f m  mode %-12s%s",
                  tty ? "\r" : "", r.steps, s.last_result().t_s,
-                 distance({p.x, p.y}, world.goal.position),
+                 world.has_goal ? distance({p.x, p.y}, world.goal.position) : 0.0,
                  r.modes.empty() ? "-" : r.modes.back().c_str(), tty ? "" : "\n");
   };
 
@@ -177,6 +190,7 @@ int main(int argc, char** argv) {
   options.realtime = realtime;
   options.mirror_url = mirror_url;
   options.nav = nav;
+  options.stop_at_coverage = coverage_target;
   if (!no_log) options.log_path = (fs::path(out_dir) / "run.lcmlog").string();
 
   node::EpisodeRecord rec;
@@ -199,6 +213,17 @@ int main(int argc, char** argv) {
     report::write_actions_png((fs::path(out_dir) / "actions.png").string(), rec.actions, rec.modes,
                            world.dt_s, action_labels(nav.planner));
     if (!snapshots.empty()) report::write_camera_png((fs::path(out_dir) / "camera.png").string(), snapshots);
+    const bool explore = nav.planner.mode == nav::PlannerMode::kExplore;
+    const node::ExploreSummary ex = node::summarize_exploration(rec);
+    if (explore) {
+      std::vector<double> t, cov, prec;
+      for (const auto& c : rec.coverage) {
+        t.push_back(c.t_s);
+        cov.push_back(c.coverage);
+        prec.push_back(c.precision);
+      }
+      report::write_coverage_png((fs::path(out_dir) / "coverage.png").string(), t, cov, prec, coverage_target);
+    }
     report::MapQuality mq;
     if (rec.map) {
       report::write_map(out_dir, *rec.map);
@@ -236,6 +261,26 @@ int main(int argc, char** argv) {
         {"map_recall", mq.recall},
         {"map_coverage", mq.coverage},
     };
+    if (explore) {
+      const auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
+      m["outcome"] = rec.explored ? "explored" : sim::to_string(rec.outcome);
+      m["explore_strategy"] = nav::to_string(nav.planner.explore.explorer.strategy);
+      m["explore_drive"] = nav::to_string(nav.planner.explore.drive);
+      m["model"] = nav.planner.model.empty() ? nav::default_model(nav.planner.explore.drive, nav.planner.sensor)
+                                             : nav.planner.model;
+      m["coverage"] = ex.coverage;
+      m["explored_m2"] = ex.explored_m2;
+      m["reachable_m2"] = ex.reachable_m2;
+      m["time_to_90_coverage_s"] = or_null(ex.time_to_90_coverage_s);
+      m["time_to_95_coverage_s"] = or_null(ex.time_to_95_coverage_s);
+      m["path_to_95_coverage_m"] = or_null(ex.path_to_95_coverage_m);
+      m["explore_viewpoints"] = rec.explore_choices;
+      m["explore_loop_closures"] = rec.explore_loop_closures;
+      nlohmann::json series = nlohmann::json::array();
+      for (const auto& c : rec.coverage)
+        series.push_back({{"t_s", c.t_s}, {"coverage", c.coverage}, {"map_precision", c.precision}});
+      m["coverage_over_time"] = series;
+    }
     std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
     if (mcap)
       bus::export_mcap(bus::read_log(options.log_path), (fs::path(out_dir) / "run.mcap").string(),
@@ -246,7 +291,8 @@ int main(int argc, char** argv) {
   }
 
   if (!quiet) {
-    std::cout << world.name << " seed " << seed << ": " << sim::to_string(rec.outcome);
+    std::cout << world.name << " seed " << seed << ": "
+              << (rec.explored ? "explored" : sim::to_string(rec.outcome));
     if (!rec.collided_with.empty()) std::cout << " with " << rec.collided_with;
     std::cout << std::fixed << std::setprecision(2) << " after " << rec.steps << " steps ("
               << rec.sim_time_s << " s simulated, " << std::setprecision(3) << rec.wall_time_s

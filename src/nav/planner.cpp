@@ -243,10 +243,87 @@ int HybridPlanner::safe_action(const Pose2& X_MR, const std::vector<Vec2>& pts_R
   return best;  // nothing keeps clear for the whole horizon: the one that stays farthest
 }
 
+ExplorePlanner::ExplorePlanner(const ExploreParams& p, std::unique_ptr<Planner> drive)
+    : p_(p), drive_(std::move(drive)), explorer_(p.explorer) {}
+
+void ExplorePlanner::reset() {
+  drive_->reset();
+  explorer_.reset();
+  target_.reset();
+  home_.reset();
+  blacklist_.clear();
+  since_choice_ = 1 << 20;
+  since_progress_ = 0;
+  empty_steps_ = 0;
+  choices_ = loop_closures_ = 0;
+  going_home_ = finished_ = false;
+}
+
+void ExplorePlanner::choose(const PlanInput& in, const Vec2& here) {
+  since_choice_ = 0;
+  const auto next = explorer_.choose(*in.map, here, in.uncertainty, blacklist_, p_.blacklist_radius_m);
+  if (!next) {
+    target_.reset();
+    if (++empty_steps_ >= p_.empty_steps_to_finish) {
+      going_home_ = p_.return_home;
+      finished_ = !p_.return_home;
+      drive_->reset();
+    }
+    return;
+  }
+  empty_steps_ = 0;
+  if (!target_ || distance(target_->viewpoint_M, next->viewpoint_M) > p_.reached_m) {
+    drive_->reset();
+    best_distance_m_ = distance(here, next->viewpoint_M);
+    since_progress_ = 0;
+    ++choices_;
+    loop_closures_ += next->loop_closure;
+  }
+  target_ = next;
+}
+
+Decision ExplorePlanner::decide(const PlanInput& in) {
+  const Vec2 here{in.X_MR.x, in.X_MR.y};
+  if (!home_) home_ = here;
+  explorer_.observe(here);
+  if (going_home_ && distance(here, *home_) < p_.reached_m) finished_ = true;
+  Decision d;
+  d.mode = "explore";
+  if (finished_) return d;  // stands still
+  if (in.map && !going_home_) {
+    if (target_) {
+      // A viewpoint the drive cannot get nearer to (behind a person, a gap the map shows
+      // wider than it is) is given up on.
+      const double to_go = distance(here, target_->viewpoint_M);
+      if (to_go < best_distance_m_ - p_.progress_m) {
+        best_distance_m_ = to_go;
+        since_progress_ = 0;
+      } else if (++since_progress_ >= p_.stuck_steps) {
+        blacklist_.push_back(target_->viewpoint_M);
+        target_.reset();
+      }
+    }
+    const bool reached = target_ && distance(here, target_->viewpoint_M) < p_.reached_m;
+    // A frontier still there once its viewpoint is reached is one the lidar cannot clear
+    // from there (a sliver behind a leg of furniture): not that viewpoint again.
+    if (reached) blacklist_.push_back(target_->viewpoint_M);
+    if (!target_ || reached || ++since_choice_ >= p_.choose_steps) choose(in, here);
+  }
+  if (!target_ && !going_home_) {
+    // Nothing to drive to yet: turning in place shows the lidar the rest of the room.
+    d.twist = {0.0, p_.spin_radps};
+    return d;
+  }
+  PlanInput to_viewpoint = in;
+  to_viewpoint.goal_M = going_home_ ? *home_ : target_->viewpoint_M;
+  return drive_->decide(to_viewpoint);
+}
+
 std::string default_model(PlannerMode mode, sensors::SensorKind sensor) {
   switch (mode) {
     case PlannerMode::kD3qn: return sensor == sensors::SensorKind::kCamera ? "d3qn_camera" : "d3qn_goal";
     case PlannerMode::kHybrid: return kHybridDefaultModel;
+    case PlannerMode::kExplore:  // the drive's network: default_model(explore.drive, sensor)
     case PlannerMode::kClassical:
     case PlannerMode::kGoalSeeker: break;
   }
@@ -278,6 +355,14 @@ std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
     }
     case PlannerMode::kClassical: return std::make_unique<ClassicalPlanner>();
     case PlannerMode::kHybrid: return std::make_unique<HybridPlanner>(model, p.hybrid);
+    case PlannerMode::kExplore: {
+      if (p.explore.drive != PlannerMode::kHybrid && p.explore.drive != PlannerMode::kClassical)
+        throw std::invalid_argument(std::string("explore mode drives with hybrid or classical, not '") +
+                                    to_string(p.explore.drive) + "'");
+      PlannerParams drive = p;
+      drive.mode = p.explore.drive;
+      return std::make_unique<ExplorePlanner>(p.explore, make_planner(drive));
+    }
   }
   throw std::logic_error("make_planner: a planner mode without a planner");
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "activeslam/report/map_quality.hpp"
 #include "activeslam/report/metrics.hpp"
 #include "activeslam/node/sim_node.hpp"
 #include "activeslam/bus/log.hpp"
@@ -21,6 +22,8 @@ NavParams nav_params_for(const sim::WorldSpec& world, NavParams p) {
   p.odometry_noise = world.odometry;
   p.X_RL = world.lidar.X_RL;
   p.slam.max_insert_distance_m = world.lidar.range_max_m;
+  p.planner.explore.explorer.robot_radius_m = world.robot.radius_m;
+  p.planner.explore.explorer.sensor_range_m = world.lidar.range_max_m;
   return p;
 }
 
@@ -134,6 +137,26 @@ void add_planner(EpisodeRecord& rec, const nav::Planner& planner) {
 
 }  // namespace
 
+ExploreSummary summarize_exploration(const EpisodeRecord& rec) {
+  ExploreSummary s;
+  s.reachable_m2 = rec.reachable_area_m2;
+  if (rec.coverage.empty()) return s;
+  s.coverage = rec.coverage.back().coverage;
+  s.explored_m2 = rec.coverage.back().explored_m2;
+  for (const auto& c : rec.coverage) {
+    if (s.time_to_90_coverage_s < 0 && c.coverage >= 0.90) s.time_to_90_coverage_s = c.t_s;
+    if (s.time_to_95_coverage_s < 0 && c.coverage >= 0.95) s.time_to_95_coverage_s = c.t_s;
+  }
+  if (s.time_to_95_coverage_s >= 0) {
+    const std::int64_t until = rec.utime.front() + static_cast<std::int64_t>(std::llround(s.time_to_95_coverage_s * 1e6));
+    s.path_to_95_coverage_m = 0.0;
+    for (size_t k = 1; k < rec.X_WR_true.size() && rec.utime[k] <= until; ++k)
+      s.path_to_95_coverage_m += std::hypot(rec.X_WR_true[k].x - rec.X_WR_true[k - 1].x,
+                                            rec.X_WR_true[k].y - rec.X_WR_true[k - 1].y);
+  }
+  return s;
+}
+
 EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed,
                                  slam::EstimatorKind estimator, const StepObserver& observer,
                                  nav::PlannerMode mode) {
@@ -185,14 +208,35 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   if (!options.nav) nav.seed = seed;
   if (nav.planner.sensor == sensors::SensorKind::kCamera) sim_node.enable_camera(sensors::CameraParams{});
   NavNode nav_node(bus, nav);
+  const bool explore = nav.planner.mode == nav::PlannerMode::kExplore;
+  if (explore) sim_node.simulator().set_goal_ends_episode(false);
   const sim::Simulator& sim = sim_node.simulator();
   if (options.on_bus) options.on_bus(bus);
   Recorder rec(sim, seed);
+  // Explore mode: how much of the reachable free area each map knows, as it grows.
+  std::vector<EpisodeRecord::CoverageSample> coverage;
+  report::ReachableArea area;
+  if (explore) {
+    area = report::reachable_free_area(world);
+    bus.subscribe<activeslam::occupancy_grid_t>(nav.channels.map, [&](const activeslam::occupancy_grid_t& m) {
+      const slam::OccupancyGrid grid = bus::from_lcm(m);
+      EpisodeRecord::CoverageSample c;
+      c.t_s = sim.last_result().t_s;
+      c.coverage = report::coverage_of(grid, area);
+      c.explored_m2 = c.coverage * area.area_m2();
+      c.precision = report::evaluate_map(grid, world, {}).precision;
+      coverage.push_back(c);
+    });
+  }
+  const auto covered = [&] {
+    return options.stop_at_coverage > 0 && !coverage.empty() &&
+           coverage.back().coverage >= options.stop_at_coverage;
+  };
   bus.subscribe<activeslam::policy_decision_t>(
       bus::channel::kPolicy,
       [&rec](const activeslam::policy_decision_t& p) { rec.decided(p.action, p.mode); });
   const auto wall0 = std::chrono::steady_clock::now();
-  while (!sim.last_result().done()) {
+  while (!sim.last_result().done() && !nav_node.planner().planner().finished() && !covered()) {
     if (options.realtime)
       std::this_thread::sleep_until(
           wall0 + std::chrono::duration<double>(sim.last_result().step * world.dt_s));
@@ -213,6 +257,15 @@ EpisodeRecord run_lockstep_episode(const sim::WorldSpec& world, std::uint64_t se
   EpisodeRecord out = rec.finish();
   add_estimates(out, nav_node.estimates(), nav_node.estimator());
   add_planner(out, nav_node.planner().planner());
+  if (explore) {
+    out.explored = nav_node.planner().planner().finished();
+    out.coverage = std::move(coverage);
+    out.reachable_area_m2 = area.area_m2();
+    if (const auto* e = dynamic_cast<const nav::ExplorePlanner*>(&nav_node.planner().planner())) {
+      out.explore_choices = e->choices();
+      out.explore_loop_closures = e->loop_closures();
+    }
+  }
   return out;
 }
 

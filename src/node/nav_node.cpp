@@ -1,6 +1,7 @@
 #include "activeslam/node/nav_node.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "activeslam/bus/channels.hpp"
@@ -163,7 +164,8 @@ PlannerNode::PlannerNode(bus::Bus& bus, const NavParams& params,
 }
 
 void PlannerNode::maybe_tick() {
-  if (!scan_ || !pose_ || scan_->utime != pose_->utime || !goal_) return;
+  if (!scan_ || !pose_ || scan_->utime != pose_->utime) return;
+  if (!goal_ && nav::needs_goal(params_.planner.mode)) return;
   if (depth_ && (!image_ || image_->utime != scan_->utime)) return;  // camera mode: its frame too
   const std::int64_t utime = scan_->utime;
   if (utime == last_tick_utime_) {
@@ -184,8 +186,11 @@ void PlannerNode::maybe_tick() {
   last_tick_utime_ = utime;
   ++ticks_;
   const sensors::LaserScan scan = bus::from_lcm(*scan_);
-  nav::PlanInput in{scan, params_.X_RL, bus::pose_of(*pose_), {goal_->x_m, goal_->y_m},
-                    map_ ? &*map_ : nullptr, X_OR};
+  const Vec2 goal_M = goal_ ? Vec2{goal_->x_m, goal_->y_m} : Vec2{};
+  nav::PlanInput in{scan, params_.X_RL, bus::pose_of(*pose_), goal_M, map_ ? &*map_ : nullptr, X_OR};
+  in.uncertainty.position_std_m = std::sqrt(std::max(0.0, pose_->covariance[0][0] + pose_->covariance[1][1]));
+  if (pose_->num_particles > 0)
+    in.uncertainty.ess_fraction = pose_->effective_sample_size / pose_->num_particles;
   sensors::LaserScan camera_scan;
   if (depth_) {
     // The camera the frame says it came from; one the network was not trained for is refused.

@@ -1,6 +1,7 @@
 #include "activeslam/report/map_quality.hpp"
 
 #include <cmath>
+#include <deque>
 #include <set>
 
 #include "activeslam/sim/static_geometry.hpp"
@@ -70,6 +71,80 @@ MapQuality evaluate_map(const slam::OccupancyGrid& m, const sim::WorldSpec& worl
     }
   q.coverage = room ? static_cast<double>(known) / room : 0.0;
   return q;
+}
+
+ReachableArea reachable_free_area(const sim::WorldSpec& world, double res) {
+  const sim::StaticGeometry geo(world);
+  ReachableArea a;
+  a.resolution_m = res;
+  a.width = static_cast<int>(std::ceil(world.room.width_m / res));
+  a.height = static_cast<int>(std::ceil(world.room.height_m / res));
+  const size_t n = static_cast<size_t>(a.width) * a.height;
+  std::vector<double> clear(n);
+  for (int iy = 0; iy < a.height; ++iy)
+    for (int ix = 0; ix < a.width; ++ix)
+      clear[static_cast<size_t>(iy) * a.width + ix] = geo.distance_m({(ix + 0.5) * res, (iy + 0.5) * res});
+  // Where the robot's centre can go, 8-connected from the start...
+  std::vector<int> reach(n, -1);  // cells of sweep from the nearest centre cell
+  std::deque<int> q;
+  const int sx = static_cast<int>(world.robot.start.x / res), sy = static_cast<int>(world.robot.start.y / res);
+  if (sx < 0 || sy < 0 || sx >= a.width || sy >= a.height) return a;
+  const double r = world.robot.radius_m;
+  reach[static_cast<size_t>(sy) * a.width + sx] = 0;
+  q.push_back(sy * a.width + sx);
+  std::vector<int> centres;
+  while (!q.empty()) {
+    const int i = q.front();
+    q.pop_front();
+    centres.push_back(i);
+    const int x = i % a.width, y = i / a.width;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= a.width || ny >= a.height) continue;
+        const int j = ny * a.width + nx;
+        if (reach[j] >= 0 || clear[j] < r) continue;
+        reach[j] = 0;
+        q.push_back(j);
+      }
+  }
+  // ...and the free cells its disc sweeps from there.
+  const int sweep = static_cast<int>(std::ceil(r / res));
+  for (const int i : centres) q.push_back(i);
+  while (!q.empty()) {
+    const int i = q.front();
+    q.pop_front();
+    if (reach[i] >= sweep) continue;
+    const int x = i % a.width, y = i / a.width;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= a.width || ny >= a.height) continue;
+        const int j = ny * a.width + nx;
+        if (reach[j] >= 0 || clear[j] <= 0.0) continue;
+        reach[j] = reach[i] + 1;
+        q.push_back(j);
+      }
+  }
+  a.cells.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    a.cells[i] = reach[i] >= 0;
+    a.count += a.cells[i];
+  }
+  return a;
+}
+
+double coverage_of(const slam::OccupancyGrid& m, const ReachableArea& a) {
+  if (a.count == 0) return 0.0;
+  int known = 0;
+  for (int iy = 0; iy < a.height; ++iy)
+    for (int ix = 0; ix < a.width; ++ix) {
+      if (!a.cells[static_cast<size_t>(iy) * a.width + ix]) continue;
+      const int mx = static_cast<int>(std::floor(((ix + 0.5) * a.resolution_m - m.origin_x_m) / m.resolution_m));
+      const int my = static_cast<int>(std::floor(((iy + 0.5) * a.resolution_m - m.origin_y_m) / m.resolution_m));
+      known += mx >= 0 && my >= 0 && mx < m.width && my < m.height && m.at(mx, my) >= 0;
+    }
+  return static_cast<double>(known) / a.count;
 }
 
 }  // namespace activeslam::report

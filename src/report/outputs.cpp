@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -164,8 +165,10 @@ void write_trajectory_png(const std::string& path, const sim::WorldSpec& w,
   polyline(img, c, truth, red, 2);
   cv::circle(img, c.px({w.robot.start.x, w.robot.start.y}), static_cast<int>(w.robot.radius_m * c.scale),
              green, cv::FILLED, cv::LINE_AA);
-  cv::circle(img, c.px(w.goal.position), static_cast<int>(w.goal.tolerance_m * c.scale), green, 2, cv::LINE_AA);
-  cv::drawMarker(img, c.px(w.goal.position), green, cv::MARKER_CROSS, 16, 2);
+  if (w.has_goal) {
+    cv::circle(img, c.px(w.goal.position), static_cast<int>(w.goal.tolerance_m * c.scale), green, 2, cv::LINE_AA);
+    cv::drawMarker(img, c.px(w.goal.position), green, cv::MARKER_CROSS, 16, 2);
+  }
   cv::rectangle(img, {2, 2}, {150, 98}, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(img, {2, 2}, {150, 98}, cv::Scalar(120, 120, 120), 1);
   int y = 18;
@@ -274,6 +277,47 @@ void write_actions_png(const std::string& path, const std::vector<int>& actions,
                 cv::LINE_AA);
     lx += 20 + 9 * static_cast<int>(m.size());
   }
+  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+}
+
+void write_coverage_png(const std::string& path, const std::vector<double>& t_s,
+                        const std::vector<double>& coverage, const std::vector<double>& precision,
+                        double target) {
+  const int left = 50, right = 20, top = 20, bottom = 50, plot_w = 600, plot_h = 300;
+  cv::Mat img(top + plot_h + bottom, left + plot_w + right, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double t_end = t_s.empty() ? 1.0 : std::max(1.0, t_s.back());
+  const auto pt = [&](double t, double v) {
+    return cv::Point(left + static_cast<int>(std::lround(t / t_end * plot_w)),
+                     top + plot_h - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * plot_h)));
+  };
+  const auto text = [&](const std::string& s, cv::Point at, const cv::Scalar& c) {
+    cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.4, c, 1, cv::LINE_AA);
+  };
+  for (int k = 0; k <= 4; ++k) {
+    const double v = k / 4.0;
+    cv::line(img, pt(0, v), pt(t_end, v), cv::Scalar(230, 230, 230), 1);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+    text(buf, {4, pt(0, v).y + 4}, cv::Scalar(0, 0, 0));
+  }
+  for (int k = 0; k <= 5; ++k) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f s", t_end * k / 5);
+    text(buf, {pt(t_end * k / 5, 0).x - 10, top + plot_h + 18}, cv::Scalar(0, 0, 0));
+  }
+  if (target > 0)
+    for (int x = 0; x < plot_w; x += 12)
+      cv::line(img, {left + x, pt(0, target).y}, {left + std::min(plot_w, x + 6), pt(0, target).y},
+               cv::Scalar(120, 120, 120), 1);
+  const auto curve = [&](const std::vector<double>& v, const cv::Scalar& c) {
+    for (size_t i = 1; i < std::min(v.size(), t_s.size()); ++i)
+      cv::line(img, pt(t_s[i - 1], v[i - 1]), pt(t_s[i], v[i]), c, 2, cv::LINE_AA);
+  };
+  const cv::Scalar blue(200, 90, 0), red(0, 0, 200);
+  curve(coverage, blue);
+  curve(precision, red);
+  text("coverage of the reachable free area", {left, top + plot_h + 38}, blue);
+  text("map precision", {left + 300, top + plot_h + 38}, red);
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
 }
 

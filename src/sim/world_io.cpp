@@ -213,7 +213,8 @@ WorldSpec parse_world(const std::string& yaml_text, const std::string& source) {
     }
   }
   read_robot(r.map("robot"), w.robot);
-  {
+  w.has_goal = r.has("goal");
+  if (w.has_goal) {
     MapReader g = r.map("goal");
     g.expect_keys({"position", "tolerance_m"});
     w.goal.position = g.vec2("position");
@@ -290,10 +291,12 @@ std::string world_to_yaml(const WorldSpec& w) {
     << YAML::Key << "max_accel_mps2" << YAML::Value << rb.max_accel_mps2
     << YAML::Key << "max_yaw_accel_radps2" << YAML::Value << rb.max_yaw_accel_radps2
     << YAML::EndMap;
-  e << YAML::Key << "goal" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
-    << "position" << YAML::Value;
-  emit_vec2(e, w.goal.position);
-  e << YAML::Key << "tolerance_m" << YAML::Value << w.goal.tolerance_m << YAML::EndMap;
+  if (w.has_goal) {
+    e << YAML::Key << "goal" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+      << "position" << YAML::Value;
+    emit_vec2(e, w.goal.position);
+    e << YAML::Key << "tolerance_m" << YAML::Value << w.goal.tolerance_m << YAML::EndMap;
+  }
   const auto& l = w.lidar;
   e << YAML::Key << "lidar" << YAML::Value << YAML::Flow << YAML::BeginMap
     << YAML::Key << "beams" << YAML::Value << l.beams

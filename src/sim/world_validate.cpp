@@ -93,8 +93,11 @@ void validate_world(const WorldSpec& w) {
   require(rb.max_speed_mps > 0, "robot.max_speed_mps", "must be > 0", fmt(rb.max_speed_mps));
   require(rb.max_yaw_rate_radps > 0, "robot.max_yaw_rate_radps", "must be > 0",
           fmt(rb.max_yaw_rate_radps));
-  require(finite(w.goal.position), "goal.position", "must be finite", fmt(w.goal.position));
-  require(w.goal.tolerance_m > 0, "goal.tolerance_m", "must be > 0", fmt(w.goal.tolerance_m));
+  // A world without a goal is for explore mode; the goal modes refuse it when they start.
+  if (w.has_goal) {
+    require(finite(w.goal.position), "goal.position", "must be finite", fmt(w.goal.position));
+    require(w.goal.tolerance_m > 0, "goal.tolerance_m", "must be > 0", fmt(w.goal.tolerance_m));
+  }
   const auto& l = w.lidar;
   require(l.beams >= 1 && l.beams <= kMaxBeams, "lidar.beams",
           "must be in [1, " + fmt(kMaxBeams) + "]", fmt(l.beams));
@@ -182,8 +185,8 @@ void validate_world(const WorldSpec& w) {
           "robot.start", "must be finite", fmt(start));
   check_disc_clear(w, shapes, start, rb.radius_m, "robot.start",
                    "[" + fmt(rb.start.x) + ", " + fmt(rb.start.y) + ", " + fmt(rb.start.yaw) + "]");
-  check_disc_clear(w, shapes, w.goal.position, rb.radius_m, "goal.position",
-                   fmt(w.goal.position));
+  if (w.has_goal)
+    check_disc_clear(w, shapes, w.goal.position, rb.radius_m, "goal.position", fmt(w.goal.position));
   for (size_t i = 0; i < w.obstacles.size(); ++i) {
     const auto& o = w.obstacles[i];
     if (o.type != ObstacleType::kPerson) continue;

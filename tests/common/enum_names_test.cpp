@@ -33,7 +33,7 @@ TEST(EnumNames, UnknownNameIsRefusedWithTheChoices) {
     nav::parse_planner_mode("d3qm");
     FAIL() << "a misspelt mode was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown planner mode 'd3qm' (d3qn, hybrid, classical or goal_seeker)");
+    EXPECT_STREQ(e.what(), "unknown planner mode 'd3qm' (d3qn, hybrid, classical, goal_seeker or explore)");
   }
   EXPECT_THROW(sensors::parse_sensor_kind("sonar"), std::invalid_argument);
   EXPECT_THROW(slam::parse_estimator_kind("RBPF"), std::invalid_argument);

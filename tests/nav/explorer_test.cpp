@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include "activeslam/report/map_quality.hpp"
+#include "activeslam/sim/world_io.hpp"
+
 namespace activeslam::nav {
 namespace {
 
@@ -142,6 +145,34 @@ TEST(Explorer, NothingLeftInAClosedRoomAndPathIsCounted) {
   const auto next = e.choose(open, {0.5, 1.0}, {});
   ASSERT_TRUE(next);
   EXPECT_NEAR(next->viewpoint_M.x, 1.475, 1e-9);
+}
+
+// Coverage is measured against the free area the robot can reach in the world file.
+TEST(ExploreCoverage, TheReachableFreeAreaAndTheShareAMapKnows) {
+  const auto w = sim::load_world_file(std::string(ACTIVESLAM_TEST_DATA_DIR) + "/worlds/explore_two_rooms.yaml");
+  const auto area = report::reachable_free_area(w);
+  // 5 x 3 m less the dividing wall (0.1 x 2.1 m) and the box (0.6 x 0.6 m), and the cells
+  // whose centre lies on a surface; the door (0.9 m) lets the robot into the second room.
+  EXPECT_GT(area.area_m2(), 13.8);
+  EXPECT_LT(area.area_m2(), 14.6);
+  slam::OccupancyGrid map;
+  map.resolution_m = 0.05;
+  map.origin_x_m = -1.0;  // a map frame with other cells than the area's
+  map.origin_y_m = -1.0;
+  map.width = 140;
+  map.height = 100;
+  map.cells.assign(static_cast<size_t>(map.width * map.height), -1);
+  EXPECT_DOUBLE_EQ(report::coverage_of(map, area), 0.0);
+  // Known left of x = 2.5 m (the first room): about half.
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < 70; ++x) map.cells[static_cast<size_t>(y * map.width + x)] = 0;
+  EXPECT_NEAR(report::coverage_of(map, area), 2.45 * 3.0 / area.area_m2(), 0.03);
+  std::fill(map.cells.begin(), map.cells.end(), 0);
+  EXPECT_DOUBLE_EQ(report::coverage_of(map, area), 1.0);
+  // A closed door leaves the second room out of reach.
+  auto closed = w;
+  closed.walls.push_back({{2.5, 1.7}, {2.5, 2.8}, 0.1});
+  EXPECT_LT(report::reachable_free_area(closed).area_m2(), 7.4);
 }
 
 TEST(ExploreStrategy, NamesRoundTrip) {

@@ -95,10 +95,17 @@ TEST(WorldFile, UnknownKeysAreRejectedByName) {
                "nois");
 }
 
+// The goal is optional in the file: explore mode needs none, and activeslam_run refuses the
+// goal modes on such a world (cli.reject.bad_missing_goal, cli.explore.goal_modes_refuse).
+TEST(WorldFile, AWorldWithoutAGoalLoadsAndWritesWithoutOne) {
+  const auto w = load_text(replace(kGood, "goal: {position: [5.2, 5.2], tolerance_m: 0.3}\n", ""));
+  EXPECT_FALSE(w.has_goal);
+  EXPECT_EQ(world_to_yaml(w).find("goal"), std::string::npos);
+  EXPECT_TRUE(load_text(kGood).has_goal);
+}
+
 TEST(WorldFile, MissingRequiredKeys) {
   expect_error(replace(kGood, "name: t\n", ""), "name", "missing required key 'name'");
-  expect_error(replace(kGood, "goal: {position: [5.2, 5.2], tolerance_m: 0.3}\n", ""), "goal",
-               "missing");
   expect_error(replace(kGood, "center: [2.0, 2.5], ", ""), "obstacles[0].center", "missing");
   expect_error(replace(kGood, "width_m: 6.0, ", ""), "room.width_m", "missing");
 }

@@ -58,7 +58,7 @@ CLI::Option* add_enum_option(CLI::App& cli, const std::string& name, E& value,
 }
 
 /// Adds the navigation stack's options (--estimator, --slam-config, --mode, --model, --sensor,
-/// --depth-model, --hybrid-avoid-m, and --seed unless `with_seed` is false) for `params`.
+/// --depth-model, --hybrid-avoid-m, --explore-strategy, --explore-drive, --return-home, and --seed unless `with_seed` is false) for `params`.
 struct NavOptions {
   std::string slam_config;
   CLI::Option* mode_option = nullptr;
@@ -75,7 +75,8 @@ struct NavOptions {
     mode_option = add_enum_option(cli, "--mode", params.planner.mode, nav::kPlannerModeNames,
                     "planner: classical (A* + DWA that watches the people it tracks), d3qn (the "
                     "goal-directed D3QN), hybrid (A* path + the paper-reward D3QN near "
-                    "obstacles) or goal_seeker (reactive); without --mode, --model or --sensor "
+                    "obstacles), goal_seeker (reactive) or explore (no goal: maps the world by "
+                    "itself, docs/exploration.md); without --mode, --model or --sensor "
                     "camera ask for d3qn");
     model_option = cli.add_option("--model", params.planner.model,
                    "network: models/NAME.onnx, its card, or NAME (default d3qn_goal for d3qn, "
@@ -90,6 +91,15 @@ struct NavOptions {
     cli.add_option("--hybrid-avoid-m", params.planner.hybrid.avoid_distance_m,
                    "hybrid: an obstacle this close ahead hands over to the D3QN, m")
         ->capture_default_str()->check(CLI::PositiveNumber);
+    add_enum_option(cli, "--explore-strategy", params.planner.explore.explorer.strategy,
+                    nav::kExploreStrategyNames,
+                    "explore: information (gain - travel - pose uncertainty, loop closures when "
+                    "uncertain) or nearest (the closest frontier, explore_lite's behaviour)");
+    add_enum_option(cli, "--explore-drive", params.planner.explore.drive, nav::kPlannerModeNames,
+                    "explore: the stack that reaches each viewpoint, hybrid (the learned avoider "
+                    "near obstacles and people) or classical");
+    cli.add_flag("--return-home", params.planner.explore.return_home,
+                 "explore: drive back to the start once nothing is left to explore");
   }
   /// Layers the --slam-config file over params.slam. Prints "<tool>: invalid SLAM settings:
   /// ..." and returns false when it cannot be used.

@@ -4,12 +4,14 @@
 // The modes of activeslam_run are implementations of this interface.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "activeslam/common/enum_names.hpp"
 #include "activeslam/common/pose2.hpp"
 #include "activeslam/nav/dwa.hpp"
+#include "activeslam/nav/explorer.hpp"
 #include "activeslam/nav/goal_seeker.hpp"
 #include "activeslam/nav/grid_path.hpp"
 #include "activeslam/nav/obstacle_tracker.hpp"
@@ -31,6 +33,8 @@ struct PlanInput {
   /// in base_link. A network trained on the camera (card observation.sensor) steers on it.
   const sensors::LaserScan* camera_scan = nullptr;
   Pose2 X_RC{};
+  /// The estimate's uncertainty (explore mode weighs it; the goal modes ignore it).
+  PoseUncertainty uncertainty{};
 };
 
 struct Decision {
@@ -48,6 +52,8 @@ class Planner {
   virtual Decision decide(const PlanInput& in) = 0;
   /// A new goal or episode: forget what was committed to (stacked frames, directions).
   virtual void reset() = 0;
+  /// Explore mode: true once nothing is left to explore (and, when asked, it is home).
+  virtual bool finished() const { return false; }
   /// Network forward times so far, µs (empty for planners without a network).
   const std::vector<double>& forward_us() const { return forward_us_; }
 
@@ -172,12 +178,14 @@ enum class PlannerMode {
   kHybrid,      ///< A* on the SLAM map, the paper-reward D3QN near obstacles
   kClassical,   ///< A* on the inflated map + DWA
   kGoalSeeker,  ///< the reactive goal seeker
+  kExplore,     ///< no goal: frontier viewpoints (nav::Explorer) driven to by ExploreParams::drive
 };
 
-inline constexpr common::EnumNames<PlannerMode, 4> kPlannerModeNames{{{PlannerMode::kD3qn, "d3qn"},
+inline constexpr common::EnumNames<PlannerMode, 5> kPlannerModeNames{{{PlannerMode::kD3qn, "d3qn"},
                                                                       {PlannerMode::kHybrid, "hybrid"},
                                                                       {PlannerMode::kClassical, "classical"},
-                                                                      {PlannerMode::kGoalSeeker, "goal_seeker"}}};
+                                                                      {PlannerMode::kGoalSeeker, "goal_seeker"},
+                                                                      {PlannerMode::kExplore, "explore"}}};
 inline const char* to_string(PlannerMode m) { return common::enum_name(kPlannerModeNames, m); }
 /// What activeslam_run, activeslam_eval and activeslam_robot drive with when no mode is
 /// chosen: the mode best on the benchmark suite (docs/results.md), the one that never hit a
@@ -187,6 +195,28 @@ inline constexpr PlannerMode kDefaultPlannerMode = PlannerMode::kClassical;
 inline PlannerMode parse_planner_mode(const std::string& s) {
   return common::parse_enum(kPlannerModeNames, s, "planner mode");
 }
+
+/// Whether a mode drives to the world's goal (all but explore).
+inline bool needs_goal(PlannerMode m) { return m != PlannerMode::kExplore; }
+
+struct ExploreParams {
+  ExplorerParams explorer;
+  /// The stack that reaches each viewpoint: hybrid (A* with the learned avoider near
+  /// obstacles and people) or classical (A* + DWA).
+  PlannerMode drive = PlannerMode::kHybrid;
+  int choose_steps = 10;        ///< re-choose the viewpoint at least this often (2 s at 0.2 s)
+  double reached_m = 0.35;      ///< a viewpoint this close is reached: choose the next
+  /// A viewpoint reached, or not this much nearer after stuck_steps, is given up (no later
+  /// choice lands within blacklist_radius_m of it).
+  double progress_m = 0.3;
+  int stuck_steps = 60;
+  double blacklist_radius_m = 0.5;
+  /// Steps in a row that found no reachable frontier before it is done: 3 s at 0.2 s, three
+  /// map updates at 1 Hz (a map may close a frontier the next one opens again).
+  int empty_steps_to_finish = 15;
+  bool return_home = false;     ///< when done, drive back to where it started
+  double spin_radps = 0.6;      ///< before the first map, and while waiting for one
+};
 
 /// The network a mode runs when none is named: d3qn_goal (d3qn), d3qn_camera (d3qn on the
 /// camera), kHybridDefaultModel (hybrid); "" for the modes without one.
@@ -200,6 +230,38 @@ struct PlannerParams {
   std::string model;          ///< the network; empty: default_model(mode, sensor)
   GoalSeekerParams seeker;
   HybridParams hybrid;
+  ExploreParams explore;      ///< explore mode
+};
+
+/// Explore mode: each step re-reads the SLAM map, picks the next viewpoint with nav::Explorer
+/// and lets the drive planner take the robot there; finished() once no reachable frontier is
+/// left (and, with return_home, once back at the start).
+class ExplorePlanner : public Planner {
+ public:
+  ExplorePlanner(const ExploreParams& p, std::unique_ptr<Planner> drive);
+  Decision decide(const PlanInput& in) override;
+  void reset() override;
+  bool finished() const override { return finished_; }
+  /// The viewpoint it is driving to, if any.
+  const std::optional<Candidate>& target() const { return target_; }
+  /// Viewpoints chosen so far (loop closures among them).
+  int choices() const { return choices_; }
+  int loop_closures() const { return loop_closures_; }
+
+ private:
+  void choose(const PlanInput& in, const Vec2& here);
+  ExploreParams p_;
+  std::unique_ptr<Planner> drive_;
+  Explorer explorer_;
+  std::optional<Candidate> target_;
+  std::optional<Vec2> home_;
+  std::vector<Vec2> blacklist_;
+  int since_choice_ = 1 << 20;
+  int since_progress_ = 0;
+  double best_distance_m_ = 0.0;
+  int empty_steps_ = 0;
+  int choices_ = 0, loop_closures_ = 0;
+  bool going_home_ = false, finished_ = false;
 };
 
 /// Throws std::invalid_argument for a sensor the mode cannot use, ConfigError for a bad model.

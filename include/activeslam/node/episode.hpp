@@ -48,7 +48,32 @@ struct EpisodeRecord {
   std::vector<std::string> modes;    ///< per step: what decided
   double policy_forward_us_median = 0.0;  ///< 0 without a network
   double final_pose_error_m = 0.0;   ///< the last online estimate vs the truth at its time
+  /// Explore mode: the explorer found no reachable frontier left (and was home, if asked).
+  bool explored = false;
+  /// Explore mode: each MAP against the truth (report::reachable_free_area).
+  struct CoverageSample {
+    double t_s = 0.0;
+    double coverage = 0.0;    ///< of the reachable free area
+    double explored_m2 = 0.0;
+    double precision = 0.0;   ///< report::evaluate_map's, on that map
+  };
+  std::vector<CoverageSample> coverage;
+  double reachable_area_m2 = 0.0;
+  int explore_choices = 0;        ///< viewpoints chosen
+  int explore_loop_closures = 0;  ///< of them, returns to visited places
 };
+
+/// Explore mode's figures of a run (metrics.json, activeslam_eval). Times and path lengths
+/// to a coverage are negative when it was not reached.
+struct ExploreSummary {
+  double coverage = 0.0;      ///< of the reachable free area, by the last map
+  double explored_m2 = 0.0;
+  double reachable_m2 = 0.0;
+  double time_to_90_coverage_s = -1.0;
+  double time_to_95_coverage_s = -1.0;
+  double path_to_95_coverage_m = -1.0;  ///< the true path driven to reach 95%
+};
+ExploreSummary summarize_exploration(const EpisodeRecord& rec);
 
 /// Called after every step (for progress lines); may be empty.
 using StepObserver = std::function<void(const sim::Simulator&, const EpisodeRecord&)>;
@@ -76,6 +101,9 @@ struct LockstepOptions {
   /// planner saw (RGB and true depth) and the depth it predicted from it.
   std::function<void(int step, const sensors::CameraFrame& frame, const std::vector<float>& predicted)>
       on_camera;
+  /// Explore mode, evaluation: also end once a map covers this fraction of the reachable free
+  /// area (read from the truth; 0: only when the explorer is done or the steps run out).
+  double stop_at_coverage = 0.0;
 };
 
 /// SimNode and NavNode on one in-process (memq://) bus, stepped in lock-step.

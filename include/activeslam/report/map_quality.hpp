@@ -23,6 +23,21 @@ struct MapQuality {
 MapQuality evaluate_map(const slam::OccupancyGrid& map, const sim::WorldSpec& world,
                         const std::vector<Pose2>& X_WR_true, int beams = 360);
 
+/// The free area an explorer can map: cells (at resolution_m over the room) whose centre is
+/// off every static obstacle and within the robot's reach: swept by its disc while its centre
+/// keeps robot.radius_m clear, connected to the start. People are not obstacles here.
+struct ReachableArea {
+  double resolution_m = 0.05;
+  int width = 0, height = 0;     ///< cells; cell (0, 0) has its corner at the room's origin
+  std::vector<char> cells;       ///< 1: reachable free
+  int count = 0;
+  double area_m2() const { return count * resolution_m * resolution_m; }
+};
+ReachableArea reachable_free_area(const sim::WorldSpec& world, double resolution_m = 0.05);
+
+/// The fraction of `area` the map knows (free or occupied at the cell holding its centre).
+double coverage_of(const slam::OccupancyGrid& map, const ReachableArea& area);
+
 /// Occupied: at least map_server's occupied_thresh (0.65).
 constexpr int kOccupiedValue = 65;
 

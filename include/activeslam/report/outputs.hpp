@@ -37,6 +37,13 @@ void write_actions_png(const std::string& path, const std::vector<int>& actions,
                        const std::vector<std::string>& modes, double dt_s,
                        const std::vector<std::string>& action_labels = {});
 
+/// Explore mode: coverage of the reachable free area (blue) and the map's precision (red)
+/// against time, 0..1 on one axis, with the coverage target dashed (none when 0).
+/// Throws std::runtime_error naming the file.
+void write_coverage_png(const std::string& path, const std::vector<double>& t_s,
+                        const std::vector<double>& coverage, const std::vector<double>& precision,
+                        double target = 0.0);
+
 /// One camera frame as camera mode saw it: the RGB, its true depth and the depth the network
 /// predicted (both coloured over 0..depth_max_m), side by side, like the paper's Figs. 8 and 10.
 struct CameraSnapshot {

@@ -116,6 +116,8 @@ struct WorldSpec {
   std::vector<WallSpec> walls;
   RobotSpec robot;
   GoalSpec goal;
+  /// false: the world file names no goal (explore mode maps it; the goal modes refuse it).
+  bool has_goal = true;
   sensors::LidarParams lidar;
   sensors::OdometryParams odometry;
   std::vector<ObstacleSpec> obstacles;

@@ -1,4 +1,4 @@
-# expect: missing required key 'goal'
+# expect: goal: missing, and --mode classical drives to it \(--mode explore needs none\)
 name: bad
 dt_s: 0.2
 room: {width_m: 6.0, height_m: 6.0, wall_thickness_m: 0.1}
