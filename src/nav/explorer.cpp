@@ -64,17 +64,18 @@ std::vector<double> obstacle_distance(const GridView& v, double limit_m) {
   return d;
 }
 
-// Travel (m) from the start over known-free cells that keep robot_radius_m off obstacles;
-// cells inside robot_radius_m + clearance_m cost three times as much. A start inside the
-// robot's radius of an obstacle (a robot that turned beside a wall) may leave through such
-// cells, but nothing else may enter them.
+// Travel (m) from the start over known-free cells that keep robot_radius_m + keep_off_m off
+// obstacles; the costly_m beyond cost three times their length. A start nearer an obstacle
+// (a robot that turned beside a wall) may leave through such near cells, but nothing else
+// may enter them: a viewpoint there would put the robot against the obstacle.
 std::vector<double> travel_field(const GridView& v, const Vec2& start_M) {
   const auto& g = v.g;
   std::vector<double> t(g.cells.size(), kInf);
   int sx, sy;
   if (!v.cell_of(start_M, sx, sy)) return t;
-  const auto od = obstacle_distance(v, v.p.robot_radius_m + v.p.clearance_m + g.resolution_m);
-  const auto lethal = [&](int i) { return od[i] < v.p.robot_radius_m; };
+  const double near_m = v.p.robot_radius_m + v.p.keep_off_m;
+  const auto od = obstacle_distance(v, near_m + v.p.costly_m + g.resolution_m);
+  const auto lethal = [&](int i) { return od[i] < near_m; };
   std::vector<char> escaping(g.cells.size(), 0);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
@@ -93,7 +94,7 @@ std::vector<double> travel_field(const GridView& v, const Vec2& start_M) {
       const int j = v.idx(nx, ny);
       const bool lj = lethal(j);
       if (lj && !escaping[i]) continue;
-      const double factor = od[j] < v.p.robot_radius_m + v.p.clearance_m ? 3.0 : 1.0;
+      const double factor = od[j] < near_m + v.p.costly_m ? 3.0 : 1.0;
       const double nd = dist + factor * (k < 4 ? 1.0 : std::sqrt(2.0)) * g.resolution_m;
       if (nd >= t[j]) continue;
       t[j] = nd;

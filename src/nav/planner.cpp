@@ -267,13 +267,13 @@ void ExplorePlanner::choose(const PlanInput& in, const Vec2& here) {
     if (++empty_steps_ >= p_.empty_steps_to_finish) {
       going_home_ = p_.return_home;
       finished_ = !p_.return_home;
-      drive_->reset();
+      drive_->goal_changed();
     }
     return;
   }
   empty_steps_ = 0;
   if (!target_ || distance(target_->viewpoint_M, next->viewpoint_M) > p_.reached_m) {
-    drive_->reset();
+    drive_->goal_changed();
     best_distance_m_ = distance(here, next->viewpoint_M);
     since_progress_ = 0;
     ++choices_;

@@ -70,11 +70,11 @@ TEST(Frontiers, ARobotStartingBesideAWallGetsOut) {
   EXPECT_TRUE(fs[0].reachable);
 }
 
-// A corridor y in [2, 3), x in [0.5, 7) seen free; a small unknown closet (0.5 x 0.5 m) off it
-// at x in [1.5, 2) just past the start, a big unknown room (4 x 4 m) at its far end.
+// A corridor y in [2, 3), x in [0.5, 7) seen free; a small unknown closet (0.8 x 0.5 m) off it
+// at x in [1.5, 2.3) just past the start, a big unknown room (4 x 4 m) at its far end.
 slam::OccupancyGrid corridor(bool with_closet) {
   auto b = GridBuilder(12.0, 5.0, 100).rect(0.5, 2.0, 7.0, 3.0, 0).rect(7.0, 0.5, 11.0, 4.5, -1);
-  if (with_closet) b.rect(1.5, 3.0, 2.0, 3.5, -1);
+  if (with_closet) b.rect(1.5, 3.0, 2.3, 3.5, -1);
   return b.g;
 }
 
@@ -86,13 +86,13 @@ TEST(ExplorerUtility, ABigRoomFarAwayBeatsASmallClosetNear) {
   ASSERT_EQ(ranked.size(), 2u);
   EXPECT_GT(ranked[0].viewpoint_M.x, 6.5) << "information: the big room";
   EXPECT_GT(ranked[0].gain_m2, 5.0);
-  EXPECT_LT(ranked[1].gain_m2, 0.3);  // the closet's 0.25 m^2
+  EXPECT_LT(ranked[1].gain_m2, 0.45);  // the closet's 0.4 m^2
   EXPECT_GT(ranked[0].travel_m, ranked[1].travel_m);
 
   p.strategy = ExploreStrategy::kNearest;
   const auto nearest = rank_candidates(g, start, {}, {}, 0.0, p);
   ASSERT_EQ(nearest.size(), 2u);
-  EXPECT_LT(nearest[0].viewpoint_M.x, 2.1) << "nearest: the closet";
+  EXPECT_LT(nearest[0].viewpoint_M.x, 2.4) << "nearest: the closet";
   EXPECT_NEAR(nearest[0].viewpoint_M.y, 2.975, 1e-9);
 }
 

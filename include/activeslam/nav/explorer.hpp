@@ -36,8 +36,9 @@ struct ExplorerParams {
   int free_threshold = 65;        ///< %: below this (and known) is free; the cells at a shadow's
                                   ///< edge are seen little and sit between 35 and 65
   int min_frontier_cells = 6;     ///< smaller components (under 0.3 m of edge at 5 cm) are noise
-  double robot_radius_m = 0.177;  ///< cells nearer an obstacle than this are not entered...
-  double clearance_m = 0.08;      ///< ...plus this margin
+  double robot_radius_m = 0.177;  ///< cells nearer an obstacle than this plus keep_off_m are
+  double keep_off_m = 0.1;        ///< not entered (so no viewpoint is either)...
+  double costly_m = 0.15;         ///< ...and this much farther out cost three times their length
   double sensor_range_m = 3.5;    ///< gain counts unknown cells within this of the viewpoint
   int gain_rays = 480;            ///< rays from the viewpoint: 2 pi 3.5 m / 5 cm reach every cell
   double gain_weight_per_m2 = 1.0;   ///< utility per m^2 of unknown area in view

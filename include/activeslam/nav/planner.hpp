@@ -52,6 +52,9 @@ class Planner {
   virtual Decision decide(const PlanInput& in) = 0;
   /// A new goal or episode: forget what was committed to (stacked frames, directions).
   virtual void reset() = 0;
+  /// The goal moved (explore mode's next viewpoint): drop what was planned for the old one.
+  /// Planners that track people keep their tracks, which a reset() would lose.
+  virtual void goal_changed() { reset(); }
   /// Explore mode: true once nothing is left to explore (and, when asked, it is home).
   virtual bool finished() const { return false; }
   /// Network forward times so far, µs (empty for planners without a network).
@@ -117,6 +120,10 @@ class ClassicalPlanner : public Planner {
     since_plan_ = 1 << 20;
     tracker_.reset();
   }
+  void goal_changed() override {
+    path_.clear();
+    since_plan_ = 1 << 20;
+  }
   const std::vector<Vec2>& path() const { return path_; }
 
  private:
@@ -154,6 +161,10 @@ class HybridPlanner : public Planner {
                 const GridPathParams& grid = {});
   Decision decide(const PlanInput& in) override;
   void reset() override;
+  void goal_changed() override {
+    path_.clear();
+    since_plan_ = 1 << 20;
+  }
 
  private:
   HybridParams p_;
