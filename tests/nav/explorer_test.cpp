@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
 
+#include "activeslam/nav/planner.hpp"
 #include "activeslam/report/map_quality.hpp"
 #include "activeslam/sim/world_io.hpp"
 
@@ -173,6 +176,85 @@ TEST(ExploreCoverage, TheReachableFreeAreaAndTheShareAMapKnows) {
   auto closed = w;
   closed.walls.push_back({{2.5, 1.7}, {2.5, 2.8}, 0.1});
   EXPECT_LT(report::reachable_free_area(closed).area_m2(), 7.4);
+}
+
+// An empty scan (nothing within range): the drive sees no obstacle but the map's.
+sensors::LaserScan open_scan() {
+  sensors::LaserScan scan;
+  scan.angle_min_rad = -kPi;
+  scan.angle_increment_rad = 2 * kPi / 360;
+  scan.range_min_m = 0.15;
+  scan.range_max_m = 12.0;
+  scan.ranges_m.assign(360, std::numeric_limits<float>::infinity());
+  return scan;
+}
+
+TEST(ExplorePlanner, TurnsWithoutAMapDrivesTowardTheFrontierAndFinishesWhenNoneIsLeft) {
+  ExploreParams p;
+  ExplorePlanner planner(p, std::make_unique<ClassicalPlanner>());
+  const auto scan = open_scan();
+  const Pose2 X_MR{0.5, 1.0, 0.0};
+  PlanInput in{scan, {}, X_MR, {}, nullptr, nullptr};
+  Decision d = planner.decide(in);
+  EXPECT_EQ(d.twist.v_mps, 0.0);
+  EXPECT_GT(d.twist.omega_radps, 0.0) << "no map yet: turns in place";
+  EXPECT_FALSE(planner.target());
+
+  // Known and free left of x = 1.5 m, unknown right of it: the frontier is ahead (+x).
+  const auto half = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 1.5, 1.95, 0).rect(1.5, 0.05, 2.95, 1.95, -1).g;
+  in.map = &half;
+  for (int k = 0; k < 5; ++k) d = planner.decide(in);
+  ASSERT_TRUE(planner.target());
+  EXPECT_NEAR(planner.target()->viewpoint_M.x, 1.475, 1e-9);
+  EXPECT_GT(d.twist.v_mps, 0.0) << "the drive heads for the viewpoint";
+  EXPECT_EQ(d.mode, "classical");
+  EXPECT_EQ(planner.choices(), 1);
+  EXPECT_FALSE(planner.finished());
+
+  // Everything known: at the next choice (within choose_steps) the frontier is gone, and
+  // after empty_steps_to_finish steps without one it is done and stands still.
+  const auto closed = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 2.95, 1.95, 0).g;
+  in.map = &closed;
+  int steps = 0;
+  while (!planner.finished() && steps < 100) {
+    planner.decide(in);
+    ++steps;
+  }
+  EXPECT_TRUE(planner.finished());
+  EXPECT_GE(steps, p.empty_steps_to_finish);
+  EXPECT_LE(steps, p.choose_steps + p.empty_steps_to_finish);
+  d = planner.decide(in);
+  EXPECT_EQ(d.twist.v_mps, 0.0);
+  EXPECT_EQ(d.twist.omega_radps, 0.0);
+}
+
+TEST(ExplorePlanner, ReturnsHomeBeforeItIsFinished) {
+  ExploreParams p;
+  p.return_home = true;
+  ExplorePlanner planner(p, std::make_unique<ClassicalPlanner>());
+  const auto scan = open_scan();
+  const auto closed = GridBuilder(3.0, 2.0, 100).rect(0.05, 0.05, 2.95, 1.95, 0).g;
+  PlanInput home{scan, {}, {0.5, 1.0, 0.0}, {}, &closed, nullptr};
+  planner.decide(home);  // home is where it starts
+  PlanInput away = home;
+  away.X_MR = {2.5, 1.0, kPi};  // facing home
+  Decision d;
+  for (int k = 0; k < p.empty_steps_to_finish + 2; ++k) d = planner.decide(away);
+  EXPECT_FALSE(planner.finished()) << "away from home";
+  EXPECT_GT(d.twist.v_mps, 0.0) << "driving home";
+  planner.decide(home);
+  EXPECT_TRUE(planner.finished());
+}
+
+TEST(MakePlanner, ExploreDrivesWithHybridOrClassicalOnly) {
+  PlannerParams p;
+  p.mode = PlannerMode::kExplore;
+  p.explore.drive = PlannerMode::kClassical;
+  EXPECT_NE(dynamic_cast<ExplorePlanner*>(make_planner(p).get()), nullptr);
+  p.explore.drive = PlannerMode::kGoalSeeker;
+  EXPECT_THROW(make_planner(p), std::invalid_argument);
+  EXPECT_FALSE(needs_goal(PlannerMode::kExplore));
+  EXPECT_TRUE(needs_goal(PlannerMode::kClassical));
 }
 
 TEST(ExploreStrategy, NamesRoundTrip) {
