@@ -96,8 +96,8 @@ struct NavOptions {
                     "explore: information (gain - travel - pose uncertainty, loop closures when "
                     "uncertain) or nearest (the closest frontier, explore_lite's behaviour)");
     add_enum_option(cli, "--explore-drive", params.planner.explore.drive, nav::kPlannerModeNames,
-                    "explore: the stack that reaches each viewpoint, hybrid (the learned avoider "
-                    "near obstacles and people) or classical");
+                    "explore: the stack that reaches each viewpoint, classical (A* + DWA) or hybrid "
+                    "(A* with the learned avoider near obstacles and people)");
     cli.add_flag("--return-home", params.planner.explore.return_home,
                  "explore: drive back to the start once nothing is left to explore");
   }

@@ -212,9 +212,10 @@ inline bool needs_goal(PlannerMode m) { return m != PlannerMode::kExplore; }
 
 struct ExploreParams {
   ExplorerParams explorer;
-  /// The stack that reaches each viewpoint: hybrid (A* with the learned avoider near
-  /// obstacles and people) or classical (A* + DWA).
-  PlannerMode drive = PlannerMode::kHybrid;
+  /// The stack that reaches each viewpoint: classical (A* + DWA, which hit no static obstacle
+  /// in explore mode's evaluation, docs/exploration.md) or hybrid (A* with the learned
+  /// avoider near obstacles and people).
+  PlannerMode drive = PlannerMode::kClassical;
   int choose_steps = 10;        ///< re-choose the viewpoint at least this often (2 s at 0.2 s)
   double reached_m = 0.35;      ///< a viewpoint this close is reached: choose the next
   /// A viewpoint reached, or not this much nearer after stuck_steps, is given up (no later
