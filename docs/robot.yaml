@@ -20,7 +20,7 @@ safety:
   stop_distance_m: 0.15    # never drive toward a return this close to the footprint
   goal_tolerance_m: 0.3    # this close to the goal: arrived, stand still until a new GOAL
 planner:
-  mode: classical          # classical (the default) | d3qn | hybrid | goal_seeker
+  mode: classical          # classical (the default) | d3qn | hybrid | goal_seeker | explore (no goal, docs/exploration.md)
   model: ""                # d3qn and hybrid: models/NAME.onnx, its card, a path, or a NAME;
                            # empty: the mode's default (d3qn_goal for d3qn, d3qn_avoid for hybrid)
 slam:
