@@ -23,6 +23,10 @@ planner:
   mode: classical          # classical (the default) | d3qn | hybrid | goal_seeker | explore (no goal, docs/exploration.md)
   model: ""                # d3qn and hybrid: models/NAME.onnx, its card, a path, or a NAME;
                            # empty: the mode's default (d3qn_goal for d3qn, d3qn_avoid for hybrid)
+  explore:                 # --mode explore (docs/exploration.md)
+    strategy: information  # information (gain, travel, pose uncertainty) | nearest (explore_lite's)
+    drive: classical       # what reaches each viewpoint: classical | hybrid
+    return_home: false     # drive back to the start once nothing is left to explore
 slam:
   config: ""               # FastSLAM settings (docs/slam.yaml lists every key); empty: defaults
                            # (30 particles)

@@ -40,17 +40,47 @@ using namespace activeslam;
 
 namespace {
 
+// With a --save-failures directory: the episode's jittered world written there, and the
+// activeslam_run command that replays the episode (the world and its seed fix the run).
+std::string save_failure(const std::string& failures_dir, const sim::WorldSpec& base, const sim::WorldSpec& w,
+                         const node::NavParams& nav, std::uint64_t episode_seed, int i, double coverage_target) {
+  if (failures_dir.empty()) return "";
+  const fs::path yaml = fs::path(failures_dir) / (base.name + "_episode" + std::to_string(i) + ".yaml");
+  std::ofstream f(yaml);
+  f << sim::world_to_yaml(w);
+  if (!f) throw std::runtime_error("cannot write " + yaml.string());
+  std::string cmd = "activeslam_run --world " + yaml.string() + " --seed " + std::to_string(episode_seed) +
+                    " --mode " + nav::to_string(nav.planner.mode);
+  if (!nav.planner.model.empty()) cmd += " --model " + nav.planner.model;
+  if (nav.planner.mode == nav::PlannerMode::kHybrid)
+    cmd += " --hybrid-avoid-m " + std::to_string(nav.planner.hybrid.avoid_distance_m);
+  if (nav.planner.mode == nav::PlannerMode::kExplore) {
+    cmd += std::string(" --explore-strategy ") + nav::to_string(nav.planner.explore.explorer.strategy) +
+           " --explore-drive " + nav::to_string(nav.planner.explore.drive);
+    if (nav.planner.explore.return_home) cmd += " --return-home";
+    if (coverage_target > 0) cmd += " --coverage-target " + std::to_string(coverage_target);
+  }
+  if (nav.estimator != slam::EstimatorKind::kRbpf) cmd += std::string(" --estimator ") + slam::to_string(nav.estimator);
+  if (nav.planner.sensor != sensors::SensorKind::kLidar)
+    cmd += std::string(" --sensor ") + sensors::to_string(nav.planner.sensor) + " --depth-model " + nav.depth_model;
+  return cmd;
+}
+
 // Explore mode's row: coverage, its times and paths, map quality, ATE and collisions.
 nlohmann::json explore_row(const sim::WorldSpec& base, const sim::WorldSpec& w, const node::EpisodeRecord& r,
-                           std::uint64_t episode_seed, int i) {
+                           std::uint64_t episode_seed, int i, const std::string& replay) {
   const node::ExploreSummary ex = node::summarize_exploration(r);
   report::MapQuality mq;
   if (r.map) mq = report::evaluate_map(*r.map, w, r.X_WR_true, w.lidar.beams);
   const auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
   const bool person_hit = r.outcome == sim::Outcome::kCollision &&
                           r.collided_with.find("(person)") != std::string::npos;
+  nlohmann::json series = nlohmann::json::array();
+  for (const auto& c : r.coverage)
+    series.push_back({{"t_s", c.t_s}, {"coverage", c.coverage}, {"map_precision", c.precision}});
   return {{"world", base.name},
           {"episode", i},
+          {"replay", replay},
           {"seed", episode_seed},
           {"outcome", r.explored ? "explored" : sim::to_string(r.outcome)},
           {"collided_with", r.collided_with},
@@ -69,7 +99,8 @@ nlohmann::json explore_row(const sim::WorldSpec& base, const sim::WorldSpec& w, 
           {"map_precision", mq.precision},
           {"map_recall", mq.recall},
           {"ate_rmse_m", r.ate_rmse_m},
-          {"explore_loop_closures", r.explore_loop_closures}};
+          {"explore_loop_closures", r.explore_loop_closures},
+          {"coverage_over_time", series}};
 }
 
 nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitter,
@@ -84,7 +115,9 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
   o.nav = nav;
   o.stop_at_coverage = coverage_target;
   const node::EpisodeRecord r = node::run_lockstep_episode(w, episode_seed, o);
-  if (nav.planner.mode == nav::PlannerMode::kExplore) return explore_row(base, w, r, episode_seed, i);
+  if (nav.planner.mode == nav::PlannerMode::kExplore)
+    return explore_row(base, w, r, episode_seed, i,
+                       r.explored ? "" : save_failure(failures_dir, base, w, nav, episode_seed, i, coverage_target));
   // SPL's shortest path: the geodesic on the true map from the start to the goal disc.
   const sim::TrueMapField field(w);
   const double shortest = field.start_goal_distance_m();
@@ -99,19 +132,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
   }
   const bool person_hit = r.outcome == sim::Outcome::kCollision &&
                           r.collided_with.find("(person)") != std::string::npos;
-  std::string replay;
-  if (!failures_dir.empty() && r.outcome != sim::Outcome::kGoal) {
-    // The jittered world and the episode's seed replay the same run in activeslam_run.
-    const fs::path yaml = fs::path(failures_dir) / (base.name + "_episode" + std::to_string(i) + ".yaml");
-    std::ofstream f(yaml);
-    f << sim::world_to_yaml(w);
-    if (!f) throw std::runtime_error("cannot write " + yaml.string());
-    replay = "activeslam_run --world " + yaml.string() + " --seed " + std::to_string(episode_seed) +
-             " --mode " + nav::to_string(nav.planner.mode) + (nav.planner.model.empty() ? "" : " --model " + nav.planner.model) +
-             (nav.planner.mode == nav::PlannerMode::kHybrid ? " --hybrid-avoid-m " + std::to_string(nav.planner.hybrid.avoid_distance_m) : "") +
-             (nav.estimator == slam::EstimatorKind::kRbpf ? "" : std::string(" --estimator ") + slam::to_string(nav.estimator)) +
-             (nav.planner.sensor == sensors::SensorKind::kLidar ? "" : std::string(" --sensor ") + sensors::to_string(nav.planner.sensor) + " --depth-model " + nav.depth_model);
-  }
+  const std::string replay = r.outcome == sim::Outcome::kGoal ? "" : save_failure(failures_dir, base, w, nav, episode_seed, i, 0.0);
   return {{"world", base.name},
           {"episode", i},
           {"replay", replay},

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   cli.add_option("--goal", goal_xy, "goal X Y in the map frame, m (or send GOAL)")->expected(2);
   std::optional<nav::PlannerMode> mode;
   nav::ExploreStrategy strategy = nav::ExploreParams{}.explorer.strategy;
+  nav::PlannerMode drive = nav::ExploreParams{}.drive;
   bool return_home = false;
   std::vector<std::string> mode_names;
   for (const auto& [v, n] : nav::kPlannerModeNames) mode_names.emplace_back(n);
@@ -41,9 +42,15 @@ int main(int argc, char** argv) {
          "--mode", [&mode](const std::string& s) { mode = nav::parse_planner_mode(s); },
          "planner, overriding the configuration's planner.mode; explore maps without a goal")
       ->check(CLI::IsMember(mode_names));
-  app::add_enum_option(cli, "--explore-strategy", strategy, nav::kExploreStrategyNames,
-                       "explore: information or nearest (docs/exploration.md)");
-  cli.add_flag("--return-home", return_home, "explore: drive back to the start once nothing is left to explore");
+  auto* strategy_opt = app::add_enum_option(cli, "--explore-strategy", strategy, nav::kExploreStrategyNames,
+                                            "explore: information or nearest, overriding planner.explore.strategy "
+                                            "(docs/exploration.md)");
+  auto* drive_opt = cli.add_option_function<std::string>(
+                           "--explore-drive", [&drive](const std::string& s) { drive = nav::parse_planner_mode(s); },
+                           "explore: classical or hybrid, overriding planner.explore.drive")
+                        ->check(CLI::IsMember({"classical", "hybrid"}));
+  cli.add_flag("--return-home", return_home,
+               "explore: drive back to the start once nothing is left to explore (or planner.explore.return_home)");
   cli.add_option("--map-out", map_out, "map and trajectory folder (overrides map.dir)");
   cli.add_option("--max-s", max_s, "exit after this many seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
@@ -67,11 +74,12 @@ int main(int argc, char** argv) {
   }
   if (!map_out.empty()) cfg.map_dir = map_out;
   if (mode) cfg.mode = *mode;
+  if (strategy_opt->count() > 0) cfg.explore.explorer.strategy = strategy;
+  if (drive_opt->count() > 0) cfg.explore.drive = drive;
+  if (return_home) cfg.explore.return_home = true;
   node::NavParams params;
   try {
     params = node::robot_nav_params(cfg);
-    params.planner.explore.explorer.strategy = strategy;
-    params.planner.explore.return_home = return_home;
   } catch (const std::exception& e) {
     std::cerr << "activeslam_robot: " << cfg.source << ": " << e.what() << '\n';
     return 2;

@@ -55,7 +55,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
   }
   if (r.has("planner")) {
     common::MapReader p = r.map("planner");
-    p.expect_keys({"mode", "model"});
+    p.expect_keys({"mode", "model", "explore"});
     try {
       c.mode = nav::parse_planner_mode(p.string("mode", nav::to_string(c.mode)));
     } catch (const std::invalid_argument&) {
@@ -64,6 +64,21 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
     // A path is taken from the file's folder; a bare name (d3qn_goal) the loader finds in models/.
     c.model = p.string("model", c.model);
     if (c.model.find('/') != std::string::npos) c.model = relative_to(c.model, base_dir);
+    if (p.has("explore")) {
+      common::MapReader e = p.map("explore");
+      e.expect_keys({"strategy", "drive", "return_home"});
+      try {
+        c.explore.explorer.strategy = common::parse_enum(
+            nav::kExploreStrategyNames, e.string("strategy", nav::to_string(c.explore.explorer.strategy)), "strategy");
+      } catch (const std::invalid_argument&) {
+        e.fail(e.field("strategy"), "expected " + common::enum_choices(nav::kExploreStrategyNames), e.get("strategy"));
+      }
+      const std::string drive = e.string("drive", nav::to_string(c.explore.drive));
+      if (drive != nav::to_string(nav::PlannerMode::kClassical) && drive != nav::to_string(nav::PlannerMode::kHybrid))
+        e.fail(e.field("drive"), "expected classical or hybrid", e.get("drive"));
+      c.explore.drive = nav::parse_planner_mode(drive);
+      c.explore.return_home = e.boolean("return_home", c.explore.return_home);
+    }
   }
   if (r.has("slam")) {
     common::MapReader s = r.map("slam");

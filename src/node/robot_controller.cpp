@@ -28,6 +28,7 @@ NavParams robot_nav_params(const RobotConfig& cfg) {
   NavParams params;
   params.planner.mode = cfg.mode;
   params.planner.model = cfg.model;
+  params.planner.explore = cfg.explore;
   params.seed = cfg.seed;
   params.X_RL = cfg.X_RL;
   params.stale_timeout_s = cfg.stale_timeout_s;

@@ -35,6 +35,9 @@ TEST(RobotConfig, TheDocumentedExampleHoldsTheDefaults) {
   EXPECT_EQ(c.goal_tolerance_m, d.goal_tolerance_m);
   EXPECT_EQ(c.mode, d.mode);
   EXPECT_EQ(c.model, d.model);
+  EXPECT_EQ(c.explore.explorer.strategy, d.explore.explorer.strategy);
+  EXPECT_EQ(c.explore.drive, d.explore.drive);
+  EXPECT_EQ(c.explore.return_home, d.explore.return_home);
   EXPECT_EQ(c.seed, d.seed);
   EXPECT_EQ(c.particles, 30);
   EXPECT_EQ(c.map_rate_hz, d.map_rate_hz);
@@ -61,7 +64,7 @@ lidar_mount: [0.05, 0.0, 3.14159]
 start_pose: [1.0, 2.0, 0.5]
 limits: {max_v_mps: 0.3, max_omega_radps: 0.8, max_accel_mps2: 0.5, max_alpha_radps2: 2.0}
 safety: {robot_radius_m: 0.2, stop_distance_m: 0.1, goal_tolerance_m: 0.25}
-planner: {mode: hybrid, model: nets/mine.onnx}
+planner: {mode: hybrid, model: nets/mine.onnx, explore: {strategy: nearest, drive: hybrid, return_home: true}}
 slam: {config: slam.yaml, particles: 12, seed: 4, map_rate_hz: 0.5}
 map: {dir: /data/maps, save_period_s: 5}
 channels: {scan: ODOM, odom: WHEEL_ODOM, cmd_vel: KOBUKI_CMD}
@@ -73,6 +76,9 @@ channels: {scan: ODOM, odom: WHEEL_ODOM, cmd_vel: KOBUKI_CMD}
   EXPECT_EQ(c.safety.stop_distance_m, 0.1);
   EXPECT_EQ(c.mode, nav::PlannerMode::kHybrid);
   EXPECT_EQ(c.model, "/cfg/nets/mine.onnx");
+  EXPECT_EQ(c.explore.explorer.strategy, nav::ExploreStrategy::kNearest);
+  EXPECT_EQ(c.explore.drive, nav::PlannerMode::kHybrid);
+  EXPECT_TRUE(c.explore.return_home);
   EXPECT_EQ(c.slam_config, "/cfg/slam.yaml");
   EXPECT_EQ(c.seed, 4u);
   EXPECT_EQ(c.particles, 12);
@@ -98,6 +104,10 @@ TEST(RobotConfig, RefusesBadSettingsByName) {
   refused("lcm_url: tcp://robot\n", "tcp://robot");
   refused("lidar_mount: [0.1, 0.2]\n", "lidar_mount");
   refused("planner: {mode: teleop}\n", "teleop");
+  refused("planner: {explore: {strategy: largest}}\n", "planner.explore.strategy");
+  refused("planner: {explore: {drive: d3qn}}\n", "planner.explore.drive");
+  refused("planner: {explore: {home: true}}\n", "unknown key 'home'");
+  refused("planner: {explore: {return_home: maybe}}\n", "planner.explore.return_home");
   refused("safety: {stop_distance_m: .nan}\n", "safety.stop_distance_m");
   refused("map: {save_period_s: 0}\n", "map.save_period_s");
   refused("channels: {scan: LIDAR, odom: LIDAR}\n", "is also the");

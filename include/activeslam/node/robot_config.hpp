@@ -25,6 +25,9 @@ struct RobotConfig {
   nav::SafetyParams safety;          ///< limits and stop distance
   nav::PlannerMode mode = nav::kDefaultPlannerMode;
   std::string model;                 ///< network (default d3qn_goal / d3qn_avoid)
+  /// Explore mode: the viewpoint strategy, the drive that reaches each viewpoint, and
+  /// whether to return to the start when done (planner.explore).
+  nav::ExploreParams explore;
   std::string slam_config;           ///< FastSLAM settings file (docs/slam.yaml), or defaults
   std::uint64_t seed = 1;            ///< the particle filter's
   int particles = 0;                 ///< over slam_config's (0: the file's, or 30)
