@@ -46,7 +46,7 @@ def episodes_of(path: str):
         raise BadInput(f"{path}: not valid JSON: {e}") from None
     if not isinstance(j, dict) or j.get("mode") != "explore":
         raise BadInput(f"{path}: mode: expected an activeslam_eval --mode explore result, got "
-                       f"{j.get('mode') if isinstance(j, dict) else type(j).__name__!r}")
+                       f"{j.get('mode') if isinstance(j, dict) else 'a JSON ' + type(j).__name__}")
     rows = [r for w in j["worlds"] for r in w["per_episode"]] if "worlds" in j else j.get("per_episode")
     if not rows:
         raise BadInput(f"{path}: per_episode: no episodes")

@@ -59,7 +59,7 @@ j["commit"], j["machine"] = os.environ["COMMIT"], os.environ["MACHINE"]
 json.dump(j, open(dst, "w"), indent=1)
 PY
 done
-# Nothing in results/ changes until every run has finished.
+# results/ changes only once every run has finished.
 rm -rf "results/explore/seed$seed"
 mkdir -p "results/explore/seed$seed" docs/img
 cp "$stage/results/"*.json "results/explore/seed$seed/"

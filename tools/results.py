@@ -22,6 +22,7 @@ Reads (paths relative to the repository root):
   results/soak.json                   activeslam_soak (tools/soak.sh): the full stack's soak
   results/soak_vecenv.json            tools/soak_vecenv.py (tools/soak.sh): the training VecEnv's
   results/soak_vecenv_mix.json        the same on the generator's mix layout (shown when present)
+  results/explore/seed<S>/<strategy>.json  tools/explore_bench.sh (shown per seed present)
   models/*.yaml                       the model cards: training, export and evaluation
 """
 from __future__ import annotations
@@ -783,6 +784,107 @@ def sb3(root):
     ]
 
 
+SEED_ROLE = {1: "validation", 2: "test"}
+EXPLORE_STRATEGIES = ["nearest", "information"]
+
+
+def explore(root):
+    """The exploration benchmark (tools/explore_bench.sh, results/explore/seed<S>/<strategy>.json):
+    both strategies per world, the issue's bars, and information's path to 95% coverage over
+    nearest's on the episodes both reached it."""
+    head = ["## Exploration", ""]
+    base = os.path.join(root, "results", "explore")
+    seeds = sorted(d for d in (os.listdir(base) if os.path.isdir(base) else []) if re.fullmatch(r"seed\d+", d))
+    if not seeds:
+        return head + ["`tools/explore_bench.sh` has not run on this tree yet (it writes "
+                       "`results/explore/seed<S>/`).", ""]
+    out = list(head)
+    for sd in sorted(seeds, key=lambda d: int(d[4:])):
+        runs = {}
+        for strategy in EXPLORE_STRATEGIES:
+            rel = f"results/explore/{sd}/{strategy}.json"
+            j = need(read_json(root, rel), rel, "mode", "explore_strategy", "explore_drive", "seed",
+                     "episodes_per_world", "worlds", "overall", "commit", "machine")
+            if j["mode"] != "explore" or j["explore_strategy"] != strategy:
+                raise Missing(f"{rel}: holds {j['mode']}/{j['explore_strategy']}; expected explore/{strategy}")
+            runs[strategy] = (rel, j)
+        (n_rel, nj), (i_rel, ij) = runs["nearest"], runs["information"]
+        for k in ("seed", "episodes_per_world", "explore_drive", "jitter"):
+            if nj.get(k) != ij.get(k):
+                raise Missing(f"{i_rel}: {k} {ij.get(k)} where {n_rel} has {nj.get(k)}: rerun tools/explore_bench.sh")
+        if [w["world"] for w in nj["worlds"]] != [w["world"] for w in ij["worlds"]]:
+            raise Missing(f"{i_rel}: other worlds than {n_rel}: rerun tools/explore_bench.sh")
+        seed, n = ij["seed"], ij["episodes_per_world"]
+        role = f" ({SEED_ROLE[seed]} set)" if seed in SEED_ROLE else ""
+        rows, held, ratios = [], [], []
+        for wi, w in enumerate(ij["worlds"]):
+            for strategy in EXPLORE_STRATEGIES:
+                r = runs[strategy][1]["worlds"][wi]
+                p95 = r["mean_path_to_95_coverage_m"]
+                rows.append(f"| {w['world']} | {strategy} | {fixed(r['mean_coverage'], 3)} ({fixed(r['min_coverage'], 3)}) | "
+                            f"{pct(r['coverage_95_rate'])} | {fixed(r['min_map_precision'], 3)} | "
+                            f"{fixed(r['mean_ate_rmse_m'], 3)} / {fixed(r['max_ate_rmse_m'], 3)} | "
+                            f"{pct(r['collision_static_rate'])} / {pct(r['collision_person_rate'])} | "
+                            f"{'-' if p95 is None else fixed(p95, 1)} |")
+        multi = {w["world"] for w in ij["worlds"] if "/benchmark/" in w.get("file", "")}
+        for strategy in EXPLORE_STRATEGIES:
+            good = [w["world"] for w in runs[strategy][1]["worlds"] if w["world"] in multi and
+                    w["coverage_95_rate"] == 1 and w["min_map_precision"] >= 0.95 and
+                    w["max_ate_rmse_m"] <= 0.05 and w["collision_static_rate"] == 0]
+            held.append(f"{strategy} {len(good)} of {len(multi)}" + (f" ({', '.join(good)})" if good else ""))
+        # Paired: the same world and episode, both at 95%.
+        pn = pi = an = ai = 0.0
+        pairs = 0
+        for wn, wi_ in zip(nj["worlds"], ij["worlds"]):
+            for en, ei in zip(wn["per_episode"], wi_["per_episode"]):
+                if en["episode"] != ei["episode"]:
+                    raise Missing(f"{i_rel}: episodes out of order in {wi_['world']}")
+                if en["path_to_95_coverage_m"] is None or ei["path_to_95_coverage_m"] is None:
+                    continue
+                pairs += 1
+                pn += en["path_to_95_coverage_m"]
+                pi += ei["path_to_95_coverage_m"]
+                an += en["ate_rmse_m"]
+                ai += ei["ate_rmse_m"]
+        ratio = (f"{pi / pn:.2f}x ({pi / pairs:.1f} m against {pn / pairs:.1f} m), mean ATE "
+                 f"{ai / pairs:.3f} m against {an / pairs:.3f} m, over {pairs} episodes" if pairs else
+                 "no episode reached 95% with both")
+        o_n, o_i = nj["overall"], ij["overall"]
+        out += [
+            f"### Seed {seed}{role}",
+            "",
+            f"`bash tools/explore_bench.sh --seed {seed} --episodes {n} --drive {ij['explore_drive']}` "
+            f"(`results/explore/{sd}/`, commit `{ij['commit']}`, {ij['machine']}): {n} jittered episodes of "
+            f"each world, the same episodes for both strategies, the {ij['explore_drive']} drive. Each row: "
+            "mean coverage of the reachable free area at the end (the lowest) · the share of episodes at "
+            "95% or more · the lowest map precision · mean / largest ATE · collisions with static "
+            "obstacles / with people (either ends the episode) · the mean path to 95% (m) of the episodes "
+            "that reached it.",
+            "",
+            "| world | strategy | coverage (min) | >= 95% | min precision | ATE m mean / max | collision static / person | path to 95% m |",
+            "|---|---|---|---|---|---|---|---|",
+            *rows,
+            f"| **all {len(ij['worlds'])}** | nearest | {fixed(o_n['mean_coverage'], 3)} ({fixed(o_n['min_coverage'], 3)}) | "
+            f"{pct(o_n['coverage_95_rate'])} | {fixed(o_n['min_map_precision'], 3)} | "
+            f"{fixed(o_n['mean_ate_rmse_m'], 3)} / {fixed(o_n['max_ate_rmse_m'], 3)} | "
+            f"{pct(o_n['collision_static_rate'])} / {pct(o_n['collision_person_rate'])} | "
+            f"{'-' if o_n['mean_path_to_95_coverage_m'] is None else fixed(o_n['mean_path_to_95_coverage_m'], 1)} |",
+            f"| **all {len(ij['worlds'])}** | information | {fixed(o_i['mean_coverage'], 3)} ({fixed(o_i['min_coverage'], 3)}) | "
+            f"{pct(o_i['coverage_95_rate'])} | {fixed(o_i['min_map_precision'], 3)} | "
+            f"{fixed(o_i['mean_ate_rmse_m'], 3)} / {fixed(o_i['max_ate_rmse_m'], 3)} | "
+            f"{pct(o_i['collision_static_rate'])} / {pct(o_i['collision_person_rate'])} | "
+            f"{'-' if o_i['mean_path_to_95_coverage_m'] is None else fixed(o_i['mean_path_to_95_coverage_m'], 1)} |",
+            "",
+            "Multi-room worlds where every episode reached 95% coverage with map precision >= 0.95, "
+            "ATE <= 5 cm and no static collision: " + "; ".join(held) + ". Information's path to 95% "
+            "over nearest's, on the episodes both reached it: " + ratio + ".",
+            "",
+            f"![coverage and map precision over time, seed {seed}](img/explore_coverage_{sd}.png)",
+            "",
+        ]
+    return out
+
+
 def wall_text(s):
     return f"{sig(s)} s ({s / 60:.0f} min)" if s >= 60 else f"{sig(s)} s"
 
@@ -890,7 +992,7 @@ def wrap(lines, width=100):
 
 def render(root):
     lines = (stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + robot_deadlines(root) + camera(root)
-             + models(root) + pipeline(root) + ray(root) + sb3(root) + bench(root) + soak(root) + footer())
+             + explore(root) + models(root) + pipeline(root) + ray(root) + sb3(root) + bench(root) + soak(root) + footer())
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
 
