@@ -6,16 +6,45 @@
 
 namespace activeslam::nav {
 
+namespace {
+
+// The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
+// `steps` steps, stops short of the first step that would bring it within robot radius +
+// safety of what stays put, and holds its place from then on. -infinity when a moving arc
+// would be held within escape_commit_s: the command is driven that long before the next.
+double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles& moving, const DwaParams& p,
+                            double v, double w, int steps) {
+  const int n = std::max(steps, static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s)));
+  double x = 0, y = 0, th = 0, nearest = std::numeric_limits<double>::infinity();
+  bool held = false;
+  for (int k = 0; k < n; ++k) {
+    if (!held && k < steps) {
+      const double nx = x + v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
+      const double ny = y + v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
+      for (const auto& o : obs) held = held || std::hypot(o.x - nx, o.y - ny) <= p.robot_radius_m + p.safety_m;
+      if (!held) x = nx, y = ny, th += w * p.sim_dt_s;
+      if (held && v > 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
+    }
+    const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
+    for (const auto& o : now) nearest = std::min(nearest, std::hypot(o.x - x, o.y - y));
+  }
+  return nearest;
+}
+
+}  // namespace
+
 Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaParams& p,
                   const MovingObstacles& moving) {
   Twist best{0.0, target.y >= 0 ? p.max_yaw_rate_radps : -p.max_yaw_rate_radps};
   double best_score = -std::numeric_limits<double>::infinity();
   const double moving_extra = p.moving_safety_m - p.safety_m;
   // With moving obstacles every arc may be refused (a person walking at the robot): then
-  // the arc that keeps clear of what stays put longest, and of the movers longest after
-  // that, drives: the way out of the person's path, never into a wall to dodge one.
+  // each arc is driven only as far as what stays put allows and held there, and the one
+  // that keeps farthest from the movers over moving_horizon_s drives: a sidestep to the
+  // corridor's wall and a wait there, never into the wall, and never a freeze in the
+  // person's path because every way out ends at a wall within the horizon.
   Twist escape = best;
-  int escape_static = -1, escape_steps = -1;
+  double escape_clear = -std::numeric_limits<double>::infinity();
   double escape_score = -std::numeric_limits<double>::infinity();
   for (int iv = p.allow_stop ? 0 : 1; iv <= p.speed_samples; ++iv) {
     const double v = p.max_speed_mps * iv / p.speed_samples;
@@ -26,14 +55,13 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
                        2 * p.max_yaw_rate_radps * iw / std::max(1, p.yaw_rate_samples - 1);
       double x = 0, y = 0, th = 0, clearance = std::numeric_limits<double>::infinity();
       double still_clearance = clearance;
-      int k = 0, k_static = steps;  // steps before the first refusal: of any kind, for statics
+      int k = 0;
       for (; k < steps && clearance > p.robot_radius_m + p.safety_m; ++k) {
         x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
         y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
         th += w * p.sim_dt_s;
         for (const auto& o : obs) still_clearance = std::min(still_clearance, std::hypot(o.x - x, o.y - y));
         clearance = std::min(clearance, still_clearance);
-        if (still_clearance <= p.robot_radius_m + p.safety_m && k_static == steps) k_static = k;
         if (!moving.points_R.empty()) {
           const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
           for (const auto& o : now) clearance = std::min(clearance, std::hypot(o.x - x, o.y - y) - moving_extra);
@@ -51,21 +79,12 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
       }
       const double heading_error = std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th));
       if (clearance <= p.robot_radius_m + p.safety_m) {
-        if (!moving.points_R.empty() && k_static == steps) {
-          // A mover refused this arc at step k: does it keep clear of what stays put after?
-          double xs = x, ys = y, ths = th;
-          for (int m = k; m < steps && k_static == steps; ++m) {
-            xs += v * p.sim_dt_s * std::cos(ths + 0.5 * w * p.sim_dt_s);
-            ys += v * p.sim_dt_s * std::sin(ths + 0.5 * w * p.sim_dt_s);
-            ths += w * p.sim_dt_s;
-            for (const auto& o : obs)
-              if (std::hypot(o.x - xs, o.y - ys) <= p.robot_radius_m + p.safety_m) k_static = m;
-          }
+        if (!moving.points_R.empty()) {
+          const double clear = held_mover_clearance(obs, moving, p, v, w, steps);
+          const double s = 1.0 - heading_error / kPi;
+          if (clear > escape_clear + 1e-9 || (clear > escape_clear - 1e-9 && s > escape_score))
+            escape_clear = clear, escape_score = s, escape = {v, w};
         }
-        const double s = 1.0 - heading_error / kPi;
-        if (k_static > escape_static || (k_static == escape_static && k > escape_steps) ||
-            (k_static == escape_static && k == escape_steps && s > escape_score))
-          escape_static = k_static, escape_steps = k, escape_score = s, escape = {v, w};
         continue;
       }
       const double score = p.heading_weight * (1.0 - heading_error / kPi) +

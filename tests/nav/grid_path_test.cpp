@@ -124,8 +124,9 @@ TEST(Dwa, ChecksArcsAgainstMoversAndNeverEscapesIntoAWall) {
   EXPECT_TRUE(seeing.v_mps < 0.3 || std::abs(seeing.omega_radps) > 0.15)
       << seeing.v_mps << " " << seeing.omega_radps;
 
-  // A wall 0.6 m ahead and a person coming up from behind at 1 m/s: standing still meets
-  // the person sooner than driving on, but driving on meets the wall.
+  // A wall 0.6 m ahead and a person coming up from behind at 1 m/s: every arc is refused;
+  // the escape may head for the wall, but keeps clear of it for as long as it is driven
+  // before the next decision.
   std::vector<Vec2> walls;
   for (double y = -1.0; y <= 1.0; y += 0.05) walls.push_back({0.6, y});
   MovingObstacles head_on;
@@ -135,13 +136,55 @@ TEST(Dwa, ChecksArcsAgainstMoversAndNeverEscapesIntoAWall) {
   }
   const Twist t = dwa_command(walls, {3.0, 0.0}, p, head_on);
   double x = 0, y = 0, th = 0, clearance = 1e9;
-  for (int k = 0; k < static_cast<int>(std::lround(p.horizon_s / p.sim_dt_s)); ++k) {
+  for (int k = 0; k < static_cast<int>(std::lround(p.escape_commit_s / p.sim_dt_s)); ++k) {
     x += t.v_mps * p.sim_dt_s * std::cos(th + 0.5 * t.omega_radps * p.sim_dt_s);
     y += t.v_mps * p.sim_dt_s * std::sin(th + 0.5 * t.omega_radps * p.sim_dt_s);
     th += t.omega_radps * p.sim_dt_s;
     for (const auto& o : walls) clearance = std::min(clearance, std::hypot(o.x - x, o.y - y));
   }
   EXPECT_GT(clearance, p.robot_radius_m + p.safety_m) << t.v_mps << " " << t.omega_radps;
+}
+
+TEST(Dwa, StepsAsideForAPersonWalkingDownTheCorridorAtIt) {
+  DwaParams p;
+  p.allow_stop = true;
+  const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
+  // A 1.5 m corridor along x, the robot on its centre line facing +x, a person on the same
+  // line 2 m ahead walking at it at 0.5 m/s; its target is straight on, past the person.
+  std::vector<Vec2> walls;
+  for (double x = -2.0; x <= 4.0; x += 0.05) walls.push_back({x, 0.75}), walls.push_back({x, -0.75});
+  MovingObstacles person;
+  for (int k = 1; k <= n; ++k) {
+    const double cx = 2.0 - 0.5 * k * p.sim_dt_s;
+    person.points_R.push_back({{cx - 0.25, 0.0}, {cx - 0.18, 0.18}, {cx - 0.18, -0.18}});
+  }
+  // Driven in closed loop at 5 Hz, moving the person and the walls into the robot frame.
+  double x = 0, y = 0, th = 0, nearest = 1e9;
+  for (int step = 0; step < 25; ++step) {
+    const double t_s = step * 0.2;
+    const Pose2 X_WR{x, y, th};
+    const Pose2 X_RW = X_WR.inverse();
+    std::vector<Vec2> walls_R;
+    for (const auto& w : walls) walls_R.push_back(X_RW.transform(w));
+    MovingObstacles moving;
+    for (int k = 1; k <= n; ++k) {
+      moving.points_R.emplace_back();
+      const double cx = 2.0 - 0.5 * (t_s + k * p.sim_dt_s);
+      for (const Vec2 q : {Vec2{cx - 0.25, 0.0}, Vec2{cx - 0.18, 0.18}, Vec2{cx - 0.18, -0.18}})
+        moving.points_R.back().push_back(X_RW.transform(q));
+    }
+    const Twist c = dwa_command(walls_R, X_RW.transform(Vec2{4.0, 0.0}), p, moving);
+    for (int k = 0; k < 2; ++k) {  // 0.2 s at sim_dt_s
+      x += c.v_mps * p.sim_dt_s * std::cos(th + 0.5 * c.omega_radps * p.sim_dt_s);
+      y += c.v_mps * p.sim_dt_s * std::sin(th + 0.5 * c.omega_radps * p.sim_dt_s);
+      th += c.omega_radps * p.sim_dt_s;
+    }
+    const double cx = 2.0 - 0.5 * (t_s + 0.2);
+    nearest = std::min(nearest, std::hypot(cx - x, y) - 0.25);
+    ASSERT_LT(std::abs(y), 0.75 - p.robot_radius_m) << "into the wall at step " << step;
+  }
+  // The person's disc (0.25 m) never touches the robot's (0.177 m).
+  EXPECT_GT(nearest, p.robot_radius_m) << "the robot waited in the person's path";
 }
 
 }  // namespace

@@ -34,6 +34,10 @@ struct DwaParams {
   /// sidestep is a turn and then straight, and a person walking at the robot must be seen
   /// coming sooner than an arc's horizon_s.
   double moving_horizon_s = 3.0;
+  /// When every arc is refused, an escape arc must keep clear of what stays put for at
+  /// least this long (a control period and a margin): it is driven that long before the
+  /// next decision, and then stopped short of the wall it leads to.
+  double escape_commit_s = 0.4;
   double heading_weight = 1.0;
   double clearance_weight = 0.5;   ///< per metre of clearance, counted up to 1 m
   double speed_weight = 0.4;

@@ -108,7 +108,11 @@ struct ClassicalParams {
   /// A person can stop or turn round: for this long into each rollout a moving track's
   /// returns are also checked where they are now, beside where its velocity carries them.
   double moving_hold_s = 1.0;
-  ObstacleTrackerParams tracker;
+  ObstacleTrackerParams tracker = [] {
+    ObstacleTrackerParams t;
+    t.min_span_s = 0.2;
+    return t;
+  }();
 };
 
 class ClassicalPlanner : public Planner {
