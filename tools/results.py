@@ -285,7 +285,20 @@ def eval_table(root, rows, label_mode):
         c = collisions_by_kind(ev)
         if c:
             notes.append(f"`{ev['world']}` `{mode}`: {c}")
+    if remeasured_text(loaded):
+        out += ["", remeasured_text(loaded)]
     return first, out, notes
+
+
+def remeasured_text(loaded):
+    """The files measured again after the page's stamp (`results.sh rerun` writes "commit"
+    into each), by commit; empty when none was."""
+    by = {}
+    for rel, d in loaded:
+        if d.get("commit"):
+            by.setdefault(d["commit"], []).append(f"`{rel}`")
+    return " ".join(f"Measured again at commit `{c}` (`bash tools/results.sh rerun`): {', '.join(r)}."
+                    for c, r in sorted(by.items()))
 
 
 def jitter_text(j):
@@ -350,6 +363,8 @@ def suite(root):
     for i, name in enumerate(names):
         out.append(f"| {name} | " + " | ".join(cell(s["worlds"][i]) for _, s in loaded) + " |")
     out.append(f"| **all {len(names)}** | " + " | ".join(cell(s["overall"]) for _, s in loaded) + " |")
+    if remeasured_text(loaded):
+        out += ["", remeasured_text(loaded)]
     described = "; ".join(f"`{w['world']}`: {w['description']}" for w in first["worlds"])
     n = first["episodes_per_world"]
     return [

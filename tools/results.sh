@@ -9,6 +9,10 @@
 #                                              (default 100), and on worlds/benchmark (default
 #                                              N per world); the benchmarks; OpenCV-vs-PyTorch
 #                                              parity of every model; the stamp
+#   bash tools/results.sh rerun --mode M [--episodes N] [--suite-episodes N]
+#                                              measure mode M's evaluations and suite run again
+#                                              (defaults as run), each file stamped with its own
+#                                              "commit" and "machine", then render
 # What it reads and writes (tools/results.py lists the same):
 #   results/stamp.json                  {"commit": "<git rev-parse --short HEAD>[-dirty]",
 #                                        "machine": "<CPU model name>, <nproc> cores"}
@@ -28,6 +32,49 @@ cmd=${1:-render}
 [ $# -gt 0 ] && shift
 
 render() { "$PY" tools/results.py --out "${1:-docs/results.md}"; }
+
+# measure STAGE EPISODES SUITE_EPISODES [MODE]: every evaluation and suite run (of MODE only,
+# when given) into STAGE/results/..., with the commands `run` documents.
+measure() {
+  local stage=$1 episodes=$2 suite_episodes=$3 only=${4:-} rel world mode sensor out
+  mkdir -p "$stage/results/headline" "$stage/results/camera" "$stage/results/suite"
+  while read -r rel world mode sensor; do
+    [ -z "$only" ] || [ "$mode" = "$only" ] || continue
+    echo "results.sh: $world $mode $sensor, $episodes episodes" >&2
+    out="$stage/eval-$world-$mode-$sensor"
+    "$BUILD/activeslam_eval" --world "$world" --mode "$mode" --sensor "$sensor" \
+        --episodes "$episodes" --seed 1 --out "$out" 2>/dev/null | tail -n 1
+    cp "$out/eval.json" "$stage/$rel"
+  done < <("$PY" tools/results.py --list-evals)
+  while read -r rel mode; do
+    [ -z "$only" ] || [ "$mode" = "$only" ] || continue
+    echo "results.sh: worlds/benchmark $mode, $suite_episodes episodes per world" >&2
+    out="$stage/suite-$mode"
+    "$BUILD/activeslam_eval" --suite worlds/benchmark --mode "$mode" --episodes "$suite_episodes" \
+        --seed 1 --out "$out" 2>/dev/null | tail -n 1
+    cp "$out/suite.json" "$stage/$rel"
+  done < <("$PY" tools/results.py --list-suites)
+}
+
+# episode_options ARGS...: sets episodes, suite_episodes (and mode, for rerun) from the options.
+episode_options() {
+  episodes=100 suite_episodes="" mode=""
+  while [ $# -gt 0 ]; do
+    case $1 in
+      --episodes|--suite-episodes|--mode)
+        [ $# -ge 2 ] || { echo "results.sh: $1 needs a value" >&2; exit 2; }
+        case $1 in --episodes) episodes=$2 ;; --suite-episodes) suite_episodes=$2 ;; --mode) mode=$2 ;; esac
+        shift 2 ;;
+      --episodes=*) episodes=${1#*=}; shift ;;
+      --suite-episodes=*) suite_episodes=${1#*=}; shift ;;
+      *) echo "results.sh: unknown option '$1' (--episodes N, --suite-episodes N, and --mode M for rerun)" >&2; exit 2 ;;
+    esac
+  done
+  suite_episodes=${suite_episodes:-$episodes}
+  for n in "$episodes" "$suite_episodes"; do
+    [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "results.sh: episodes '$n' is not a positive number" >&2; exit 2; }
+  done
+}
 
 case $cmd in
   render)
@@ -50,22 +97,8 @@ case $cmd in
     fi
     echo "results.sh check: docs/results.md is current" ;;
   run)
-    episodes=100 suite_episodes=""
-    while [ $# -gt 0 ]; do
-      case $1 in
-        --episodes|--suite-episodes)
-          [ $# -ge 2 ] || { echo "results.sh: $1 needs a number" >&2; exit 2; }
-          if [ "$1" = --episodes ]; then episodes=$2; else suite_episodes=$2; fi
-          shift 2 ;;
-        --episodes=*) episodes=${1#*=}; shift ;;
-        --suite-episodes=*) suite_episodes=${1#*=}; shift ;;
-        *) echo "results.sh: unknown option '$1' (run takes --episodes N, --suite-episodes N)" >&2; exit 2 ;;
-      esac
-    done
-    suite_episodes=${suite_episodes:-$episodes}
-    for n in "$episodes" "$suite_episodes"; do
-      [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "results.sh: episodes '$n' is not a positive number" >&2; exit 2; }
-    done
+    episode_options "$@"
+    [ -z "$mode" ] || { echo "results.sh: run measures every mode; rerun --mode $mode measures one" >&2; exit 2; }
     for exe in activeslam_eval activeslam_bench activeslam_policy_eval activeslam_depth_eval; do
       [ -x "$BUILD/$exe" ] || { echo "results.sh: $BUILD/$exe is missing; build first: bash tools/build.sh" >&2; exit 2; }
     done
@@ -74,21 +107,7 @@ case $cmd in
     # Everything goes to a staging folder first, so a failed run leaves results/ as it was.
     stage=$(mktemp -d)
     trap 'rm -rf "$stage"' EXIT
-    mkdir -p "$stage/results/headline" "$stage/results/camera" "$stage/results/suite"
-    while read -r rel world mode sensor; do
-      echo "results.sh: $world $mode $sensor, $episodes episodes" >&2
-      out="$stage/eval-$world-$mode-$sensor"
-      "$BUILD/activeslam_eval" --world "$world" --mode "$mode" --sensor "$sensor" \
-          --episodes "$episodes" --seed 1 --out "$out" 2>/dev/null | tail -n 1
-      cp "$out/eval.json" "$stage/$rel"
-    done < <("$PY" tools/results.py --list-evals)
-    while read -r rel mode; do
-      echo "results.sh: worlds/benchmark $mode, $suite_episodes episodes per world" >&2
-      out="$stage/suite-$mode"
-      "$BUILD/activeslam_eval" --suite worlds/benchmark --mode "$mode" --episodes "$suite_episodes" \
-          --seed 1 --out "$out" 2>/dev/null | tail -n 1
-      cp "$out/suite.json" "$stage/$rel"
-    done < <("$PY" tools/results.py --list-suites)
+    measure "$stage" "$episodes" "$suite_episodes"
     echo "results.sh: parity" >&2
     # parity FORMAT EXE FIELD SED: one json entry per card of FORMAT, '"NAME": {"FIELD": X}',
     # X read by SED from EXE's --parity line (extra fields may come before it, as SED gives).
@@ -127,7 +146,25 @@ case $cmd in
     cp -r "$stage/results/." results/
     render
     echo "results.sh: wrote results/ and docs/results.md (commit $commit, $machine)" ;;
+  rerun)
+    episode_options "$@"
+    [ -n "$mode" ] || { echo "results.sh: rerun needs --mode M" >&2; exit 2; }
+    "$PY" tools/results.py --list-evals | grep -q " $mode " \
+      || { echo "results.sh: rerun --mode $mode: no evaluation shows that mode" >&2; exit 2; }
+    [ -x "$BUILD/activeslam_eval" ] || { echo "results.sh: $BUILD/activeslam_eval is missing; build first: bash tools/build.sh" >&2; exit 2; }
+    source tools/stamp.sh
+    stage=$(mktemp -d)
+    trap 'rm -rf "$stage"' EXIT
+    measure "$stage" "$episodes" "$suite_episodes" "$mode"
+    for f in $(cd "$stage" && find results -name '*.json'); do
+      COMMIT="$commit" MACHINE="$machine" "$PY" -c \
+          'import json, os, sys; j = json.load(open(sys.argv[1])); j["commit"], j["machine"] = os.environ["COMMIT"], os.environ["MACHINE"]; json.dump(j, open(sys.argv[2], "w"), indent=2)' \
+          "$stage/$f" "$f"
+      echo "results.sh: wrote $f" >&2
+    done
+    render
+    echo "results.sh: measured $mode again (commit $commit, $machine)" ;;
   *)
-    echo "results.sh: unknown command '$cmd' (render, check or run [--episodes N])" >&2
+    echo "results.sh: unknown command '$cmd' (render, check, run [--episodes N] or rerun --mode M)" >&2
     exit 2 ;;
 esac
