@@ -14,6 +14,7 @@ Reads (paths relative to the repository root):
   results/headline/<world>-<mode>.json  activeslam_eval's eval.json, lidar
   results/camera/<world>-d3qn.json    activeslam_eval's eval.json, --sensor camera
   results/suite/<mode>.json           activeslam_eval --suite worlds/benchmark's suite.json
+  results/suite_test/<mode>.json      the same with --seed 2 (shown when present), by hand
   results/slam_vs_mrpt.json           tools/slam_vs_mrpt.sh's json (seed-1 simulated logs), by hand
   results/slam_vs_mrpt_validation.json  the same on the seed-2 logs (--logs), by hand
   results/robot_deadlines.json        tools/robot_deadlines.sh's json, by hand
@@ -365,6 +366,20 @@ def suite(root):
     out.append(f"| **all {len(names)}** | " + " | ".join(cell(s["overall"]) for _, s in loaded) + " |")
     if remeasured_text(loaded):
         out += ["", remeasured_text(loaded)]
+    tests = []
+    for _, m in suites():
+        rel = f"results/suite_test/{m}.json"
+        if not os.path.exists(os.path.join(root, rel)):
+            continue
+        t = need(read_json(root, rel), rel, "mode", "seed", "episodes_per_world", "overall", "commit")
+        o = t["overall"]
+        tests.append(f"`{m}` {pct(o['success_rate'])} ({pct(o['collision_static_rate'])} / "
+                     f"{pct(o['collision_person_rate'])} collisions, SPL {fixed(o['spl'], 2)}; seed {t['seed']}, "
+                     f"{t['episodes_per_world']} per world, commit `{t['commit']}`, `{rel}`)")
+    if tests:
+        out += ["", "On a held-out seed of the same worlds (`build/activeslam_eval --suite worlds/benchmark "
+                "--mode M --episodes N --seed 2`, the test episodes; seed 1 above is where the planners "
+                "were chosen): " + "; ".join(tests) + "."]
     described = "; ".join(f"`{w['world']}`: {w['description']}" for w in first["worlds"])
     n = first["episodes_per_world"]
     return [
