@@ -148,10 +148,11 @@ if(ACTIVESLAM_BUILD_PYTHON)
   set_tests_properties(python.distill PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
   # tools/ray_pipeline.py on a local Ray of 2 CPUs: the tiny model pipeline, sharded
-  # evaluations equal to the single-process ones, a killed worker's shard run again.
+  # evaluations equal to the single-process ones, a killed worker's shard run again. Serial:
+  # its Ray takes both cores, and beside the other training tests it can run past its timeout.
   add_test(NAME python.ray_pipeline COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_ray_pipeline.py)
   set_tests_properties(python.ray_pipeline PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
-    FAIL_REGULAR_EXPRESSION "FAIL " TIMEOUT 900)
+    FAIL_REGULAR_EXPRESSION "FAIL " TIMEOUT 900 RUN_SERIAL TRUE)
   add_test(NAME python.import COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_import.py)
   set_tests_properties(python.import PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")

@@ -64,7 +64,7 @@ sleep 6
 kill -KILL $sim; wait $sim 2>/dev/null || true
 killed=$(now)
 sleep 2.5
-check_map "$tmp/map2"  # saved while it ran: the kill lost at most one save period
+check_map "$tmp/map2" --running  # saved while it ran: the kill lost at most one save period
 restarted=$(now)
 seen=$(grep -c "SCAN: receiving again" "$tmp/robot2.out" || true)
 "$B/activeslam_sim" --world four_static --realtime --lcm-url "$URL" --max-steps 60 > "$tmp/sim3.out" 2>&1 &
