@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "activeslam/app/cli.hpp"
+#include "activeslam/app/explore_metrics.hpp"
 #include "activeslam/node/episode.hpp"
 #include "activeslam/common/hash.hpp"
 #include "activeslam/common/rng.hpp"
@@ -66,41 +67,33 @@ std::string save_failure(const std::string& failures_dir, const sim::WorldSpec& 
   return cmd;
 }
 
+// "person" or "static" for a collision, "" for any other outcome.
+std::string collision_kind(const node::EpisodeRecord& r) {
+  if (r.outcome != sim::Outcome::kCollision) return "";
+  return r.collided_with.find("(person)") != std::string::npos ? "person" : "static";
+}
+
 // Explore mode's row: coverage, its times and paths, map quality, ATE and collisions.
 nlohmann::json explore_row(const sim::WorldSpec& base, const sim::WorldSpec& w, const node::EpisodeRecord& r,
                            std::uint64_t episode_seed, int i, const std::string& replay) {
-  const node::ExploreSummary ex = node::summarize_exploration(r);
   report::MapQuality mq;
   if (r.map) mq = report::evaluate_map(*r.map, w, r.X_WR_true, w.lidar.beams);
-  const auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
-  const bool person_hit = r.outcome == sim::Outcome::kCollision &&
-                          r.collided_with.find("(person)") != std::string::npos;
-  nlohmann::json series = nlohmann::json::array();
-  for (const auto& c : r.coverage)
-    series.push_back({{"t_s", c.t_s}, {"coverage", c.coverage}, {"map_precision", c.precision}});
-  return {{"world", base.name},
-          {"episode", i},
-          {"replay", replay},
-          {"seed", episode_seed},
-          {"outcome", r.explored ? "explored" : sim::to_string(r.outcome)},
-          {"collided_with", r.collided_with},
-          {"collision", r.outcome != sim::Outcome::kCollision ? "" : person_hit ? "person" : "static"},
-          {"steps", r.steps},
-          {"trajectory_hash", hex64(r.trajectory_hash)},
-          {"time_s", r.sim_time_s},
-          {"wall_time_s", r.wall_time_s},
-          {"path_length_m", r.path_length_m},
-          {"coverage", ex.coverage},
-          {"explored_m2", ex.explored_m2},
-          {"reachable_m2", ex.reachable_m2},
-          {"time_to_90_coverage_s", or_null(ex.time_to_90_coverage_s)},
-          {"time_to_95_coverage_s", or_null(ex.time_to_95_coverage_s)},
-          {"path_to_95_coverage_m", or_null(ex.path_to_95_coverage_m)},
-          {"map_precision", mq.precision},
-          {"map_recall", mq.recall},
-          {"ate_rmse_m", r.ate_rmse_m},
-          {"explore_loop_closures", r.explore_loop_closures},
-          {"coverage_over_time", series}};
+  nlohmann::json row = app::explore_metrics(r);
+  row.update({{"world", base.name},
+              {"episode", i},
+              {"replay", replay},
+              {"seed", episode_seed},
+              {"collided_with", r.collided_with},
+              {"collision", collision_kind(r)},
+              {"steps", r.steps},
+              {"trajectory_hash", hex64(r.trajectory_hash)},
+              {"time_s", r.sim_time_s},
+              {"wall_time_s", r.wall_time_s},
+              {"path_length_m", r.path_length_m},
+              {"map_precision", mq.precision},
+              {"map_recall", mq.recall},
+              {"ate_rmse_m", r.ate_rmse_m}});
+  return row;
 }
 
 nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitter,
@@ -130,8 +123,6 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
     avoidable = v.avoidable;
     oracle_drives = v.drives;
   }
-  const bool person_hit = r.outcome == sim::Outcome::kCollision &&
-                          r.collided_with.find("(person)") != std::string::npos;
   const std::string replay = r.outcome == sim::Outcome::kGoal ? "" : save_failure(failures_dir, base, w, nav, episode_seed, i, 0.0);
   return {{"world", base.name},
           {"episode", i},
@@ -139,7 +130,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
           {"seed", episode_seed},
           {"outcome", sim::to_string(r.outcome)},
           {"collided_with", r.collided_with},
-          {"collision", r.outcome != sim::Outcome::kCollision ? "" : person_hit ? "person" : "static"},
+          {"collision", collision_kind(r)},
           {"avoidable", avoidable},
           {"oracle_drives", oracle_drives},
           {"steps", r.steps},

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "activeslam/app/cli.hpp"
+#include "activeslam/app/explore_metrics.hpp"
 #include "activeslam/bus/ros_export.hpp"
 #include "activeslam/node/episode.hpp"
 #include "activeslam/report/live_view.hpp"
@@ -214,7 +215,6 @@ int main(int argc, char** argv) {
                            world.dt_s, action_labels(nav.planner));
     if (!snapshots.empty()) report::write_camera_png((fs::path(out_dir) / "camera.png").string(), snapshots);
     const bool explore = nav.planner.mode == nav::PlannerMode::kExplore;
-    const node::ExploreSummary ex = node::summarize_exploration(rec);
     if (explore) {
       std::vector<double> t, cov, prec;
       for (const auto& c : rec.coverage) {
@@ -262,24 +262,12 @@ int main(int argc, char** argv) {
         {"map_coverage", mq.coverage},
     };
     if (explore) {
-      const auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
-      m["outcome"] = rec.explored ? "explored" : sim::to_string(rec.outcome);
+      m.update(app::explore_metrics(rec));
       m["explore_strategy"] = nav::to_string(nav.planner.explore.explorer.strategy);
       m["explore_drive"] = nav::to_string(nav.planner.explore.drive);
       m["model"] = nav.planner.model.empty() ? nav::default_model(nav.planner.explore.drive, nav.planner.sensor)
                                              : nav.planner.model;
-      m["coverage"] = ex.coverage;
-      m["explored_m2"] = ex.explored_m2;
-      m["reachable_m2"] = ex.reachable_m2;
-      m["time_to_90_coverage_s"] = or_null(ex.time_to_90_coverage_s);
-      m["time_to_95_coverage_s"] = or_null(ex.time_to_95_coverage_s);
-      m["path_to_95_coverage_m"] = or_null(ex.path_to_95_coverage_m);
       m["explore_viewpoints"] = rec.explore_choices;
-      m["explore_loop_closures"] = rec.explore_loop_closures;
-      nlohmann::json series = nlohmann::json::array();
-      for (const auto& c : rec.coverage)
-        series.push_back({{"t_s", c.t_s}, {"coverage", c.coverage}, {"map_precision", c.precision}});
-      m["coverage_over_time"] = series;
     }
     std::ofstream(fs::path(out_dir) / "metrics.json") << m.dump(2) << '\n';
     if (mcap)

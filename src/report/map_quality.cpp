@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <set>
 
 #include "activeslam/sim/static_geometry.hpp"
@@ -90,42 +91,33 @@ ReachableArea reachable_free_area(const sim::WorldSpec& world, double res) {
   const int sx = static_cast<int>(world.robot.start.x / res), sy = static_cast<int>(world.robot.start.y / res);
   if (sx < 0 || sy < 0 || sx >= a.width || sy >= a.height) return a;
   const double r = world.robot.radius_m;
+  // Breadth-first over the 8-neighbours of what is queued: an unreached cell whose clearance
+  // `enters` takes gets its neighbour's reach + `step`; a cell at `limit` grows no further.
+  const auto flood = [&](auto enters, int step, int limit, std::vector<int>* order) {
+    while (!q.empty()) {
+      const int i = q.front();
+      q.pop_front();
+      if (order) order->push_back(i);
+      if (reach[i] >= limit) continue;
+      const int x = i % a.width, y = i / a.width;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= a.width || ny >= a.height) continue;
+          const int j = ny * a.width + nx;
+          if (reach[j] >= 0 || !enters(clear[j])) continue;
+          reach[j] = reach[i] + step;
+          q.push_back(j);
+        }
+    }
+  };
   reach[static_cast<size_t>(sy) * a.width + sx] = 0;
   q.push_back(sy * a.width + sx);
   std::vector<int> centres;
-  while (!q.empty()) {
-    const int i = q.front();
-    q.pop_front();
-    centres.push_back(i);
-    const int x = i % a.width, y = i / a.width;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = x + dx, ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= a.width || ny >= a.height) continue;
-        const int j = ny * a.width + nx;
-        if (reach[j] >= 0 || clear[j] < r) continue;
-        reach[j] = 0;
-        q.push_back(j);
-      }
-  }
+  flood([r](double c) { return c >= r; }, 0, std::numeric_limits<int>::max(), &centres);
   // ...and the free cells its disc sweeps from there.
-  const int sweep = static_cast<int>(std::ceil(r / res));
   for (const int i : centres) q.push_back(i);
-  while (!q.empty()) {
-    const int i = q.front();
-    q.pop_front();
-    if (reach[i] >= sweep) continue;
-    const int x = i % a.width, y = i / a.width;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = x + dx, ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= a.width || ny >= a.height) continue;
-        const int j = ny * a.width + nx;
-        if (reach[j] >= 0 || clear[j] <= 0.0) continue;
-        reach[j] = reach[i] + 1;
-        q.push_back(j);
-      }
-  }
+  flood([](double c) { return c > 0.0; }, 1, static_cast<int>(std::ceil(r / res)), nullptr);
   a.cells.assign(n, 0);
   for (size_t i = 0; i < n; ++i) {
     a.cells[i] = reach[i] >= 0;
