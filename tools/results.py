@@ -846,16 +846,18 @@ def explore(root):
             raise Missing(f"{i_rel}: other worlds than {n_rel}: rerun tools/explore_bench.sh")
         seed, n = ij["seed"], ij["episodes_per_world"]
         role = f" ({SEED_ROLE[seed]} set)" if seed in SEED_ROLE else ""
-        rows, held, ratios = [], [], []
+        def row(world, strategy, r):
+            p95 = r["mean_path_to_95_coverage_m"]
+            return (f"| {world} | {strategy} | {fixed(r['mean_coverage'], 3)} ({fixed(r['min_coverage'], 3)}) | "
+                    f"{pct(r['coverage_95_rate'])} | {fixed(r['min_map_precision'], 3)} | "
+                    f"{fixed(r['mean_ate_rmse_m'], 3)} / {fixed(r['max_ate_rmse_m'], 3)} | "
+                    f"{pct(r['collision_static_rate'])} / {pct(r['collision_person_rate'])} | "
+                    f"{'-' if p95 is None else fixed(p95, 1)} |")
+
+        rows, held = [], []
         for wi, w in enumerate(ij["worlds"]):
-            for strategy in EXPLORE_STRATEGIES:
-                r = runs[strategy][1]["worlds"][wi]
-                p95 = r["mean_path_to_95_coverage_m"]
-                rows.append(f"| {w['world']} | {strategy} | {fixed(r['mean_coverage'], 3)} ({fixed(r['min_coverage'], 3)}) | "
-                            f"{pct(r['coverage_95_rate'])} | {fixed(r['min_map_precision'], 3)} | "
-                            f"{fixed(r['mean_ate_rmse_m'], 3)} / {fixed(r['max_ate_rmse_m'], 3)} | "
-                            f"{pct(r['collision_static_rate'])} / {pct(r['collision_person_rate'])} | "
-                            f"{'-' if p95 is None else fixed(p95, 1)} |")
+            rows += [row(w["world"], st, runs[st][1]["worlds"][wi]) for st in EXPLORE_STRATEGIES]
+        rows += [row(f"**all {len(ij['worlds'])}**", st, runs[st][1]["overall"]) for st in EXPLORE_STRATEGIES]
         multi = {w["world"] for w in ij["worlds"] if "/benchmark/" in w.get("file", "")}
         for strategy in EXPLORE_STRATEGIES:
             good = [w["world"] for w in runs[strategy][1]["worlds"] if w["world"] in multi and
@@ -879,7 +881,6 @@ def explore(root):
         ratio = (f"{pi / pn:.2f}x ({pi / pairs:.1f} m against {pn / pairs:.1f} m), mean ATE "
                  f"{ai / pairs:.3f} m against {an / pairs:.3f} m, over {pairs} episodes" if pairs else
                  "no episode reached 95% with both")
-        o_n, o_i = nj["overall"], ij["overall"]
         out += [
             f"### Seed {seed}{role}",
             "",
@@ -894,16 +895,6 @@ def explore(root):
             "| world | strategy | coverage (min) | >= 95% | min precision | ATE m mean / max | collision static / person | path to 95% m |",
             "|---|---|---|---|---|---|---|---|",
             *rows,
-            f"| **all {len(ij['worlds'])}** | nearest | {fixed(o_n['mean_coverage'], 3)} ({fixed(o_n['min_coverage'], 3)}) | "
-            f"{pct(o_n['coverage_95_rate'])} | {fixed(o_n['min_map_precision'], 3)} | "
-            f"{fixed(o_n['mean_ate_rmse_m'], 3)} / {fixed(o_n['max_ate_rmse_m'], 3)} | "
-            f"{pct(o_n['collision_static_rate'])} / {pct(o_n['collision_person_rate'])} | "
-            f"{'-' if o_n['mean_path_to_95_coverage_m'] is None else fixed(o_n['mean_path_to_95_coverage_m'], 1)} |",
-            f"| **all {len(ij['worlds'])}** | information | {fixed(o_i['mean_coverage'], 3)} ({fixed(o_i['min_coverage'], 3)}) | "
-            f"{pct(o_i['coverage_95_rate'])} | {fixed(o_i['min_map_precision'], 3)} | "
-            f"{fixed(o_i['mean_ate_rmse_m'], 3)} / {fixed(o_i['max_ate_rmse_m'], 3)} | "
-            f"{pct(o_i['collision_static_rate'])} / {pct(o_i['collision_person_rate'])} | "
-            f"{'-' if o_i['mean_path_to_95_coverage_m'] is None else fixed(o_i['mean_path_to_95_coverage_m'], 1)} |",
             "",
             "Multi-room worlds where every episode reached 95% coverage with map precision >= 0.95, "
             "ATE <= 5 cm and no static collision: " + "; ".join(held) + ". Information's path to 95% "
