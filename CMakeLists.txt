@@ -123,7 +123,8 @@ activeslam_module(policy DEPS sensors common
 set_source_files_properties(src/policy/observation.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 activeslam_module(nav DEPS policy slam sensors common
   SOURCES src/nav/goal_seeker.cpp src/nav/planner.cpp src/nav/grid_path.cpp src/nav/dwa.cpp
-          src/nav/obstacle_tracker.cpp src/nav/safety.cpp src/nav/explorer.cpp)
+          src/nav/obstacle_tracker.cpp src/nav/safety.cpp src/nav/explorer.cpp
+  PRIVATE yaml-cpp)
 # ROS messages, MCAP and bag files (docs/ros.md): plain structs, no LCM.
 find_package(ZLIB REQUIRED)
 find_package(BZip2 REQUIRED)

@@ -27,6 +27,7 @@ planner:
     strategy: information  # information (gain, travel, pose uncertainty) | nearest (explore_lite's)
     drive: classical       # what reaches each viewpoint: classical | hybrid
     return_home: false     # drive back to the start once nothing is left to explore
+    config: ""             # the utility's weights (docs/explore.yaml lists every key); empty: defaults
 slam:
   config: ""               # FastSLAM settings (docs/slam.yaml lists every key); empty: defaults
                            # (30 particles)

@@ -44,7 +44,8 @@ namespace {
 // With a --save-failures directory: the episode's jittered world written there, and the
 // activeslam_run command that replays the episode (the world and its seed fix the run).
 std::string save_failure(const std::string& failures_dir, const sim::WorldSpec& base, const sim::WorldSpec& w,
-                         const node::NavParams& nav, std::uint64_t episode_seed, int i, double coverage_target) {
+                         const node::NavParams& nav, const std::string& explore_config,
+                         std::uint64_t episode_seed, int i, double coverage_target) {
   if (failures_dir.empty()) return "";
   const fs::path yaml = fs::path(failures_dir) / (base.name + "_episode" + std::to_string(i) + ".yaml");
   std::ofstream f(yaml);
@@ -59,6 +60,7 @@ std::string save_failure(const std::string& failures_dir, const sim::WorldSpec& 
     cmd += std::string(" --explore-strategy ") + nav::to_string(nav.planner.explore.explorer.strategy) +
            " --explore-drive " + nav::to_string(nav.planner.explore.drive);
     if (nav.planner.explore.return_home) cmd += " --return-home";
+    if (!explore_config.empty()) cmd += " --explore-config " + explore_config;
     if (coverage_target > 0) cmd += " --coverage-target " + std::to_string(coverage_target);
   }
   if (nav.estimator != slam::EstimatorKind::kRbpf) cmd += std::string(" --estimator ") + slam::to_string(nav.estimator);
@@ -110,7 +112,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
   const node::EpisodeRecord r = node::run_lockstep_episode(w, episode_seed, o);
   if (nav.planner.mode == nav::PlannerMode::kExplore)
     return explore_row(base, w, r, episode_seed, i,
-                       r.explored ? "" : save_failure(failures_dir, base, w, nav, episode_seed, i, coverage_target));
+                       r.explored ? "" : save_failure(failures_dir, base, w, nav, nav_options.explore_config, episode_seed, i, coverage_target));
   // SPL's shortest path: the geodesic on the true map from the start to the goal disc.
   const sim::TrueMapField field(w);
   const double shortest = field.start_goal_distance_m();
@@ -123,7 +125,7 @@ nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitt
     avoidable = v.avoidable;
     oracle_drives = v.drives;
   }
-  const std::string replay = r.outcome == sim::Outcome::kGoal ? "" : save_failure(failures_dir, base, w, nav, episode_seed, i, 0.0);
+  const std::string replay = r.outcome == sim::Outcome::kGoal ? "" : save_failure(failures_dir, base, w, nav, nav_options.explore_config, episode_seed, i, 0.0);
   return {{"world", base.name},
           {"episode", i},
           {"replay", replay},
@@ -453,6 +455,7 @@ int main(int argc, char** argv) {
         {"estimator", slam::to_string(nav.estimator)}, {"model", nav.planner.model},
         {"explore_strategy", explore ? nlohmann::json(nav::to_string(nav.planner.explore.explorer.strategy)) : nlohmann::json(nullptr)},
         {"explore_drive", explore ? nlohmann::json(nav::to_string(nav.planner.explore.drive)) : nlohmann::json(nullptr)},
+        {"explore_config", explore && !nav_options.explore_config.empty() ? nlohmann::json(nav_options.explore_config) : nlohmann::json(nullptr)},
         {"coverage_target", coverage_target},
         {"seed", seed},
         {"jitter", {{"start_goal_m", jitter.start_goal_m}, {"start_yaw_rad", jitter.start_yaw_rad},

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <queue>
+#include <sstream>
+
+#include "../common/yaml_reader.hpp"
 
 namespace activeslam::nav {
 
@@ -259,14 +263,68 @@ void Explorer::observe(const Vec2& q) {
 
 std::optional<Candidate> Explorer::choose(const slam::OccupancyGrid& grid, const Vec2& q,
                                           const PoseUncertainty& u, const std::vector<Vec2>& avoid,
-                                          double avoid_radius_m) const {
+                                          double avoid_radius_m,
+                                          const std::optional<Vec2>& current) const {
+  std::optional<Candidate> best, same;
+  const bool keep = current && p_.strategy == ExploreStrategy::kInformation && p_.keep_margin > 0.0;
   for (const auto& c : rank_candidates(grid, q, u, visited_, path_m_, p_)) {
     const bool given_up = std::any_of(avoid.begin(), avoid.end(), [&](const Vec2& a) {
       return distance(a, c.viewpoint_M) < avoid_radius_m;
     });
-    if (!given_up) return c;
+    if (given_up) continue;
+    if (!best) best = c;
+    if (!keep) break;
+    if (!c.loop_closure && distance(c.viewpoint_M, *current) < p_.keep_radius_m) {
+      same = c;
+      break;
+    }
   }
-  return std::nullopt;
+  // Switching between two frontiers of about the same worth, back and forth every few
+  // seconds, costs the path between them each time.
+  if (same && best->utility <= same->utility + p_.keep_margin) return same;
+  return best;
+}
+
+ExplorerParams parse_explorer_params(const std::string& yaml_text, const std::string& source,
+                                     const ExplorerParams& base) {
+  const YAML::Node root = common::parse_yaml(yaml_text, source);
+  ExplorerParams p = base;
+  if (!root || root.IsNull()) return p;  // an empty file: all defaults
+  common::MapReader r(root, "", source);
+  r.expect_keys({"occupied_threshold", "free_threshold", "min_frontier_cells", "keep_off_m",
+                 "costly_m", "gain_rays", "gain_weight_per_m2", "travel_weight_per_m",
+                 "uncertainty_weight", "pose_std_ref_m", "ess_weight", "loop_threshold",
+                 "loop_min_path_m", "loop_gain_per_u", "history_spacing_m", "keep_margin",
+                 "keep_radius_m"});
+  p.occupied_threshold = r.integer("occupied_threshold", p.occupied_threshold, 1, 100);
+  p.free_threshold = r.integer("free_threshold", p.free_threshold, 1, 100);
+  if (p.free_threshold > p.occupied_threshold)
+    r.fail(r.field("free_threshold"), "must be <= occupied_threshold (" +
+           std::to_string(p.occupied_threshold) + ")", r.get("free_threshold"));
+  p.min_frontier_cells = r.integer("min_frontier_cells", p.min_frontier_cells, 1, 100000);
+  p.keep_off_m = r.non_negative("keep_off_m", p.keep_off_m);
+  p.costly_m = r.non_negative("costly_m", p.costly_m);
+  p.gain_rays = r.integer("gain_rays", p.gain_rays, 8, 100000);
+  p.gain_weight_per_m2 = r.non_negative("gain_weight_per_m2", p.gain_weight_per_m2);
+  p.travel_weight_per_m = r.non_negative("travel_weight_per_m", p.travel_weight_per_m);
+  p.uncertainty_weight = r.non_negative("uncertainty_weight", p.uncertainty_weight);
+  p.pose_std_ref_m = r.positive("pose_std_ref_m", p.pose_std_ref_m);
+  p.ess_weight = r.non_negative("ess_weight", p.ess_weight);
+  p.loop_threshold = r.non_negative("loop_threshold", p.loop_threshold);
+  p.loop_min_path_m = r.non_negative("loop_min_path_m", p.loop_min_path_m);
+  p.loop_gain_per_u = r.non_negative("loop_gain_per_u", p.loop_gain_per_u);
+  p.history_spacing_m = r.positive("history_spacing_m", p.history_spacing_m);
+  p.keep_margin = r.non_negative("keep_margin", p.keep_margin);
+  p.keep_radius_m = r.positive("keep_radius_m", p.keep_radius_m);
+  return p;
+}
+
+ExplorerParams load_explorer_params(const std::string& path, const ExplorerParams& base) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "", "cannot open the explorer settings file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_explorer_params(ss.str(), path, base);
 }
 
 }  // namespace activeslam::nav

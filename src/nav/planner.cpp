@@ -261,7 +261,8 @@ void ExplorePlanner::reset() {
 
 void ExplorePlanner::choose(const PlanInput& in, const Vec2& here) {
   since_choice_ = 0;
-  const auto next = explorer_.choose(*in.map, here, in.uncertainty, blacklist_, p_.blacklist_radius_m);
+  const auto next = explorer_.choose(*in.map, here, in.uncertainty, blacklist_, p_.blacklist_radius_m,
+                                     target_ ? std::optional<Vec2>(target_->viewpoint_M) : std::nullopt);
   if (!next) {
     target_.reset();
     if (++empty_steps_ >= p_.empty_steps_to_finish) {
@@ -306,7 +307,10 @@ Decision ExplorePlanner::decide(const PlanInput& in) {
     const bool reached = target_ && distance(here, target_->viewpoint_M) < p_.reached_m;
     // A frontier still there once its viewpoint is reached is one the lidar cannot clear
     // from there (a sliver behind a leg of furniture): not that viewpoint again.
-    if (reached) blacklist_.push_back(target_->viewpoint_M);
+    if (reached) {
+      blacklist_.push_back(target_->viewpoint_M);
+      target_.reset();
+    }
     if (!target_ || reached || ++since_choice_ >= p_.choose_steps) choose(in, here);
   }
   if (!target_ && !going_home_) {

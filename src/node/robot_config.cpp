@@ -66,7 +66,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
     if (c.model.find('/') != std::string::npos) c.model = relative_to(c.model, base_dir);
     if (p.has("explore")) {
       common::MapReader e = p.map("explore");
-      e.expect_keys({"strategy", "drive", "return_home"});
+      e.expect_keys({"strategy", "drive", "return_home", "config"});
       try {
         c.explore.explorer.strategy = common::parse_enum(
             nav::kExploreStrategyNames, e.string("strategy", nav::to_string(c.explore.explorer.strategy)), "strategy");
@@ -78,6 +78,11 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
         e.fail(e.field("drive"), "expected classical or hybrid", e.get("drive"));
       c.explore.drive = nav::parse_planner_mode(drive);
       c.explore.return_home = e.boolean("return_home", c.explore.return_home);
+      // The utility's weights, a file of their own (docs/explore.yaml), as activeslam_run's
+      // --explore-config reads it.
+      const std::string explorer_file = e.string("config", "");
+      if (!explorer_file.empty())
+        c.explore.explorer = nav::load_explorer_params(relative_to(explorer_file, base_dir), c.explore.explorer);
     }
   }
   if (r.has("slam")) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 
+#include "activeslam/common/config_error.hpp"
 #include "activeslam/nav/planner.hpp"
 #include "activeslam/report/map_quality.hpp"
 #include "activeslam/sim/world_io.hpp"
@@ -255,6 +256,91 @@ TEST(MakePlanner, ExploreDrivesWithHybridOrClassicalOnly) {
   EXPECT_THROW(make_planner(p), std::invalid_argument);
   EXPECT_FALSE(needs_goal(PlannerMode::kExplore));
   EXPECT_TRUE(needs_goal(PlannerMode::kClassical));
+}
+
+// An 8 x 3 m room, its middle [2, 6) m seen free, both ends unknown and alike: from x = 3.8 m
+// the left frontier is 0.4 m nearer than the right one, their gains the same.
+slam::OccupancyGrid two_ends() {
+  return GridBuilder(8.0, 3.0, 100).rect(0.05, 0.05, 7.95, 2.95, -1).rect(2.0, 0.05, 6.0, 2.95, 0).g;
+}
+
+TEST(ExplorerKeep, TheViewpointBeingDrivenToIsKeptWhileNoneBeatsItByTheMargin) {
+  const auto g = two_ends();
+  const Vec2 here{3.8, 1.5};
+  const Vec2 right{5.975, 1.5};
+  ExplorerParams p;
+  const auto ranked = rank_candidates(g, here, {}, {}, 0.0, p);
+  ASSERT_EQ(ranked.size(), 2u);
+  EXPECT_LT(ranked[0].viewpoint_M.x, 2.1) << "the nearer end is the better by travel alone";
+  EXPECT_NEAR(ranked[0].gain_m2, ranked[1].gain_m2, 0.05);
+  const double lead = ranked[0].utility - ranked[1].utility;
+  EXPECT_NEAR(lead, 0.4, 0.1);
+
+  EXPECT_LT(Explorer(p).choose(g, here, {}, {}, 0.5, right)->viewpoint_M.x, 2.1) << "keep_margin 0: the best";
+  p.keep_margin = 2 * lead;
+  EXPECT_GT(Explorer(p).choose(g, here, {}, {}, 0.5, right)->viewpoint_M.x, 5.9) << "kept: within the margin";
+  // Driving to the left end already, or to nowhere: the best.
+  EXPECT_LT(Explorer(p).choose(g, here, {}, {}, 0.5, Vec2{2.025, 1.5})->viewpoint_M.x, 2.1);
+  EXPECT_LT(Explorer(p).choose(g, here, {}, {}, 0.5)->viewpoint_M.x, 2.1);
+  p.keep_margin = 0.5 * lead;
+  EXPECT_LT(Explorer(p).choose(g, here, {}, {}, 0.5, right)->viewpoint_M.x, 2.1) << "beaten by more than the margin";
+  // The right end given up on is not kept.
+  p.keep_margin = 2 * lead;
+  EXPECT_LT(Explorer(p).choose(g, here, {}, {right}, 0.5, right)->viewpoint_M.x, 2.1);
+  // nearest has no margin: explore_lite's choice every time.
+  p.strategy = ExploreStrategy::kNearest;
+  EXPECT_LT(Explorer(p).choose(g, here, {}, {}, 0.5, right)->viewpoint_M.x, 2.1);
+}
+
+TEST(ExplorerSettings, TheDocumentedFileIsTheDefaults) {
+  const ExplorerParams d;
+  const ExplorerParams f = load_explorer_params(ACTIVESLAM_WORLDS_DIR "/../docs/explore.yaml");
+  EXPECT_EQ(f.occupied_threshold, d.occupied_threshold);
+  EXPECT_EQ(f.free_threshold, d.free_threshold);
+  EXPECT_EQ(f.min_frontier_cells, d.min_frontier_cells);
+  EXPECT_DOUBLE_EQ(f.keep_off_m, d.keep_off_m);
+  EXPECT_DOUBLE_EQ(f.costly_m, d.costly_m);
+  EXPECT_EQ(f.gain_rays, d.gain_rays);
+  EXPECT_DOUBLE_EQ(f.gain_weight_per_m2, d.gain_weight_per_m2);
+  EXPECT_DOUBLE_EQ(f.travel_weight_per_m, d.travel_weight_per_m);
+  EXPECT_DOUBLE_EQ(f.uncertainty_weight, d.uncertainty_weight);
+  EXPECT_DOUBLE_EQ(f.pose_std_ref_m, d.pose_std_ref_m);
+  EXPECT_DOUBLE_EQ(f.ess_weight, d.ess_weight);
+  EXPECT_DOUBLE_EQ(f.loop_threshold, d.loop_threshold);
+  EXPECT_DOUBLE_EQ(f.loop_min_path_m, d.loop_min_path_m);
+  EXPECT_DOUBLE_EQ(f.loop_gain_per_u, d.loop_gain_per_u);
+  EXPECT_DOUBLE_EQ(f.history_spacing_m, d.history_spacing_m);
+  EXPECT_DOUBLE_EQ(f.keep_margin, d.keep_margin);
+  EXPECT_DOUBLE_EQ(f.keep_radius_m, d.keep_radius_m);
+}
+
+TEST(ExplorerSettings, AreStrictAndLayeredOverTheBase) {
+  ExplorerParams base;
+  base.strategy = ExploreStrategy::kNearest;
+  base.sensor_range_m = 6.0;
+  const ExplorerParams p = parse_explorer_params("travel_weight_per_m: 2.5\nkeep_margin: 1\n", "e.yaml", base);
+  EXPECT_DOUBLE_EQ(p.travel_weight_per_m, 2.5);
+  EXPECT_DOUBLE_EQ(p.keep_margin, 1.0);
+  EXPECT_EQ(p.strategy, ExploreStrategy::kNearest) << "the strategy is the command line's";
+  EXPECT_DOUBLE_EQ(p.sensor_range_m, 6.0) << "the range is the world's";
+  EXPECT_DOUBLE_EQ(parse_explorer_params("", "empty.yaml").gain_weight_per_m2, 1.0);
+  auto expect_error = [](const std::string& text, const std::string& needle) {
+    try {
+      parse_explorer_params(text, "explore.yaml");
+      FAIL() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("explore.yaml"), std::string::npos) << e.what();
+    }
+  };
+  expect_error("gain_weight: 2\n", "unknown key 'gain_weight'");
+  expect_error("sensor_range_m: 5\n", "unknown key 'sensor_range_m'");
+  expect_error("keep_margin: -1\n", "keep_margin");
+  expect_error("pose_std_ref_m: 0\n", "pose_std_ref_m");
+  expect_error("gain_rays: 2\n", "gain_rays");
+  expect_error("free_threshold: 80\n", "free_threshold");
+  expect_error("travel_weight_per_m: fast\n", "travel_weight_per_m");
+  EXPECT_THROW(load_explorer_params("/nonexistent/explore.yaml"), ConfigError);
 }
 
 TEST(ExploreStrategy, NamesRoundTrip) {

@@ -90,6 +90,15 @@ channels: {scan: ODOM, odom: WHEEL_ODOM, cmd_vel: KOBUKI_CMD}
   EXPECT_EQ(c.channels.pose, "POSE");
 }
 
+TEST(RobotConfig, ReadsTheExplorerSettingsFileFromItsFolder) {
+  const RobotConfig c = parse_robot_config("planner: {explore: {config: explore.yaml}}\n", "robot.yaml",
+                                           ACTIVESLAM_DOCS_DIR);
+  EXPECT_DOUBLE_EQ(c.explore.explorer.travel_weight_per_m, nav::ExplorerParams{}.travel_weight_per_m);
+  const std::string e = error_of("planner: {explore: {config: explore.yaml}}\n");
+  EXPECT_NE(e.find("/cfg/explore.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("cannot open the explorer settings file"), std::string::npos) << e;
+}
+
 TEST(RobotConfig, RefusesBadSettingsByName) {
   auto refused = [](const std::string& yaml, const std::string& must_say) {
     const std::string e = error_of(yaml);

@@ -58,9 +58,11 @@ CLI::Option* add_enum_option(CLI::App& cli, const std::string& name, E& value,
 }
 
 /// Adds the navigation stack's options (--estimator, --slam-config, --mode, --model, --sensor,
-/// --depth-model, --hybrid-avoid-m, --explore-strategy, --explore-drive, --return-home, and --seed unless `with_seed` is false) for `params`.
+/// --depth-model, --hybrid-avoid-m, --explore-strategy, --explore-drive, --return-home,
+/// --explore-config, and --seed unless `with_seed` is false) for `params`.
 struct NavOptions {
   std::string slam_config;
+  std::string explore_config;
   CLI::Option* mode_option = nullptr;
   CLI::Option* model_option = nullptr;
   void add_to(CLI::App& cli, node::NavParams& params, bool with_seed = true) {
@@ -100,9 +102,13 @@ struct NavOptions {
                     "(A* with the learned avoider near obstacles and people)");
     cli.add_flag("--return-home", params.planner.explore.return_home,
                  "explore: drive back to the start once nothing is left to explore");
+    cli.add_option("--explore-config", explore_config,
+                   "explore: the viewpoint utility's weights and thresholds (YAML; "
+                   "docs/explore.yaml lists every key)");
   }
-  /// Layers the --slam-config file over params.slam. Prints "<tool>: invalid SLAM settings:
-  /// ..." and returns false when it cannot be used.
+  /// Layers the --slam-config file over params.slam and the --explore-config file over
+  /// params.planner.explore.explorer. Prints "<tool>: invalid SLAM settings: ..." (or
+  /// explorer settings) and returns false when one cannot be used.
   /// Also loads the planner once (its model), printing "<tool>: cannot use the planner: ..."
   /// and returning false for a missing, corrupt or mismatched model.
   bool apply(node::NavParams& params, const char* tool) const {
@@ -115,6 +121,14 @@ struct NavOptions {
         params.slam = slam::load_rbpf_params(slam_config, params.slam);
       } catch (const ConfigError& e) {
         std::cerr << tool << ": invalid SLAM settings: " << e.what() << '\n';
+        return false;
+      }
+    }
+    if (!explore_config.empty()) {
+      try {
+        params.planner.explore.explorer = nav::load_explorer_params(explore_config, params.planner.explore.explorer);
+      } catch (const ConfigError& e) {
+        std::cerr << tool << ": invalid explorer settings: " << e.what() << '\n';
         return false;
       }
     }

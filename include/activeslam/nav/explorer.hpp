@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "activeslam/common/enum_names.hpp"
@@ -51,7 +52,19 @@ struct ExplorerParams {
   double loop_min_path_m = 6.0;    ///< a place is a loop closure when passed this much path ago
   double loop_gain_per_u = 3.0;    ///< utility of a loop closure per unit of u above threshold
   double history_spacing_m = 0.5;  ///< visited places are remembered this far apart
+  /// information: the viewpoint being driven to is kept while no other candidate's utility
+  /// beats it by more than keep_margin (0: the best each time); a candidate within
+  /// keep_radius_m of it is the same frontier, its edge receding as the robot comes.
+  double keep_margin = 0.0;
+  double keep_radius_m = 1.0;
 };
+
+/// ExplorerParams from a YAML map (docs/explore.yaml lists every key) layered over `base`;
+/// the strategy comes from --explore-strategy, robot_radius_m and sensor_range_m from the
+/// world. Unknown keys and bad values are ConfigError naming the source and field.
+ExplorerParams parse_explorer_params(const std::string& yaml_text, const std::string& source,
+                                     const ExplorerParams& base = {});
+ExplorerParams load_explorer_params(const std::string& path, const ExplorerParams& base = {});
 
 /// The pose estimate's uncertainty, as the particle filter reports it.
 struct PoseUncertainty {
@@ -107,10 +120,12 @@ class Explorer {
   /// Call every step with the pose estimate; cheap.
   void observe(const Vec2& p_M);
   /// The next viewpoint on `grid` from `p_M`, or nothing when no reachable frontier is left;
-  /// none within avoid_radius_m of a point of `avoid` (viewpoints given up on).
+  /// none within avoid_radius_m of a point of `avoid` (viewpoints given up on). `current`:
+  /// the viewpoint being driven to (kept as keep_margin says).
   std::optional<Candidate> choose(const slam::OccupancyGrid& grid, const Vec2& p_M,
                                   const PoseUncertainty& u, const std::vector<Vec2>& avoid = {},
-                                  double avoid_radius_m = 0.5) const;
+                                  double avoid_radius_m = 0.5,
+                                  const std::optional<Vec2>& current = std::nullopt) const;
   double path_m() const { return path_m_; }
   const ExplorerParams& params() const { return p_; }
   void reset() {
