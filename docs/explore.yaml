@@ -9,7 +9,7 @@ keep_off_m: 0.1            # cells nearer an obstacle than the robot's radius pl
 costly_m: 0.15             # the band beyond that costs three times its length, m
 gain_rays: 480             # rays cast from a viewpoint to count the unknown area in view
 gain_weight_per_m2: 1.0    # information: utility per m^2 of unknown area in view
-travel_weight_per_m: 1.0   # information: utility lost per metre of travel
+travel_weight_per_m: 0.5   # information: utility lost per metre of travel
 uncertainty_weight: 4.0    # information: utility lost per unit of pose uncertainty u at novelty 1
 pose_std_ref_m: 0.05       # u = position std / this + ess_weight * (1 - ESS / particles), m
 ess_weight: 1.0
@@ -17,5 +17,5 @@ loop_threshold: 1.0        # u above this: places passed long ago are candidates
 loop_min_path_m: 6.0       # a place is a loop closure when passed this much path ago, m
 loop_gain_per_u: 3.0       # utility of a loop closure per unit of u above the threshold
 history_spacing_m: 0.5     # visited places are remembered this far apart, m
-keep_margin: 0.0           # information: keep the viewpoint being driven to unless another beats it by this
+keep_margin: 1.0           # information: keep the viewpoint being driven to unless another beats it by this
 keep_radius_m: 1.0         # a candidate this near the current viewpoint is the same frontier, m

@@ -132,10 +132,10 @@ TEST(ExplorerUtility, TheFormulaWeighsGainTravelAndUncertainty) {
   c.novelty = 0.5;
   PoseUncertainty u;
   u.position_std_m = 0.05;  // level 1
-  EXPECT_NEAR(utility(c, u, p), 3.0 - 2.0 - 4.0 * 1.0 * 0.5, 1e-12);
+  EXPECT_NEAR(utility(c, u, p), 3.0 - 0.5 * 2.0 - 4.0 * 1.0 * 0.5, 1e-12);
   c.loop_closure = true;
   u.position_std_m = 0.15;  // level 3
-  EXPECT_NEAR(utility(c, u, p), 3.0 * (3.0 - 1.0) * 0.5 - 2.0, 1e-12);
+  EXPECT_NEAR(utility(c, u, p), 3.0 * (3.0 - 1.0) * 0.5 - 0.5 * 2.0, 1e-12);
 }
 
 TEST(Explorer, NothingLeftInAClosedRoomAndPathIsCounted) {
@@ -269,6 +269,8 @@ TEST(ExplorerKeep, TheViewpointBeingDrivenToIsKeptWhileNoneBeatsItByTheMargin) {
   const Vec2 here{3.8, 1.5};
   const Vec2 right{5.975, 1.5};
   ExplorerParams p;
+  p.travel_weight_per_m = 1.0;
+  p.keep_margin = 0.0;
   const auto ranked = rank_candidates(g, here, {}, {}, 0.0, p);
   ASSERT_EQ(ranked.size(), 2u);
   EXPECT_LT(ranked[0].viewpoint_M.x, 2.1) << "the nearer end is the better by travel alone";
@@ -318,9 +320,9 @@ TEST(ExplorerSettings, AreStrictAndLayeredOverTheBase) {
   ExplorerParams base;
   base.strategy = ExploreStrategy::kNearest;
   base.sensor_range_m = 6.0;
-  const ExplorerParams p = parse_explorer_params("travel_weight_per_m: 2.5\nkeep_margin: 1\n", "e.yaml", base);
+  const ExplorerParams p = parse_explorer_params("travel_weight_per_m: 2.5\nkeep_margin: 3\n", "e.yaml", base);
   EXPECT_DOUBLE_EQ(p.travel_weight_per_m, 2.5);
-  EXPECT_DOUBLE_EQ(p.keep_margin, 1.0);
+  EXPECT_DOUBLE_EQ(p.keep_margin, 3.0);
   EXPECT_EQ(p.strategy, ExploreStrategy::kNearest) << "the strategy is the command line's";
   EXPECT_DOUBLE_EQ(p.sensor_range_m, 6.0) << "the range is the world's";
   EXPECT_DOUBLE_EQ(parse_explorer_params("", "empty.yaml").gain_weight_per_m2, 1.0);

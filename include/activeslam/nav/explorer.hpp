@@ -43,7 +43,7 @@ struct ExplorerParams {
   double sensor_range_m = 3.5;    ///< gain counts unknown cells within this of the viewpoint
   int gain_rays = 480;            ///< rays from the viewpoint: 2 pi 3.5 m / 5 cm reach every cell
   double gain_weight_per_m2 = 1.0;   ///< utility per m^2 of unknown area in view
-  double travel_weight_per_m = 1.0;  ///< utility lost per metre of travel
+  double travel_weight_per_m = 0.5;  ///< utility lost per metre of travel
   double uncertainty_weight = 4.0;   ///< utility lost per unit of u at novelty 1
   /// u = position_std_m / pose_std_ref_m + ess_weight * (1 - ess_fraction).
   double pose_std_ref_m = 0.05;
@@ -55,7 +55,7 @@ struct ExplorerParams {
   /// information: the viewpoint being driven to is kept while no other candidate's utility
   /// beats it by more than keep_margin (0: the best each time); a candidate within
   /// keep_radius_m of it is the same frontier, its edge receding as the robot comes.
-  double keep_margin = 0.0;
+  double keep_margin = 1.0;
   double keep_radius_m = 1.0;
 };
 
