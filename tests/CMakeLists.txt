@@ -160,7 +160,7 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.explore_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/explore_eval_test.sh
     $<TARGET_FILE:activeslam_eval> ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/explore_two_rooms.yaml
     ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.explore_eval PROPERTIES PASS_REGULAR_EXPRESSION "^OK eval rows\nOK explore eval and coverage plot\n$")
+  set_tests_properties(python.explore_eval PROPERTIES PASS_REGULAR_EXPRESSION "^OK eval rows\nOK sharded explore and explorer settings\nOK explore eval and coverage plot\n$")
   # The project learner beside Stable-Baselines3's DQN, tiny: both train, validate and score.
   add_test(NAME python.sb3_compare COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_sb3_compare.py)
   set_tests_properties(python.sb3_compare PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"

@@ -2,7 +2,8 @@
 # activeslam_eval --mode explore on a small world without a goal, both strategies on the same
 # episodes: the aggregates agree with the episodes, every episode carries its coverage series
 # and, with --save-failures, a replay command; tools/coverage_plot.py puts both runs on one
-# plot and refuses what is not an explore evaluation, naming the file and field.
+# plot and refuses what is not an explore evaluation, naming the file and field; shards of an
+# explore run merge into the unsplit run; --explore-config is read and refused by name.
 # usage: explore_eval_test.sh ACTIVESLAM_EVAL WORLD PYTHON REPO
 set -euo pipefail
 eval_=$1; world=$2; py=$3; repo=$4
@@ -36,6 +37,31 @@ a, b = (json.load(open(f"{out}/{s}/eval.json"))["per_episode"] for s in ["neares
 assert [e["seed"] for e in a] == [e["seed"] for e in b], "the strategies ran different episodes"
 print("OK eval rows")
 PY
+# Two shards of an information run with an explorer settings file, merged, are the unsplit
+# run but for its wall times; a settings file with an unknown key is refused by name.
+printf 'keep_margin: 0.5\n' > "$out/explore.yaml"
+common=(--world "$world" --mode explore --explore-strategy information --episodes 2 --seed 3 --explore-config "$out/explore.yaml")
+"$eval_" "${common[@]}" --workers 1 --out "$out/whole" > /dev/null 2>&1
+for k in 0 1; do "$eval_" "${common[@]}" --shard "$k/2" --out "$out/shards" > /dev/null 2>&1; done
+"$eval_" --merge "$out/shards/shard_0_of_2.json" "$out/shards/shard_1_of_2.json" --out "$out/merged" > /dev/null 2>&1
+"$py" - "$out" <<'PY'
+import json, sys
+out = sys.argv[1]
+def strip(j):
+    if isinstance(j, dict):
+        return {k: strip(v) for k, v in j.items() if k not in ("wall_time_s", "policy_forward_us_median")}
+    return [strip(v) for v in j] if isinstance(j, list) else j
+whole, merged = (json.load(open(f"{out}/{d}/eval.json")) for d in ("whole", "merged"))
+assert whole["explore_config"] == f"{out}/explore.yaml", whole["explore_config"]
+assert strip(whole) == strip(merged), "the merged shards differ from the unsplit run"
+assert len(merged["per_episode"]) == 2, len(merged["per_episode"])
+PY
+printf 'keep_margn: 1\n' > "$out/bad.yaml"
+set +e; msg=$("$eval_" --world "$world" --mode explore --episodes 1 --explore-config "$out/bad.yaml" 2>&1); rc=$?; set -e
+[ "$rc" -eq 2 ] || { echo "FAIL: bad explorer settings: exit $rc"; exit 1; }
+grep -qF "activeslam_eval: invalid explorer settings: $out/bad.yaml" <<<"$msg" && grep -qF "unknown key 'keep_margn'" <<<"$msg" \
+  || { echo "FAIL: bad explorer settings: unclear: $msg"; exit 1; }
+echo "OK sharded explore and explorer settings"
 "$py" "$repo/tools/coverage_plot.py" "$out/nearest/eval.json" "$out/information/eval.json" --out "$out/coverage.png" \
   | grep -q "wrote $out/coverage.png (nearest (classical), information (classical))" || { echo "FAIL: coverage_plot.py labels"; exit 1; }
 [ "$(head -c 8 "$out/coverage.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "FAIL: coverage.png is not a PNG"; exit 1; }
