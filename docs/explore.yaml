@@ -1,7 +1,8 @@
-# Explorer settings (activeslam_run/activeslam_eval/activeslam_soak --explore-config FILE;
-# robot.yaml's planner.explore.config). Every key is optional; these are the defaults. The
-# strategy is --explore-strategy's; the robot's radius and the lidar's range come from the
-# world (or robot.yaml). Unknown keys are errors. docs/exploration.md explains the formula.
+# Explorer settings (--explore-config FILE of activeslam_run, activeslam_eval, activeslam_nav,
+# activeslam_replay and activeslam_soak; robot.yaml's planner.explore.config). Every key is optional;
+# these are the defaults. The strategy is --explore-strategy's; the robot's radius and the
+# lidar's range come from the world (or robot.yaml). Unknown keys are errors. docs/exploration.md
+# explains the formula.
 occupied_threshold: 65     # %: a map cell at least this is an obstacle
 free_threshold: 65         # %: below this (and known) is free
 min_frontier_cells: 6      # smaller frontier components are dropped (0.3 m of edge at 5 cm)
