@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <queue>
@@ -320,6 +321,13 @@ ExplorerParams parse_explorer_params(const std::string& yaml_text, const std::st
 }
 
 ExplorerParams load_explorer_params(const std::string& path, const ExplorerParams& base) {
+  // robot.yaml names this file, so its parser reads it: a device or a huge file there is
+  // refused, not read until memory runs out.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw ConfigError(path, "", "not a regular file, so not an explorer settings file");
+  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > (1u << 20))
+    throw ConfigError(path, "", "larger than 1 MiB, so not an explorer settings file");
   std::ifstream in(path);
   if (!in) throw ConfigError(path, "", "cannot open the explorer settings file");
   std::stringstream ss;

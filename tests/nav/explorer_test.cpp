@@ -343,6 +343,13 @@ TEST(ExplorerSettings, AreStrictAndLayeredOverTheBase) {
   expect_error("free_threshold: 80\n", "free_threshold");
   expect_error("travel_weight_per_m: fast\n", "travel_weight_per_m");
   EXPECT_THROW(load_explorer_params("/nonexistent/explore.yaml"), ConfigError);
+  try {
+    load_explorer_params("/dev/zero");
+    FAIL() << "read /dev/zero";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ExploreStrategy, NamesRoundTrip) {
