@@ -322,7 +322,7 @@ ExplorerParams parse_explorer_params(const std::string& yaml_text, const std::st
 
 ExplorerParams load_explorer_params(const std::string& path, const ExplorerParams& base) {
   // robot.yaml names this file, so its parser reads it: a device or a huge file there is
-  // refused, not read until memory runs out.
+  // refused, where reading it would exhaust memory or never end.
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw ConfigError(path, "", "not a regular file, so not an explorer settings file");
