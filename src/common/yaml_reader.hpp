@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,16 @@ inline std::string show(const YAML::Node& n) {
   std::string s = e.c_str();
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return "'" + s + "'";
+}
+
+// The whole text of a settings file; one that cannot be opened is a ConfigError naming it
+// ("cannot open the <what>").
+inline std::string read_text_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "", "cannot open the " + what);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 // Parses YAML text; a syntax error is a ConfigError naming the source and its line.

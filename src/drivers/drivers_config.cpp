@@ -1,7 +1,5 @@
 #include "activeslam/drivers/drivers_config.hpp"
 
-#include <fstream>
-#include <sstream>
 
 #include "../common/yaml_reader.hpp"
 
@@ -80,11 +78,7 @@ DriversConfig parse_drivers_config(const std::string& text, const std::string& s
 }
 
 DriversConfig load_drivers_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open the drivers' configuration");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_drivers_config(ss.str(), path);
+  return parse_drivers_config(common::read_text_file(path, "drivers' configuration"), path);
 }
 
 }  // namespace activeslam::drivers

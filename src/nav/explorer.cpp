@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <queue>
-#include <sstream>
 
 #include "../common/yaml_reader.hpp"
 
@@ -324,15 +322,12 @@ ExplorerParams load_explorer_params(const std::string& path, const ExplorerParam
   // robot.yaml names this file, so its parser reads it: a device or a huge file there is
   // refused, where reading it would exhaust memory or never end.
   std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
     throw ConfigError(path, "", "not a regular file, so not an explorer settings file");
-  if (std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) > (1u << 20))
+  if (std::filesystem::is_regular_file(status) && std::filesystem::file_size(path, ec) > (1u << 20))
     throw ConfigError(path, "", "larger than 1 MiB, so not an explorer settings file");
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open the explorer settings file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_explorer_params(ss.str(), path, base);
+  return parse_explorer_params(common::read_text_file(path, "explorer settings file"), path, base);
 }
 
 }  // namespace activeslam::nav

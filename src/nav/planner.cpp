@@ -311,7 +311,7 @@ Decision ExplorePlanner::decide(const PlanInput& in) {
       blacklist_.push_back(target_->viewpoint_M);
       target_.reset();
     }
-    if (!target_ || reached || ++since_choice_ >= p_.choose_steps) choose(in, here);
+    if (!target_ || ++since_choice_ >= p_.choose_steps) choose(in, here);
   }
   if (!target_ && !going_home_) {
     // Nothing to drive to yet: turning in place shows the lidar the rest of the room.

@@ -1,8 +1,6 @@
 #include "activeslam/node/robot_config.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "../common/yaml_reader.hpp"
 
@@ -123,11 +121,7 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
 }
 
 RobotConfig load_robot_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open the robot configuration");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_robot_config(ss.str(), path, fs::path(path).parent_path().string().empty()
+  return parse_robot_config(common::read_text_file(path, "robot configuration"), path, fs::path(path).parent_path().string().empty()
                                                 ? "."
                                                 : fs::path(path).parent_path().string());
 }

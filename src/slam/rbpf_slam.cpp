@@ -15,8 +15,6 @@
 #include <chrono>
 #include <limits>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "../common/yaml_reader.hpp"
 #include "grid_insertion.hpp"
@@ -169,11 +167,7 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
 }
 
 RbpfParams load_rbpf_params(const std::string& path, const RbpfParams& base) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open the SLAM settings file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_rbpf_params(ss.str(), path, base);
+  return parse_rbpf_params(common::read_text_file(path, "SLAM settings file"), path, base);
 }
 
 struct RbpfSlam::Impl {
