@@ -48,11 +48,21 @@ bool insert_scan_tight(COccupancyGridMap2D& grid, const mrpt::obs::CObservation2
     lo_y = std::min(lo_y, end_y[i]);
     hi_y = std::max(hi_y, end_y[i]);
   }
-  const float margin = static_cast<float>(margin_cells) * grid.getResolution();
-  const float x_min = std::min(grid.getXMin(), lo_x - margin);
-  const float x_max = std::max(grid.getXMax(), hi_x + margin);
-  const float y_min = std::min(grid.getYMin(), lo_y - margin);
-  const float y_max = std::max(grid.getYMax(), hi_y + margin);
+  const double res = grid.getResolution();
+  const double margin = margin_cells * res;
+  // The new edges lie on the grid's own cell lattice. resizeGrid keeps an edge asked for within
+  // 5% of a cell off the lattice where it was asked, and so moves every cell by up to that much
+  // at each growth.
+  const auto below = [res](float edge, double want) {
+    return want < edge ? static_cast<float>(edge - res * std::ceil((edge - want) / res)) : edge;
+  };
+  const auto above = [res](float edge, double want) {
+    return want > edge ? static_cast<float>(edge + res * std::ceil((want - edge) / res)) : edge;
+  };
+  const float x_min = below(grid.getXMin(), lo_x - margin);
+  const float x_max = above(grid.getXMax(), hi_x + margin);
+  const float y_min = below(grid.getYMin(), lo_y - margin);
+  const float y_max = above(grid.getYMax(), hi_y + margin);
   if (x_max - x_min > max_side_m || y_max - y_min > max_side_m) return false;
   grid.resizeGrid(x_min, x_max, y_min, y_max, 0.5f, /*additionalMargin=*/false);
 

@@ -106,3 +106,37 @@ TEST(GridInsertion, GrowsOnlyToTheScan) {
     }
   EXPECT_EQ(differ, 0u);
 }
+
+TEST(GridInsertion, GrowingKeepsEveryCellOnTheLattice) {
+  // Forty growths from poses off the lattice: each new edge must lie a whole number of cells
+  // from the old ones, so no cell moves (resizeGrid itself would keep an edge up to 5% of a
+  // cell off the lattice).
+  std::mt19937 rng(5);
+  COccupancyGridMap2D reference = big_grid();
+  reference.insertionOptions.maxDistanceInsertion = kMaxDistance_m;
+  COccupancyGridMap2D tight(-0.5f, 0.5f, -0.5f, 0.5f, 0.05f);
+  tight.insertionOptions = reference.insertionOptions;
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  int growths = 0;
+  for (int k = 0; k < 40; ++k) {
+    const auto scan = random_scan(rng, k % 2 == 0);
+    const CPose3D X_FR(0.0123 * k + jitter(rng), 0.0071 * k + jitter(rng), 0.0, 0.37 * k, 0.0, 0.0);
+    const float before = tight.getXMin() + tight.getYMin() + tight.getXMax() + tight.getYMax();
+    reference.insertObservation(scan, X_FR);
+    activeslam::slam::insert_scan_tight(tight, scan, X_FR, kMaxDistance_m, 1, 400.0);
+    growths += tight.getXMin() + tight.getYMin() + tight.getXMax() + tight.getYMax() != before;
+    for (const float edge : {tight.getXMin(), tight.getXMax(), tight.getYMin(), tight.getYMax()}) {
+      const double cells = (edge + 0.5) / 0.05;
+      ASSERT_NEAR(cells, std::round(cells), 1e-3) << "scan " << k << ": an edge at " << edge;
+    }
+  }
+  EXPECT_GT(growths, 10);
+  size_t differ = 0;
+  for (unsigned y = 0; y < tight.getSizeY(); ++y)
+    for (unsigned x = 0; x < tight.getSizeX(); ++x) {
+      const int rx = reference.x2idx(tight.idx2x(x)), ry = reference.y2idx(tight.idx2y(y));
+      differ += tight.getRawMap()[x + y * tight.getSizeX()] !=
+                reference.getRawMap()[static_cast<size_t>(rx) + static_cast<size_t>(ry) * reference.getSizeX()];
+    }
+  EXPECT_EQ(differ, 0u);
+}
