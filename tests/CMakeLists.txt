@@ -37,6 +37,7 @@ add_executable(activeslam_tests
   slam/rbpf_robustness_test.cpp
   slam/simlog_test.cpp
   slam/grid_insertion_test.cpp
+  slam/resampling_test.cpp
   drivers/kobuki_test.cpp
   drivers/rplidar_test.cpp
   drivers/serial_port_test.cpp
@@ -46,7 +47,7 @@ add_executable(activeslam_tests
 )
 target_link_libraries(activeslam_tests PRIVATE activeslam_node_lib activeslam_training_lib
   activeslam_drivers_lib GTest::gtest_main
-  mrpt::slam)  # mrpt: grid_insertion_test holds the slam module's insertion to MRPT's own
+  mrpt::slam)  # mrpt: grid_insertion_test and resampling_test hold the slam module to MRPT
 target_include_directories(activeslam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"

@@ -18,6 +18,7 @@
 
 #include "../common/yaml_reader.hpp"
 #include "grid_insertion.hpp"
+#include "resampling.hpp"
 #include "activeslam/slam/scan_noise.hpp"
 
 namespace activeslam::slam {
@@ -201,6 +202,8 @@ struct RbpfSlam::Impl {
     return best;
   }
   void build_filter();
+  // After a filter update, resampling where MRPT's filter would resample (resampling.hpp).
+  void resample();
   // noise_from_scans: the running median of the scans' noise, and the settings it implies.
   std::vector<double> noise_samples;
   void apply_noise(double scan_sigma, const RbpfParams& base, Stats& stats);
@@ -223,7 +226,14 @@ void RbpfSlam::Impl::build_filter() {
   o.PF_options.resamplingMethod = resampling_of(p.resampling);
   o.PF_options.sampleSize = static_cast<unsigned>(p.particles);  // MRPT's default: 1
   o.PF_options.adaptiveSampleSize = false;
-  o.PF_options.BETA = p.resample_ess;
+  // After the optimal or standard proposal the filter resamples in resample(), not in MRPT:
+  // MRPT copies a particle's map by serialising it and reading it back into a default 40 x 40 m
+  // grid, a sixth of an update's time (perf, BM_SlamUpdate/30). An ESS below 0 never happens.
+  // The auxiliary filter resamples inside its proposal, by this threshold.
+  o.PF_options.BETA =
+      o.PF_options.PF_algorithm == mrpt::bayes::CParticleFilter::pfAuxiliaryPFOptimal
+          ? p.resample_ess
+          : 0.0;
   o.verbosity_level = mrpt::system::LVL_ERROR;
 
   COccupancyGridMap2D::TMapDefinition g;
@@ -295,6 +305,14 @@ void RbpfSlam::Impl::apply_noise(double scan_sigma, const RbpfParams& base, Stat
     lo.LF_stdHit = static_cast<float>(p.lf_std_hit_m);
     lo.LF_maxCorrsDistance = static_cast<float>(p.lf_max_corr_m);
   }
+}
+
+void RbpfSlam::Impl::resample() {
+  using PF = mrpt::bayes::CParticleFilter;
+  const auto algorithm = algorithm_of(p.algorithm);
+  if (algorithm != PF::pfOptimalProposal && algorithm != PF::pfStandardProposal) return;
+  if (builder->mapPDF.ESS() < p.resample_ess)
+    resample_particles(builder->mapPDF, resampling_of(p.resampling));
 }
 
 std::uint64_t RbpfSlam::Impl::gate(const Pose2& motion) {
@@ -471,9 +489,10 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
     acts.insert(act);
     I.builder->processActionObservation(acts, sf);
   }
+  const size_t path_after = pdf.m_particles[0].d->robotPath.size();
+  if (path_after > path_before) I.resample();
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  const size_t path_after = pdf.m_particles[0].d->robotPath.size();
   bool unfit = false;  // a scan that does not fit the map is not inserted into it
   if (path_after > path_before) {
     ++stats_.filter_updates;
