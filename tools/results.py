@@ -660,15 +660,20 @@ def bench(root):
         where.append(f"{ctx['mhz_per_cpu']} MHz")
     if "library_build_type" in ctx:
         where.append(f"benchmark library built as {ctx['library_build_type']}")
+    again = ""
+    if b.get("commit"):
+        need(b, rel, "machine")
+        again = (f" Measured again at commit `{b['commit']}` on {b['machine']} "
+                 "(`bash tools/results.sh bench`).")
     return [
         "## Benchmarks",
         "",
         "`taskset -c 0 build/activeslam_bench --benchmark_repetitions=5 "
         "--benchmark_report_aggregates_only=true` (`results/bench.json`), one pinned core; the "
         f"median of {', '.join(str(x) for x in sorted(reps, key=str))} repetitions"
-        + (f" ({', '.join(where)})" if where else "") + ". What each benchmark measures: the "
-        "README's \"Benchmarks\". A `/manual_time` row times only the part the benchmark "
-        "measures itself.",
+        + (f" ({', '.join(where)})" if where else "") + "." + again + " What each benchmark "
+        "measures: the README's \"Benchmarks\". A `/manual_time` row times only the part the "
+        "benchmark measures itself.",
         "",
         "| benchmark | real time | CPU time | counters |",
         "|---|---|---|---|",

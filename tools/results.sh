@@ -13,6 +13,9 @@
 #                                              measure mode M's evaluations and suite run again
 #                                              (defaults as run), each file stamped with its own
 #                                              "commit" and "machine", then render
+#   bash tools/results.sh bench                measure the benchmarks again into
+#                                              results/bench.json, stamped with its own
+#                                              "commit" and "machine", then render
 # What it reads and writes (tools/results.py lists the same):
 #   results/stamp.json                  {"commit": "<git rev-parse --short HEAD>[-dirty]",
 #                                        "machine": "<CPU model name>, <nproc> cores"}
@@ -20,6 +23,7 @@
 #   results/camera/<world>-d3qn.json    the same with --sensor camera
 #   results/suite/<mode>.json           activeslam_eval --suite worlds/benchmark --mode M --seed 1
 #   results/bench.json                  Google Benchmark's JSON, 5 repetitions, aggregates only
+#                                        ("commit" and "machine" added by `bench`)
 #   results/parity.json                 {"policy": {NAME: {"reference_rows", "max_abs_diff"}},
 #                                        "depth": {NAME: {"max_abs_diff_m"}}}
 #   models/*.yaml                       the model cards (training, export, evaluation)
@@ -32,6 +36,14 @@ cmd=${1:-render}
 [ $# -gt 0 ] && shift
 
 render() { "$PY" tools/results.py --out "${1:-docs/results.md}"; }
+
+# benchmarks FILE: every benchmark, 5 repetitions on one pinned core, Google Benchmark's JSON.
+benchmarks() {
+  echo "results.sh: benchmarks (one pinned core)" >&2
+  taskset -c 0 "$BUILD/activeslam_bench" --benchmark_repetitions=5 \
+      --benchmark_report_aggregates_only=true \
+      --benchmark_out="$1" --benchmark_out_format=json
+}
 
 # measure STAGE EPISODES SUITE_EPISODES [MODE]: every evaluation and suite run (of MODE only,
 # when given) into STAGE/results/..., with the commands `run` documents.
@@ -134,10 +146,7 @@ case $cmd in
       printf '\n}}\n'
     } > "$stage/results/parity.json"
     "$PY" -m json.tool "$stage/results/parity.json" > /dev/null
-    echo "results.sh: benchmarks (one pinned core)" >&2
-    taskset -c 0 "$BUILD/activeslam_bench" --benchmark_repetitions=5 \
-        --benchmark_report_aggregates_only=true \
-        --benchmark_out="$stage/results/bench.json" --benchmark_out_format=json
+    benchmarks "$stage/results/bench.json"
     COMMIT="$commit" MACHINE="$machine" "$PY" -c \
         'import json, os; print(json.dumps({"commit": os.environ["COMMIT"], "machine": os.environ["MACHINE"]}, indent=2))' \
         > "$stage/results/stamp.json"
@@ -164,7 +173,19 @@ case $cmd in
     done
     render
     echo "results.sh: measured $mode again (commit $commit, $machine)" ;;
+  bench)
+    [ $# -eq 0 ] || { echo "results.sh: bench takes no options" >&2; exit 2; }
+    [ -x "$BUILD/activeslam_bench" ] || { echo "results.sh: $BUILD/activeslam_bench is missing; build first: bash tools/build.sh" >&2; exit 2; }
+    source tools/stamp.sh
+    stage=$(mktemp -d)
+    trap 'rm -rf "$stage"' EXIT
+    benchmarks "$stage/bench.json"
+    COMMIT="$commit" MACHINE="$machine" "$PY" -c \
+        'import json, os, sys; j = json.load(open(sys.argv[1])); j["commit"], j["machine"] = os.environ["COMMIT"], os.environ["MACHINE"]; json.dump(j, open(sys.argv[2], "w"), indent=2)' \
+        "$stage/bench.json" results/bench.json
+    render
+    echo "results.sh: measured the benchmarks again (commit $commit, $machine)" ;;
   *)
-    echo "results.sh: unknown command '$cmd' (render, check, run [--episodes N] or rerun --mode M)" >&2
+    echo "results.sh: unknown command '$cmd' (render, check, run [--episodes N], rerun --mode M or bench)" >&2
     exit 2 ;;
 esac
