@@ -97,7 +97,8 @@ void BM_SlamUpdate(benchmark::State& state) {
     slam.update(sim.scan(), sim.odometry());
   }
   if (sim.last_result().done()) state.SkipWithError("the robot hit something");
-  state.counters["ms_per_particle"] = benchmark::Counter(
+  // Seconds per particle (an inverted rate); the console shows it in its own unit.
+  state.counters["s_per_particle"] = benchmark::Counter(
       static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate |
                                                benchmark::Counter::kInvert);
 }
