@@ -37,6 +37,13 @@ cmd=${1:-render}
 
 render() { "$PY" tools/results.py --out "${1:-docs/results.md}"; }
 
+# stamp_json SRC DST: SRC's JSON with "commit" and "machine" (tools/stamp.sh's) set, into DST.
+stamp_json() {
+  COMMIT="$commit" MACHINE="$machine" "$PY" -c \
+      'import json, os, sys; j = json.load(open(sys.argv[1])); j["commit"], j["machine"] = os.environ["COMMIT"], os.environ["MACHINE"]; json.dump(j, open(sys.argv[2], "w"), indent=2)' \
+      "$1" "$2"
+}
+
 # benchmarks FILE: every benchmark, 5 repetitions on one pinned core, Google Benchmark's JSON.
 benchmarks() {
   echo "results.sh: benchmarks (one pinned core)" >&2
@@ -166,9 +173,7 @@ case $cmd in
     trap 'rm -rf "$stage"' EXIT
     measure "$stage" "$episodes" "$suite_episodes" "$mode"
     for f in $(cd "$stage" && find results -name '*.json'); do
-      COMMIT="$commit" MACHINE="$machine" "$PY" -c \
-          'import json, os, sys; j = json.load(open(sys.argv[1])); j["commit"], j["machine"] = os.environ["COMMIT"], os.environ["MACHINE"]; json.dump(j, open(sys.argv[2], "w"), indent=2)' \
-          "$stage/$f" "$f"
+      stamp_json "$stage/$f" "$f"
       echo "results.sh: wrote $f" >&2
     done
     render
@@ -180,9 +185,7 @@ case $cmd in
     stage=$(mktemp -d)
     trap 'rm -rf "$stage"' EXIT
     benchmarks "$stage/bench.json"
-    COMMIT="$commit" MACHINE="$machine" "$PY" -c \
-        'import json, os, sys; j = json.load(open(sys.argv[1])); j["commit"], j["machine"] = os.environ["COMMIT"], os.environ["MACHINE"]; json.dump(j, open(sys.argv[2], "w"), indent=2)' \
-        "$stage/bench.json" results/bench.json
+    stamp_json "$stage/bench.json" results/bench.json
     render
     echo "results.sh: measured the benchmarks again (commit $commit, $machine)" ;;
   *)

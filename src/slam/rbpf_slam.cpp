@@ -92,6 +92,12 @@ mrpt::bayes::CParticleFilter::TParticleResamplingAlgorithm resampling_of(const s
 
 Pose2 to_pose2(const mrpt::math::TPose3D& p) { return {p.x, p.y, wrap_angle(p.yaw)}; }
 
+// The auxiliary filter resamples inside its own proposal, by PF_options.BETA; after the optimal
+// and the standard proposal RbpfSlam resamples (resampling.hpp) and MRPT must not.
+bool resamples_in_proposal(mrpt::bayes::CParticleFilter::TParticleFilterAlgorithm a) {
+  return a == mrpt::bayes::CParticleFilter::pfAuxiliaryPFOptimal;
+}
+
 }  // namespace
 
 RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& source,
@@ -226,14 +232,10 @@ void RbpfSlam::Impl::build_filter() {
   o.PF_options.resamplingMethod = resampling_of(p.resampling);
   o.PF_options.sampleSize = static_cast<unsigned>(p.particles);  // MRPT's default: 1
   o.PF_options.adaptiveSampleSize = false;
-  // After the optimal or standard proposal the filter resamples in resample(), not in MRPT:
-  // MRPT copies a particle's map by serialising it and reading it back into a default 40 x 40 m
-  // grid, a sixth of an update's time (perf, BM_SlamUpdate/30). An ESS below 0 never happens.
-  // The auxiliary filter resamples inside its proposal, by this threshold.
-  o.PF_options.BETA =
-      o.PF_options.PF_algorithm == mrpt::bayes::CParticleFilter::pfAuxiliaryPFOptimal
-          ? p.resample_ess
-          : 0.0;
+  // Outside the auxiliary filter, resample() resamples, not MRPT: MRPT copies a particle's map
+  // by serialising it and reading it back into a default 40 x 40 m grid, a sixth of an update's
+  // time (perf, BM_SlamUpdate/30). An ESS below 0 never happens.
+  o.PF_options.BETA = resamples_in_proposal(o.PF_options.PF_algorithm) ? p.resample_ess : 0.0;
   o.verbosity_level = mrpt::system::LVL_ERROR;
 
   COccupancyGridMap2D::TMapDefinition g;
@@ -308,9 +310,7 @@ void RbpfSlam::Impl::apply_noise(double scan_sigma, const RbpfParams& base, Stat
 }
 
 void RbpfSlam::Impl::resample() {
-  using PF = mrpt::bayes::CParticleFilter;
-  const auto algorithm = algorithm_of(p.algorithm);
-  if (algorithm != PF::pfOptimalProposal && algorithm != PF::pfStandardProposal) return;
+  if (resamples_in_proposal(algorithm_of(p.algorithm))) return;
   if (builder->mapPDF.ESS() < p.resample_ess)
     resample_particles(builder->mapPDF, resampling_of(p.resampling));
 }

@@ -41,6 +41,18 @@ COccupancyGridMap2D big_grid() {
 
 }  // namespace
 
+// The cells of `tight` that differ from `reference`'s at the same place.
+size_t cells_unlike(const COccupancyGridMap2D& tight, const COccupancyGridMap2D& reference) {
+  size_t differ = 0;
+  for (unsigned y = 0; y < tight.getSizeY(); ++y)
+    for (unsigned x = 0; x < tight.getSizeX(); ++x) {
+      const int rx = reference.x2idx(tight.idx2x(x)), ry = reference.y2idx(tight.idx2y(y));
+      differ += tight.getRawMap()[x + y * tight.getSizeX()] !=
+                reference.getRawMap()[static_cast<size_t>(rx) + static_cast<size_t>(ry) * reference.getSizeX()];
+    }
+  return differ;
+}
+
 TEST(GridInsertion, SameCellsAsMrptsInsertion) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> xy(-3.0, 3.0), yaw(-M_PI, M_PI);
@@ -97,14 +109,7 @@ TEST(GridInsertion, GrowsOnlyToTheScan) {
   EXPECT_LE(tight.getYMax(), hi_y + slack);
   EXPECT_GT(grown.getArea(), 1.5 * tight.getArea());  // what MRPT's margins cost
   // Every cell the tight grid holds equals the reference's at the same place.
-  size_t differ = 0;
-  for (unsigned y = 0; y < tight.getSizeY(); ++y)
-    for (unsigned x = 0; x < tight.getSizeX(); ++x) {
-      const int rx = reference.x2idx(tight.idx2x(x)), ry = reference.y2idx(tight.idx2y(y));
-      differ += tight.getRawMap()[x + y * tight.getSizeX()] !=
-                reference.getRawMap()[static_cast<size_t>(rx) + static_cast<size_t>(ry) * reference.getSizeX()];
-    }
-  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(cells_unlike(tight, reference), 0u);
 }
 
 TEST(GridInsertion, GrowingKeepsEveryCellOnTheLattice) {
@@ -131,12 +136,5 @@ TEST(GridInsertion, GrowingKeepsEveryCellOnTheLattice) {
     }
   }
   EXPECT_GT(growths, 10);
-  size_t differ = 0;
-  for (unsigned y = 0; y < tight.getSizeY(); ++y)
-    for (unsigned x = 0; x < tight.getSizeX(); ++x) {
-      const int rx = reference.x2idx(tight.idx2x(x)), ry = reference.y2idx(tight.idx2y(y));
-      differ += tight.getRawMap()[x + y * tight.getSizeX()] !=
-                reference.getRawMap()[static_cast<size_t>(rx) + static_cast<size_t>(ry) * reference.getSizeX()];
-    }
-  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(cells_unlike(tight, reference), 0u);
 }
