@@ -973,10 +973,14 @@ def soak(root):
                 f"{fixed(a.get('tolerance_m', g['tolerance_m']), 2)} m: {'pass' if a['pass'] else 'FAIL'}); "
                 f"the largest was {fixed(j['grid_max_side_m'], 2)} m ({j['grid_max_side_cells']} "
                 f"cells) against a largest world of {fixed(j['world_max_side_m'], 2)} m.")
+    full_rel = os.path.join(root, "results/soak.json")
+    full = read_json(root, "results/soak.json") if os.path.exists(full_rel) else {}
+    trimmed = (", each after glibc's `malloc_trim` has handed back the free pages an episode "
+               "left in its arenas" if full.get("rss_after_malloc_trim") else "")
     return head + [
         "`bash tools/soak.sh` runs each soak on one pinned core (`taskset -c 0`). Resident memory "
         "(VmRSS) is sampled at the start, every 10,000 steps (between episodes, for the full "
-        "stack), at the sample nearest the middle and at the end; the bar is resident memory "
+        f"stack{trimmed}), at the sample nearest the middle and at the end; the bar is resident memory "
         "within 5% from the middle to the end. Steps/CPU-s counts the process's own CPU time, "
         "which does not depend on what else the machine runs; steps/s does.",
         "",

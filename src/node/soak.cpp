@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <malloc.h>
 #include <stdexcept>
 #include <sys/resource.h>
 
@@ -30,6 +31,15 @@ double cpu_seconds() {
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Resident memory after glibc has handed its free pages back: what the process holds, not
+// what the largest episode so far left cached in the allocator's arenas. Without the trim a
+// sample taken after a large world reads that world's high-water mark, and the middle and the
+// end differ by which world ran last.
+std::uint64_t held_bytes() {
+  malloc_trim(0);
+  return resident_bytes();
 }
 
 double mib(std::uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
@@ -117,7 +127,7 @@ SoakResult Soak::run(const SoakObserver& observer) const {
   const auto elapsed = [&t0] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   SoakResult out;
   const auto sample = [&](const std::string& at) {
-    out.rss.push_back({out.steps, elapsed(), resident_bytes(), at});
+    out.rss.push_back({out.steps, elapsed(), held_bytes(), at});
   };
   sample("start");
   // Samples are taken between episodes, when the process holds only what outlives an episode:
@@ -160,7 +170,7 @@ SoakResult Soak::run(const SoakObserver& observer) const {
       e.grid_height_cells = r.map->height;
       e.resolution_m = r.map->resolution_m;
     }
-    e.rss_bytes = resident_bytes();
+    e.rss_bytes = held_bytes();
     out.episodes.push_back(e);
     if (params_.sample_every_steps > 0 && out.steps >= next_sample && out.steps < params_.steps) {
       sample("");
@@ -260,6 +270,7 @@ nlohmann::json to_json(const SoakResult& r, const SoakParams& p, const nlohmann:
   j["cpu_time_s"] = r.cpu_s;
   j["steps_per_cpu_s"] = r.cpu_s > 0 ? static_cast<double>(r.steps) / r.cpu_s : 0.0;
   j["rss_samples"] = samples;
+  j["rss_after_malloc_trim"] = true;
   j["rss_start_mib"] = find("start");
   j["rss_middle_mib"] = find("middle");
   j["rss_end_mib"] = find("end");
