@@ -53,11 +53,17 @@ bool insert_scan_tight(COccupancyGridMap2D& grid, const mrpt::obs::CObservation2
   // The new edges lie on the grid's own cell lattice. resizeGrid keeps an edge asked for within
   // 5% of a cell off the lattice where it was asked, and so moves every cell by up to that much
   // at each growth.
-  const auto below = [res](float edge, double want) {
-    return want < edge ? static_cast<float>(edge - res * std::ceil((edge - want) / res)) : edge;
+  // An edge is res * k in float arithmetic, where setSize puts it: a grid that MRPT copies (by
+  // serialising it and reading it back with setSize) keeps its edges to the last bit.
+  const float res_f = grid.getResolution();
+  const auto cell_of = [res_f](float edge) { return mrpt::round(edge / res_f); };
+  const auto below = [res, res_f, &cell_of](float edge, double want) {
+    if (!(want < edge)) return edge;
+    return res_f * static_cast<float>(cell_of(edge) - static_cast<int>(std::ceil((edge - want) / res)));
   };
-  const auto above = [res](float edge, double want) {
-    return want > edge ? static_cast<float>(edge + res * std::ceil((want - edge) / res)) : edge;
+  const auto above = [res, res_f, &cell_of](float edge, double want) {
+    if (!(want > edge)) return edge;
+    return res_f * static_cast<float>(cell_of(edge) + static_cast<int>(std::ceil((want - edge) / res)));
   };
   const float x_min = below(grid.getXMin(), lo_x - margin);
   const float x_max = above(grid.getXMax(), hi_x + margin);

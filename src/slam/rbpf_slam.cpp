@@ -18,6 +18,8 @@
 
 #include "../common/yaml_reader.hpp"
 #include "grid_insertion.hpp"
+#include "grid_matching.hpp"
+#include "rbpf_builder.hpp"
 #include "resampling.hpp"
 #include "activeslam/slam/scan_noise.hpp"
 
@@ -180,7 +182,7 @@ RbpfParams load_rbpf_params(const std::string& path, const RbpfParams& base) {
 struct RbpfSlam::Impl {
   RbpfParams p;                    // the settings in use (noise_from_scans may raise some)
   std::uint64_t seed;
-  std::unique_ptr<mrpt::slam::CMetricMapBuilderRBPF> builder;
+  std::unique_ptr<RbpfBuilder> builder;
   mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motion;
   bool initialized = false;
   Pose2 X_FR0;                     // the start, in the filter's frame
@@ -277,15 +279,19 @@ void RbpfSlam::Impl::build_filter() {
 
   // MRPT draws from one global generator: seed it from the run's seed.
   mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(seed, 5)));
-  builder = std::make_unique<mrpt::slam::CMetricMapBuilderRBPF>(o);
+  builder = std::make_unique<RbpfBuilder>(o);
   // MRPT's particle filter logs every fallback to odometry on the console; keep it quiet.
   builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
   mrpt::poses::CPosePDFGaussian x0(CPose2D(X_FR0.x, X_FR0.y, X_FR0.yaw));
   builder->initialize(mrpt::maps::CSimpleMap(), &x0);  // else it starts at the origin
   // Clearing the maps resets every grid to [-10, 10] m whatever the definition said; lay
-  // them out again.
-  for (size_t i = 0; i < builder->mapPDF.particlesCount(); ++i)
-    grid_of(i)->setSize(g.min_x, g.max_x, g.min_y, g.max_y, g.resolution, 0.5f);
+  // them out again, as grids whose scan matching is the fast one (grid_matching.hpp).
+  for (size_t i = 0; i < builder->mapPDF.particlesCount(); ++i) {
+    auto grid = grid_of(i);
+    grid->setSize(g.min_x, g.max_x, g.min_y, g.max_y, g.resolution, 0.5f);
+    for (auto& map : builder->mapPDF.m_particles[i].d->mapTillNow.maps)
+      if (map == grid) map = std::make_shared<MatchingGrid>(*grid);
+  }
 }
 
 void RbpfSlam::Impl::apply_noise(double scan_sigma, const RbpfParams& base, Stats& stats) {
@@ -487,7 +493,7 @@ PoseEstimate RbpfSlam::update(const sensors::LaserScan& scan,
     mrpt::obs::CActionRobotMovement2D act;
     act.computeFromOdometry(CPose2D(motion.x, motion.y, motion.yaw), I.motion);
     acts.insert(act);
-    I.builder->processActionObservation(acts, sf);
+    I.builder->process(acts, sf);
   }
   const size_t path_after = pdf.m_particles[0].d->robotPath.size();
   if (path_after > path_before) I.resample();

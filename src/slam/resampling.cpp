@@ -3,6 +3,8 @@
 #include <mrpt/bayes/CParticleFilterCapable.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 
+#include "grid_matching.hpp"
+
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
@@ -40,7 +42,9 @@ void resample_particles(mrpt::maps::CMultiMetricMapPDF& pdf,
       if (!grid)
         throw std::logic_error("resample_particles: a particle holds a map that is not a grid (" +
                                std::string(map->GetRuntimeClass()->className) + ")");
-      copy->mapTillNow.maps.push_back(std::make_shared<COccupancyGridMap2D>(*grid));
+      const auto matching = std::dynamic_pointer_cast<MatchingGrid>(grid);
+      copy->mapTillNow.maps.push_back(matching ? std::make_shared<MatchingGrid>(*matching)
+                                               : std::make_shared<COccupancyGridMap2D>(*grid));
     }
     next[i].d.reset(copy.release());
   }

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <mrpt/io/CMemoryStream.h>
+#include <mrpt/serialization/CArchive.h>
+
 #include <cmath>
 #include <random>
 
@@ -134,6 +137,19 @@ TEST(GridInsertion, GrowingKeepsEveryCellOnTheLattice) {
       const double cells = (edge + 0.5) / 0.05;
       ASSERT_NEAR(cells, std::round(cells), 1e-3) << "scan " << k << ": an edge at " << edge;
     }
+    // MRPT copies a particle's grid by serialising it and reading it back with setSize, which
+    // puts each edge at resolution * k: the copy must be the grid, to the last bit.
+    mrpt::io::CMemoryStream buffer;
+    auto archive = mrpt::serialization::archiveFrom(buffer);
+    archive << tight;
+    buffer.Seek(0);
+    COccupancyGridMap2D copy;
+    archive >> copy;
+    ASSERT_EQ(copy.getXMin(), tight.getXMin()) << "scan " << k;
+    ASSERT_EQ(copy.getXMax(), tight.getXMax()) << "scan " << k;
+    ASSERT_EQ(copy.getYMin(), tight.getYMin()) << "scan " << k;
+    ASSERT_EQ(copy.getYMax(), tight.getYMax()) << "scan " << k;
+    ASSERT_EQ(copy.getSizeX(), tight.getSizeX()) << "scan " << k;
   }
   EXPECT_GT(growths, 10);
   EXPECT_EQ(cells_unlike(tight, reference), 0u);

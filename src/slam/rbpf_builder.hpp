@@ -1,0 +1,30 @@
+// MRPT's RBPF map builder with the optimal proposal's scan matching against each particle's
+// own grid. Internal to the slam module (it speaks MRPT types).
+#pragma once
+
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/slam/CMetricMapBuilderRBPF.h>
+
+namespace activeslam::slam {
+
+// CMetricMapBuilderRBPF whose process() is MRPT 2.5.8's processActionObservation, except for
+// the optimal proposal against the grid (pfOptimalProposal, pfOptimalProposal_mapSelection 0):
+// there it runs CMultiMetricMapPDF::prediction_and_update_pfOptimalProposal's grid branch,
+// whose only difference is that ICP aligns the scan to the particle's grid itself. MRPT aligns
+// it to a copy of the particle's maps, made by serialising them and reading them back, once per
+// particle and update. The same random draws in the same order: the same particles.
+// Two things MRPT's version does are left out because nothing here reads them: the
+// "new information" index of the best particle's match, and marking the averaged map stale
+// (inserting a scan marks it).
+class RbpfBuilder : public mrpt::slam::CMetricMapBuilderRBPF {
+ public:
+  using CMetricMapBuilderRBPF::CMetricMapBuilderRBPF;
+  void process(mrpt::obs::CActionCollection& action, mrpt::obs::CSensoryFrame& observations);
+
+ private:
+  void predict_and_update_optimal_grid(const mrpt::obs::CActionCollection& actions,
+                                       const mrpt::obs::CSensoryFrame& sf);
+};
+
+}  // namespace activeslam::slam
