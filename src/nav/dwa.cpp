@@ -8,6 +8,26 @@ namespace activeslam::nav {
 
 namespace {
 
+// min over `pts` of std::hypot(o.x - x, o.y - y), to the last bit, +infinity for none. The
+// squared distances find the nearest points; hypot, correctly rounded and twenty times dearer,
+// is taken only of those within a relative 1e-9 of the nearest squared distance, a margin a
+// million times the rounding of either, so the point whose hypot is least is always among them.
+double nearest_distance(const std::vector<Vec2>& pts, double x, double y) {
+  double min_sq = std::numeric_limits<double>::infinity();
+  for (const auto& o : pts) {
+    const double dx = o.x - x, dy = o.y - y;
+    min_sq = std::min(min_sq, dx * dx + dy * dy);
+  }
+  if (!(min_sq < std::numeric_limits<double>::infinity())) return min_sq;
+  const double cut = min_sq * (1 + 1e-9);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& o : pts) {
+    const double dx = o.x - x, dy = o.y - y;
+    if (dx * dx + dy * dy <= cut) nearest = std::min(nearest, std::hypot(dx, dy));
+  }
+  return nearest;
+}
+
 // The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
 // `steps` steps, stops short of the first step that would bring it within robot radius +
 // safety of what stays put, and holds its place from then on. -infinity when a moving arc
@@ -21,12 +41,12 @@ double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles&
     if (!held && k < steps) {
       const double nx = x + v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
       const double ny = y + v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
-      for (const auto& o : obs) held = held || std::hypot(o.x - nx, o.y - ny) <= p.robot_radius_m + p.safety_m;
+      held = held || nearest_distance(obs, nx, ny) <= p.robot_radius_m + p.safety_m;
       if (!held) x = nx, y = ny, th += w * p.sim_dt_s;
       if (held && v > 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
     }
     const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
-    for (const auto& o : now) nearest = std::min(nearest, std::hypot(o.x - x, o.y - y));
+    nearest = std::min(nearest, nearest_distance(now, x, y));
   }
   return nearest;
 }
@@ -60,11 +80,12 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
         x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
         y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
         th += w * p.sim_dt_s;
-        for (const auto& o : obs) still_clearance = std::min(still_clearance, std::hypot(o.x - x, o.y - y));
+        still_clearance = std::min(still_clearance, nearest_distance(obs, x, y));
         clearance = std::min(clearance, still_clearance);
         if (!moving.points_R.empty()) {
           const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
-          for (const auto& o : now) clearance = std::min(clearance, std::hypot(o.x - x, o.y - y) - moving_extra);
+          // fl(h - c) never decreases with h: the least of them is the least h, less c.
+          clearance = std::min(clearance, nearest_distance(now, x, y) - moving_extra);
         }
       }
       const int moving_steps = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
@@ -74,7 +95,7 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
           xs += v * p.sim_dt_s * std::cos(th);
           ys += v * p.sim_dt_s * std::sin(th);
           const auto& now = moving.points_R[std::min(static_cast<size_t>(m), moving.points_R.size() - 1)];
-          for (const auto& o : now) clearance = std::min(clearance, std::hypot(o.x - xs, o.y - ys) - moving_extra);
+          clearance = std::min(clearance, nearest_distance(now, xs, ys) - moving_extra);
         }
       }
       const double heading_error = std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th));
