@@ -65,8 +65,10 @@ int main(int argc, char** argv) {
   if (!rawlog_path.empty()) {
     // Recorded datasets step farther between scans than the 0.2 s control period, their
     // odometry is worse than the simulated Turtlebot's, and nobody plans on the map while it
-    // is built: the scan matching and map insertion of MRPT's own rbpf-slam configurations.
-    // A bag keeps the settings activeslam_run and activeslam_robot use on the Turtlebot.
+    // is built: the scan matching and map insertion of MRPT's own rbpf-slam configurations,
+    // and twice the particles (docs/slam.md says how the count was chosen). A bag keeps the
+    // settings activeslam_run and activeslam_robot use on the Turtlebot.
+    params.particles = 60;
     params.max_step_translation_m = 3.0;
     params.max_step_rotation_rad = 3.0;
     params.icp_threshold_dist_m = 1.0;
