@@ -20,6 +20,7 @@ add_executable(activeslam_tests
   nav/grid_path_test.cpp
   nav/obstacle_tracker_test.cpp
   nav/planner_test.cpp
+  nav/dwa_test.cpp
   nav/safety_test.cpp
   nav/explorer_test.cpp
   policy/observation_test.cpp

@@ -8,11 +8,35 @@ namespace activeslam::nav {
 
 namespace {
 
-// min over `pts` of std::hypot(o.x - x, o.y - y), to the last bit, +infinity for none. The
-// squared distances find the nearest points; hypot, correctly rounded and twenty times dearer,
-// is taken only of those within a relative 1e-9 of the nearest squared distance, a margin a
-// million times the rounding of either, so the point whose hypot is least is always among them.
-double nearest_distance(const std::vector<Vec2>& pts, double x, double y) {
+// The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
+// `steps` steps, stops short of the first step that would bring it within robot radius +
+// safety of what stays put, and holds its place from then on. -infinity when a moving arc
+// would be held within escape_commit_s: the command is driven that long before the next.
+double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles& moving, const DwaParams& p,
+                            double v, double w, int steps) {
+  const int n = std::max(steps, static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s)));
+  double x = 0, y = 0, th = 0, nearest = std::numeric_limits<double>::infinity();
+  bool held = false;
+  for (int k = 0; k < n; ++k) {
+    if (!held && k < steps) {
+      const double nx = x + v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
+      const double ny = y + v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
+      held = held || nearest_distance_m(obs, nx, ny) <= p.robot_radius_m + p.safety_m;
+      if (!held) x = nx, y = ny, th += w * p.sim_dt_s;
+      if (held && v > 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
+    }
+    const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
+    nearest = std::min(nearest, nearest_distance_m(now, x, y));
+  }
+  return nearest;
+}
+
+}  // namespace
+
+// hypot, twenty times dearer than a squared distance, is taken only of the points within a
+// relative 1e-9 of the nearest squared distance. Both are accurate to about 1e-16, so the point
+// whose hypot is least is always among them.
+double nearest_distance_m(const std::vector<Vec2>& pts, double x, double y) {
   double min_sq = std::numeric_limits<double>::infinity();
   for (const auto& o : pts) {
     const double dx = o.x - x, dy = o.y - y;
@@ -27,31 +51,6 @@ double nearest_distance(const std::vector<Vec2>& pts, double x, double y) {
   }
   return nearest;
 }
-
-// The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
-// `steps` steps, stops short of the first step that would bring it within robot radius +
-// safety of what stays put, and holds its place from then on. -infinity when a moving arc
-// would be held within escape_commit_s: the command is driven that long before the next.
-double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles& moving, const DwaParams& p,
-                            double v, double w, int steps) {
-  const int n = std::max(steps, static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s)));
-  double x = 0, y = 0, th = 0, nearest = std::numeric_limits<double>::infinity();
-  bool held = false;
-  for (int k = 0; k < n; ++k) {
-    if (!held && k < steps) {
-      const double nx = x + v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
-      const double ny = y + v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
-      held = held || nearest_distance(obs, nx, ny) <= p.robot_radius_m + p.safety_m;
-      if (!held) x = nx, y = ny, th += w * p.sim_dt_s;
-      if (held && v > 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
-    }
-    const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
-    nearest = std::min(nearest, nearest_distance(now, x, y));
-  }
-  return nearest;
-}
-
-}  // namespace
 
 Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaParams& p,
                   const MovingObstacles& moving) {
@@ -80,12 +79,12 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
         x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
         y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
         th += w * p.sim_dt_s;
-        still_clearance = std::min(still_clearance, nearest_distance(obs, x, y));
+        still_clearance = std::min(still_clearance, nearest_distance_m(obs, x, y));
         clearance = std::min(clearance, still_clearance);
         if (!moving.points_R.empty()) {
           const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
           // fl(h - c) never decreases with h: the least of them is the least h, less c.
-          clearance = std::min(clearance, nearest_distance(now, x, y) - moving_extra);
+          clearance = std::min(clearance, nearest_distance_m(now, x, y) - moving_extra);
         }
       }
       const int moving_steps = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
@@ -95,7 +94,7 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
           xs += v * p.sim_dt_s * std::cos(th);
           ys += v * p.sim_dt_s * std::sin(th);
           const auto& now = moving.points_R[std::min(static_cast<size_t>(m), moving.points_R.size() - 1)];
-          clearance = std::min(clearance, nearest_distance(now, xs, ys) - moving_extra);
+          clearance = std::min(clearance, nearest_distance_m(now, xs, ys) - moving_extra);
         }
       }
       const double heading_error = std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th));

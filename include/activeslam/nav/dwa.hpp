@@ -49,6 +49,10 @@ struct MovingObstacles {
   std::vector<std::vector<Vec2>> points_R;
 };
 
+/// The least of std::hypot(o.x - x, o.y - y) over `points`, bit for bit, found by squared
+/// distances with hypot only for the nearest few; +infinity for none.
+double nearest_distance_m(const std::vector<Vec2>& points, double x, double y);
+
 /// obstacles_R: scan points in the robot frame that stay put; target_R: where to go, robot
 /// frame; moving: tracked obstacles' predicted points, checked at each moment of a rollout.
 Twist dwa_command(const std::vector<Vec2>& obstacles_R, const Vec2& target_R, const DwaParams& p = {},
