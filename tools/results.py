@@ -927,6 +927,7 @@ def soak(root):
         return head + ["`bash tools/soak.sh` has not run on this tree yet (it writes "
                        "`results/soak.json` and `results/soak_vecenv.json`).", ""]
     rows, notes = [], []
+    trimmed = ""
     for name, rel in runs:
         if not os.path.exists(os.path.join(root, rel)):
             rows.append(f"| {name} | not run | | | | | | | |")
@@ -935,6 +936,9 @@ def soak(root):
                  "wall_time_s", "steps_per_s", "rss_start_mib", "rss_middle_mib", "rss_end_mib",
                  "bars", "step", "stack")
         bar = need(j["bars"], rel, "rss_flat")["rss_flat"]
+        if rel == "results/soak.json" and j.get("rss_after_malloc_trim"):
+            trimmed = (", each after glibc's `malloc_trim` has handed back the free pages an "
+                       "episode left in its arenas")
         ran = f"{j['steps']:,}" + ("" if j["steps"] >= j["steps_requested"]
                                    else f" of {j['steps_requested']:,}")
         cpu = (f"{sig(j['steps_per_cpu_s'])}" if j.get("steps_per_cpu_s") else "–")
@@ -973,10 +977,6 @@ def soak(root):
                 f"{fixed(a.get('tolerance_m', g['tolerance_m']), 2)} m: {'pass' if a['pass'] else 'FAIL'}); "
                 f"the largest was {fixed(j['grid_max_side_m'], 2)} m ({j['grid_max_side_cells']} "
                 f"cells) against a largest world of {fixed(j['world_max_side_m'], 2)} m.")
-    full_rel = os.path.join(root, "results/soak.json")
-    full = read_json(root, "results/soak.json") if os.path.exists(full_rel) else {}
-    trimmed = (", each after glibc's `malloc_trim` has handed back the free pages an episode "
-               "left in its arenas" if full.get("rss_after_malloc_trim") else "")
     return head + [
         "`bash tools/soak.sh` runs each soak on one pinned core (`taskset -c 0`). Resident memory "
         "(VmRSS) is sampled at the start, every 10,000 steps (between episodes, for the full "

@@ -126,10 +126,10 @@ SoakResult Soak::run(const SoakObserver& observer) const {
   const double cpu0 = cpu_seconds();
   const auto elapsed = [&t0] { return std::chrono::duration<double>(clock::now() - t0).count(); };
   SoakResult out;
-  const auto sample = [&](const std::string& at) {
-    out.rss.push_back({out.steps, elapsed(), held_bytes(), at});
+  const auto sample = [&](const std::string& at, std::uint64_t bytes) {
+    out.rss.push_back({out.steps, elapsed(), bytes, at});
   };
-  sample("start");
+  sample("start", held_bytes());
   // Samples are taken between episodes, when the process holds only what outlives an episode:
   // what a leak grows. Inside an episode the filter's particles and the record come and go.
   std::uint64_t next_sample = params_.sample_every_steps;
@@ -173,14 +173,14 @@ SoakResult Soak::run(const SoakObserver& observer) const {
     e.rss_bytes = held_bytes();
     out.episodes.push_back(e);
     if (params_.sample_every_steps > 0 && out.steps >= next_sample && out.steps < params_.steps) {
-      sample("");
+      sample("", e.rss_bytes);
       while (next_sample <= out.steps) next_sample += params_.sample_every_steps;
     }
     if (observer) observer(out.episodes.back(), out.steps);
   }
   out.wall_s = elapsed();
   out.cpu_s = cpu_seconds() - cpu0;
-  sample("end");
+  sample("end", held_bytes());
   // The middle is the regular sample nearest half the steps run (a run the wall-clock limit
   // stopped has its middle where it really was); with none, the end stands for it.
   size_t middle = out.rss.size() - 1;

@@ -92,7 +92,9 @@ void RbpfBuilder::predict_and_update_optimal_grid(const mrpt::obs::CActionCollec
 
   // The scan as points, built once for all particles.
   mrpt::maps::CSimplePointsMap local_points;
-  bool built_points = false;
+  local_points.insertionOptions.minDistBetweenLaserPoints = 0.02f;
+  local_points.insertionOptions.isPlanarMap = true;
+  sf.insertObservationsInto(local_points);
   mrpt::math::CVectorDouble rnd;
   size_t i = 0;
   for (auto it = mapPDF.m_particles.begin(); it != mapPDF.m_particles.end(); ++it, ++i) {
@@ -100,12 +102,6 @@ void RbpfBuilder::predict_and_update_optimal_grid(const mrpt::obs::CActionCollec
     const CPose3D initial_estimate = last_pose + mean_increment;
     const auto grid = it->d->mapTillNow.mapByClass<COccupancyGridMap2D>();
     if (!grid) throw std::logic_error("RbpfBuilder: a particle holds no occupancy grid");
-    if (!built_points) {
-      built_points = true;
-      local_points.insertionOptions.minDistBetweenLaserPoints = 0.02f;
-      local_points.insertionOptions.isPlanarMap = true;
-      sf.insertObservationsInto(local_points);
-    }
     mrpt::poses::CPosePDFGaussian icp_estimate;
     icp_estimate.copyFrom(
         *icp.Align(grid.get(), &local_points, CPose2D(initial_estimate), icp_info));
