@@ -168,6 +168,9 @@ if(ACTIVESLAM_BUILD_PYTHON)
   add_test(NAME python.sb3_compare COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_sb3_compare.py)
   set_tests_properties(python.sb3_compare PROPERTIES ENVIRONMENT "ACTIVESLAM_BUILD_DIR=${CMAKE_BINARY_DIR}"
     FAIL_REGULAR_EXPRESSION "FAIL ")
+  # tools/slam_vs_mrpt.py's medians and ranges over seeds, on a constructed runs folder.
+  add_test(NAME python.slam_vs_mrpt COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_slam_vs_mrpt.py)
+  set_tests_properties(python.slam_vs_mrpt PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL ")
   # ROS interop checked with readers and writers written elsewhere (docs/ros.md).
   foreach(t ros_export ros_import)
     add_test(NAME python.${t} COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${PROJECT_SOURCE_DIR}/tools/test_${t}.py)

@@ -408,26 +408,37 @@ def slam_vs_mrpt(root):
            "(`results/slam_vs_mrpt_validation.json`, seed 2, where the settings were chosen; MRPT's "
            "two logs are in both): `activeslam_rawlog` with its defaults on every log and MRPT's "
            "`rbpf-slam` with its stock ICP configuration, one after the other on the same machine "
-           "(docs/slam.md). ATE RMSE against the ground truth by nearest stamp, no alignment; "
-           "ours is its most likely particle's path, MRPT's its particles' mean per step.", ""]
+           "(docs/slam.md), each once per seed (ours `--seed`, MRPT's `RANDOM_SEED`). ATE RMSE "
+           "against the ground truth by nearest stamp, no alignment; ours is its most likely "
+           "particle's path, MRPT's its particles' mean per step. Each figure is the median over "
+           "the seeds, with the ATE's range in brackets; the largest error is that of any run.", ""]
+    def ate(r):
+        if "ate_rmse_m_min" not in r or r["ate_rmse_m_min"] == r["ate_rmse_m_max"]:
+            return fixed(r["ate_rmse_m"], 3)
+        return (f"{fixed(r['ate_rmse_m'], 3)} ({fixed(r['ate_rmse_m_min'], 3)}–"
+                f"{fixed(r['ate_rmse_m_max'], 3)})")
     for rel, title in (("results/slam_vs_mrpt.json", "Scored set"),
                        ("results/slam_vs_mrpt_validation.json", "Validation set")):
         j = need(read_json(root, rel), rel, "commit", "machine", "summary", "logs")
-        out += [f"{title} (`{rel}`, commit `{j['commit']}`, {j['machine']}):", "",
+        seeds = sorted({k for lg in j["logs"] for k in lg.get("seeds", [])})
+        out += [f"{title} (`{rel}`, commit `{j['commit']}`, {j['machine']}"
+                + (f"; seeds {', '.join(map(str, seeds))}" if seeds else "") + "):", "",
                 "| log | scans | ATE ours, m | ATE MRPT, m | ours/MRPT | largest error ours / MRPT, m "
                 "| odometry alone, m | wall ours / MRPT, s |",
                 "|---|---|---|---|---|---|---|---|"]
         for lg in j["logs"]:
             o, m, d = lg["ours"], lg["mrpt"], lg["odometry"]
             ratio = o["ate_rmse_m"] / m["ate_rmse_m"] if m["ate_rmse_m"] else float("nan")
-            out.append(f"| `{lg['log']}` | {lg['scans']} | {fixed(o['ate_rmse_m'], 3)} | "
-                       f"{fixed(m['ate_rmse_m'], 3)} | {fixed(ratio, 2)}x | "
+            out.append(f"| `{lg['log']}` | {lg['scans']} | {ate(o)} | "
+                       f"{ate(m)} | {fixed(ratio, 2)}x | "
                        f"{fixed(o['max_error_m'], 2)} / {fixed(m['max_error_m'], 2)} | "
                        f"{fixed(d['ate_rmse_m'], 3)} | {fixed(o['wall_time_s'], 1)} / "
                        f"{fixed(m['wall_time_s'], 1)} |")
         sm = j["summary"]
+        half = (f", at most half MRPT's on {sm['ours_at_most_half_on']}"
+                if "ours_at_most_half_on" in sm else "")
         out += ["", f"ATE ours/MRPT: geometric mean {fixed(sm['ate_ratio_geomean'], 2)}x; ours lower "
-                f"on {sm['ours_lower_on']} of {sm['logs_compared']} logs. Wall time, all logs: ours "
+                f"on {sm['ours_lower_on']} of {sm['logs_compared']} logs{half}. Wall time, all logs: ours "
                 f"{fixed(sm['wall_time_s']['ours'], 0)} s, MRPT {fixed(sm['wall_time_s']['mrpt'], 0)} s.", ""]
     return out
 

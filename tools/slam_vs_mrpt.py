@@ -5,19 +5,21 @@ Python's standard library only. tools/slam_vs_mrpt.sh runs both tools and then t
 
   slam_vs_mrpt.py --runs DIR [--json FILE] [--commit C] [--machine M]
 
-DIR holds one folder per log, as the harness leaves it:
+DIR holds one folder per log, as the harness leaves it, with one folder per seed S:
   DIR/<log>/gt.txt          the ground truth, "timestamp_s x y yaw" (MRPT's *.GT.txt)
   DIR/<log>/stamps.txt      the scans' timestamps (rawlog-edit --list-timestamps), one a line
-  DIR/<log>/ours/           activeslam_rawlog --out: trajectory_slam.tum, trajectory_odom.tum
+  DIR/<log>/sS/ours/        activeslam_rawlog --out: trajectory_slam.tum, trajectory_odom.tum
                             (one pose per scan, times from the first scan), metrics.json
-  DIR/<log>/mrpt/           rbpf-slam's logOutput_dir: log_estimated_path.txt
+  DIR/<log>/sS/mrpt/        rbpf-slam's logOutput_dir: log_estimated_path.txt
                             ("step x y z yaw pitch roll timestamp", one line per scan)
-  DIR/<log>/{ours,mrpt}.wall_s   the process's wall time, s;  .rc  its exit status
+  DIR/<log>/sS/{ours,mrpt}.wall_s   the process's wall time, s;  .rc  its exit status
 
 For each tool: ATE RMSE (each pose against the ground-truth pose of the nearest stamp, no
 alignment: the ground truth and both estimates start at the origin), the largest error, the
-final pose's error, wall time; and the odometry alone. Prints one markdown table per log and a
-summary (ours/MRPT ratios), and writes everything to the json.
+final pose's error, wall time; and the odometry alone. Over the seeds each figure is the
+median, except the largest error, which is the largest of any run; the ATE's range is given
+beside it. Prints one markdown table per log and a summary (ours/MRPT ratios of the medians),
+and writes everything, each run too, to the json.
 """
 from __future__ import annotations
 
@@ -137,30 +139,69 @@ def read_wall(run_dir, tool):
     return out
 
 
+def seed_dirs(run_dir):
+    """[(seed, folder)] of a log's runs, DIR/<log>/s<seed>/, by seed."""
+    out = []
+    for e in os.listdir(run_dir):
+        if e.startswith("s") and e[1:].isdigit() and os.path.isdir(os.path.join(run_dir, e)):
+            out.append((int(e[1:]), os.path.join(run_dir, e)))
+    return sorted(out)
+
+
+def median(xs):
+    xs = sorted(xs)
+    n = len(xs)
+    return xs[n // 2] if n % 2 else (xs[n // 2 - 1] + xs[n // 2]) / 2
+
+
+def combine(runs):
+    """One tool's runs over the seeds: the median of each figure, the largest error of any run,
+    and the ATE's range; every run is kept under "seeds". A failed run fails the tool."""
+    failed = [r for r in runs if "ate_rmse_m" not in r]
+    out = {"seeds": runs}
+    if failed:
+        out["error"] = f"seed {failed[0]['seed']}: {failed[0].get('error', 'no result')}"
+        return out
+    for k in ("ate_rmse_m", "final_error_m", "final_yaw_error_deg", "wall_time_s"):
+        if all(k in r for r in runs):
+            out[k] = median([r[k] for r in runs])
+    out["max_error_m"] = max(r["max_error_m"] for r in runs)
+    out["ate_rmse_m_min"] = min(r["ate_rmse_m"] for r in runs)
+    out["ate_rmse_m_max"] = max(r["ate_rmse_m"] for r in runs)
+    return out
+
+
 def score_log(run_dir, s: Settings):
     name = os.path.basename(run_dir.rstrip("/"))
     gt = read_gt(os.path.join(run_dir, "gt.txt"))
     stamps = read_stamps(os.path.join(run_dir, "stamps.txt"))
-    res = {"log": name, "scans": len(stamps), "gt_poses": len(gt),
+    seeds = seed_dirs(run_dir)
+    if not seeds:
+        raise ValueError(f"{run_dir}: no runs (s<seed>/ folders)")
+    res = {"log": name, "scans": len(stamps), "gt_poses": len(gt), "seeds": [k for k, _ in seeds],
            "gt_start": {"x_m": gt[0][1], "y_m": gt[0][2], "yaw_rad": gt[0][3]}}
     res["gt_starts_at_origin"] = (math.hypot(gt[0][1], gt[0][2]) <= s.origin_tolerance_m
                                   and abs(wrap(gt[0][3])) <= 0.01)
-    for tool, path, reader in (
-            ("ours", os.path.join(run_dir, "ours", "trajectory_slam.tum"), lambda p: read_tum(p, stamps)),
-            ("mrpt", os.path.join(run_dir, "mrpt", "log_estimated_path.txt"), read_mrpt_path)):
-        r = read_wall(run_dir, tool)
-        try:
-            if r.get("exit_status", 0) != 0:
-                raise ValueError(f"exit status {r['exit_status']}")
-            sc = score(reader(path), gt, s)
-            if sc is None:
-                raise ValueError("no pose has a ground-truth stamp within "
-                                 f"{s.match_tolerance_s} s")
-            r.update(sc)
-        except (OSError, ValueError) as e:
-            r["error"] = str(e)
-        res[tool] = r
-    odom = os.path.join(run_dir, "ours", "trajectory_odom.tum")
+    for tool, rel, reader in (
+            ("ours", os.path.join("ours", "trajectory_slam.tum"), lambda p: read_tum(p, stamps)),
+            ("mrpt", os.path.join("mrpt", "log_estimated_path.txt"), read_mrpt_path)):
+        runs = []
+        for seed, d in seeds:
+            r = {"seed": seed} | read_wall(d, tool)
+            try:
+                if r.get("exit_status", 0) != 0:
+                    raise ValueError(f"exit status {r['exit_status']}")
+                sc = score(reader(os.path.join(d, rel)), gt, s)
+                if sc is None:
+                    raise ValueError("no pose has a ground-truth stamp within "
+                                     f"{s.match_tolerance_s} s")
+                r.update(sc)
+            except (OSError, ValueError) as e:
+                r["error"] = str(e)
+            runs.append(r)
+        res[tool] = combine(runs)
+    # Odometry does not depend on the seed: the first run's.
+    odom = os.path.join(seeds[0][1], "ours", "trajectory_odom.tum")
     try:
         res["odometry"] = score(read_tum(odom, stamps), gt, s) or {"error": "no match"}
     except (OSError, ValueError) as e:
@@ -182,9 +223,19 @@ def ratio(a, b):
     return a / b if a is not None and b else None
 
 
+def ate_text(r):
+    """The median ATE with its range over the seeds."""
+    if "ate_rmse_m" not in r:
+        return "-"
+    if "ate_rmse_m_min" not in r or r["ate_rmse_m_min"] == r["ate_rmse_m_max"]:
+        return fmt(r["ate_rmse_m"])
+    return f"{fmt(r['ate_rmse_m'])} ({fmt(r['ate_rmse_m_min'])}-{fmt(r['ate_rmse_m_max'])})"
+
+
 def table(res):
-    lines = [f"### {res['log']} ({res['scans']} scans)", "",
-             "| | ATE RMSE, m | max error, m | final error, m / deg | wall time, s |",
+    lines = [f"### {res['log']} ({res['scans']} scans, seeds {', '.join(map(str, res['seeds']))})", "",
+             "| | ATE RMSE, m: median (range) | largest error, m | final error, m / deg | "
+             "wall time, s |",
              "|---|---|---|---|---|"]
     for tool, label in (("ours", "activeslam"), ("mrpt", "MRPT rbpf-slam (stock ICP ini)"),
                         ("odometry", "odometry alone")):
@@ -192,7 +243,7 @@ def table(res):
         if "error" in r and "ate_rmse_m" not in r:
             lines.append(f"| {label} | failed: {r['error']} | | | {fmt(r.get('wall_time_s'))} |")
             continue
-        lines.append(f"| {label} | {fmt(r['ate_rmse_m'])} | {fmt(r['max_error_m'])} | "
+        lines.append(f"| {label} | {ate_text(r)} | {fmt(r['max_error_m'])} | "
                      f"{fmt(r['final_error_m'])} / {r['final_yaw_error_deg']:.1f} | "
                      f"{fmt(r.get('wall_time_s'))} |")
     if not res["gt_starts_at_origin"]:
@@ -203,7 +254,7 @@ def table(res):
 
 
 def summary(results):
-    lines = ["### Summary", "",
+    lines = ["### Summary (medians over the seeds)", "",
              "| log | scans | ATE ours, m | ATE MRPT, m | ours/MRPT | odometry, m | "
              "wall ours, s | wall MRPT, s |",
              "|---|---|---|---|---|---|---|---|"]
@@ -213,16 +264,19 @@ def summary(results):
         q = ratio(a, b)
         if q:
             ratios.append(q)
-        lines.append(f"| {r['log']} | {r['scans']} | {fmt(a)} | {fmt(b)} | "
+        lines.append(f"| {r['log']} | {r['scans']} | {ate_text(r['ours'])} | {ate_text(r['mrpt'])} | "
                      f"{fmt(q) + 'x' if q else '-'} | {fmt(r['odometry'].get('ate_rmse_m'))} | "
                      f"{fmt(r['ours'].get('wall_time_s'))} | {fmt(r['mrpt'].get('wall_time_s'))} |")
     tot = {t: sum(r[t].get("wall_time_s", 0.0) for r in results) for t in ("ours", "mrpt")}
     geo = math.exp(sum(math.log(q) for q in ratios) / len(ratios)) if ratios else None
     wins = sum(1 for q in ratios if q < 1)
-    lines += ["", f"ATE ours/MRPT: geometric mean {fmt(geo)}x over {len(ratios)} logs; ours "
-                  f"lower on {wins}. Wall time: ours {tot['ours']:.0f} s, MRPT {tot['mrpt']:.0f} s."]
+    half = sum(1 for q in ratios if q <= 0.5)
+    lines += ["", f"ATE ours/MRPT (medians): geometric mean {fmt(geo)}x over {len(ratios)} logs; "
+                  f"ours lower on {wins}, at most half MRPT's on {half}. Median wall time, all "
+                  f"logs: ours {tot['ours']:.0f} s, MRPT {tot['mrpt']:.0f} s."]
     return "\n".join(lines), {"ate_ratio_geomean": geo, "ours_lower_on": wins,
-                              "logs_compared": len(ratios), "wall_time_s": tot}
+                              "ours_at_most_half_on": half, "logs_compared": len(ratios),
+                              "wall_time_s": tot}
 
 
 def main(argv=None):
