@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -27,13 +28,23 @@ inline std::string show(const YAML::Node& n) {
 }
 
 // The whole text of a settings file; one that cannot be opened is a ConfigError naming it
-// ("cannot open the <what>").
+// ("cannot open the <what>"). A directory opens but reads as nothing, which would pass for an
+// empty file (all defaults); a device can read without end. Both are refused; pipes
+// (--slam-config <(...)) are read like files, up to the same size.
+constexpr std::size_t kMaxSettingsFileBytes = std::size_t{1} << 20;
 inline std::string read_text_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(path, "", "a directory, where the " + what + " was expected");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "cannot open the " + what);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text(kMaxSettingsFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ConfigError(path, "", "cannot read the " + what);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxSettingsFileBytes)
+    throw ConfigError(path, "", "larger than 1 MiB, too large for the " + what);
+  return text;
 }
 
 // Parses YAML text; a syntax error is a ConfigError naming the source and its line.

@@ -6,6 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "activeslam/node/episode.hpp"
 #include "activeslam/report/map_quality.hpp"
@@ -154,6 +158,38 @@ TEST(RbpfSlam, SettingsAreStrict) {
   expect_error("icp_skip_covariance: maybe\n", "icp_skip_covariance");
   expect_error("particles: [\n", "malformed YAML");
   EXPECT_THROW(load_rbpf_params("/nonexistent/slam.yaml"), ConfigError);
+}
+
+// What is not a settings file is refused by name, never read as an empty one (all defaults)
+// or without end; a pipe is read like a file.
+TEST(RbpfSlam, SettingsFileThatIsNoFileIsRefused) {
+  auto expect_error = [](const std::string& path, const std::string& needle) {
+    try {
+      load_rbpf_params(path);
+      FAIL() << "accepted: " << path;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  };
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("activeslam_settings_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  expect_error(dir.string(), "a directory, where the SLAM settings file was expected");
+  expect_error("/dev/zero", "larger than 1 MiB");
+  const std::string big = (dir / "big.yaml").string();
+  {
+    std::ofstream f(big);
+    for (int i = 0; i < 70000; ++i) f << "# a comment line, sixteen bytes\n";
+  }
+  expect_error(big, "larger than 1 MiB");
+  const std::string fifo = (dir / "pipe.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&fifo] { std::ofstream(fifo) << "particles: 7\n"; });
+  const RbpfParams p = load_rbpf_params(fifo);
+  writer.join();
+  EXPECT_EQ(p.particles, 7);
+  std::filesystem::remove_all(dir);
 }
 
 const std::string kTelecom =
