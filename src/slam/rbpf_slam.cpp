@@ -75,21 +75,25 @@ CObservation2DRangeScan::Ptr to_mrpt(const sensors::LaserScan& s, const Pose2& X
   return o;
 }
 
-mrpt::bayes::CParticleFilter::TParticleFilterAlgorithm algorithm_of(const std::string& a) {
+mrpt::bayes::CParticleFilter::TParticleFilterAlgorithm algorithm_of(FilterAlgorithm a) {
   using PF = mrpt::bayes::CParticleFilter;
-  if (a == "optimal") return PF::pfOptimalProposal;
-  if (a == "standard") return PF::pfStandardProposal;
-  if (a == "auxiliary") return PF::pfAuxiliaryPFOptimal;
-  throw std::invalid_argument("unknown particle filter algorithm '" + a + "'");
+  switch (a) {
+    case FilterAlgorithm::kOptimal: return PF::pfOptimalProposal;
+    case FilterAlgorithm::kStandard: return PF::pfStandardProposal;
+    case FilterAlgorithm::kAuxiliary: return PF::pfAuxiliaryPFOptimal;
+  }
+  throw std::invalid_argument("a particle filter algorithm without a name");
 }
 
-mrpt::bayes::CParticleFilter::TParticleResamplingAlgorithm resampling_of(const std::string& a) {
+mrpt::bayes::CParticleFilter::TParticleResamplingAlgorithm resampling_of(Resampling a) {
   using PF = mrpt::bayes::CParticleFilter;
-  if (a == "multinomial") return PF::prMultinomial;
-  if (a == "residual") return PF::prResidual;
-  if (a == "stratified") return PF::prStratified;
-  if (a == "systematic") return PF::prSystematic;
-  throw std::invalid_argument("unknown resampling method '" + a + "'");
+  switch (a) {
+    case Resampling::kMultinomial: return PF::prMultinomial;
+    case Resampling::kResidual: return PF::prResidual;
+    case Resampling::kStratified: return PF::prStratified;
+    case Resampling::kSystematic: return PF::prSystematic;
+  }
+  throw std::invalid_argument("a resampling method without a name");
 }
 
 Pose2 to_pose2(const mrpt::math::TPose3D& p) { return {p.x, p.y, wrap_angle(p.yaw)}; }
@@ -120,14 +124,18 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
                  "gate_min_phi_rad", "max_map_side_m", "fit_distance_m", "divergence_fit",
                  "divergence_updates"});
   p.particles = r.integer("particles", p.particles, 1, 10000);
-  p.algorithm = r.string("algorithm", p.algorithm);
-  if (p.algorithm != "optimal" && p.algorithm != "standard" && p.algorithm != "auxiliary")
-    r.fail(r.field("algorithm"), "expected optimal, standard or auxiliary", r.get("algorithm"));
-  p.resampling = r.string("resampling", p.resampling);
-  if (p.resampling != "multinomial" && p.resampling != "residual" &&
-      p.resampling != "stratified" && p.resampling != "systematic")
-    r.fail(r.field("resampling"), "expected multinomial, residual, stratified or systematic",
-           r.get("resampling"));
+  // An enum read by its table of names; an unknown name is refused with the choices.
+  const auto read_enum = [&r](const char* key, auto value, const auto& names) {
+    const std::string name = r.string(key, common::enum_name(names, value));
+    try {
+      return common::parse_enum(names, name, key);
+    } catch (const std::invalid_argument&) {
+      r.fail(r.field(key), "expected " + common::enum_choices(names), r.get(key));
+    }
+    return value;
+  };
+  p.algorithm = read_enum("algorithm", p.algorithm, kFilterAlgorithmNames);
+  p.resampling = read_enum("resampling", p.resampling, kResamplingNames);
   p.resample_ess = r.positive("resample_ess", p.resample_ess);
   p.resolution_m = r.positive("resolution_m", p.resolution_m);
   p.localize_lin_m = r.positive("localize_lin_m", p.localize_lin_m);
@@ -383,7 +391,7 @@ RbpfSlam::RbpfSlam(const RbpfParams& params, std::uint64_t seed)
     : impl_(std::make_unique<Impl>()), params_(params) {
   impl_->p = params;
   impl_->seed = seed;
-  // Fail early on names the filter would not know.
+  // Fail early on values the filter would not know (an enum cast from a number).
   (void)algorithm_of(params.algorithm);
   (void)resampling_of(params.resampling);
 }

@@ -140,7 +140,8 @@ TEST(RbpfSlam, SettingsAreStrict) {
   EXPECT_EQ(d.particles, 30);
   const RbpfParams p = parse_rbpf_params("particles: 12\nalgorithm: standard\n", "s.yaml");
   EXPECT_EQ(p.particles, 12);
-  EXPECT_EQ(p.algorithm, "standard");
+  EXPECT_EQ(p.algorithm, FilterAlgorithm::kStandard);
+  EXPECT_EQ(parse_rbpf_params("resampling: residual\n", "s.yaml").resampling, Resampling::kResidual);
   auto expect_error = [](const std::string& text, const std::string& needle) {
     try {
       parse_rbpf_params(text, "slam.yaml");
@@ -153,6 +154,8 @@ TEST(RbpfSlam, SettingsAreStrict) {
   expect_error("particle: 10\n", "unknown key 'particle' - did you mean 'particles'?");
   expect_error("particles: 0\n", "particles");
   expect_error("algorithm: magic\n", "algorithm");
+  expect_error("algorithm: magic\n", "expected optimal, standard or auxiliary");
+  expect_error("resampling: stratifed\n", "expected multinomial, residual, stratified or systematic");
   expect_error("resolution_m: .nan\n", "resolution_m");
   expect_error("resample_ess: 2\n", "resample_ess");
   expect_error("icp_skip_covariance: maybe\n", "icp_skip_covariance");

@@ -11,11 +11,31 @@
 
 namespace activeslam::slam {
 
+/// MRPT's particle filter algorithms this filter runs.
+enum class FilterAlgorithm {
+  kOptimal,    ///< pfOptimalProposal: ICP against each particle's grid
+  kStandard,   ///< pfStandardProposal: the motion model alone
+  kAuxiliary,  ///< pfAuxiliaryPFOptimal
+};
+inline constexpr common::EnumNames<FilterAlgorithm, 3> kFilterAlgorithmNames{
+    {{FilterAlgorithm::kOptimal, "optimal"},
+     {FilterAlgorithm::kStandard, "standard"},
+     {FilterAlgorithm::kAuxiliary, "auxiliary"}}};
+inline const char* to_string(FilterAlgorithm a) { return common::enum_name(kFilterAlgorithmNames, a); }
+
+enum class Resampling { kMultinomial, kResidual, kStratified, kSystematic };
+inline constexpr common::EnumNames<Resampling, 4> kResamplingNames{
+    {{Resampling::kMultinomial, "multinomial"},
+     {Resampling::kResidual, "residual"},
+     {Resampling::kStratified, "stratified"},
+     {Resampling::kSystematic, "systematic"}}};
+inline const char* to_string(Resampling r) { return common::enum_name(kResamplingNames, r); }
+
 /// Settings of the particle filter; the `slam:` YAML file (docs/slam.md documents each).
 struct RbpfParams {
   int particles = 30;                        ///< PF_options.sampleSize (MRPT's default is 1)
-  std::string algorithm = "optimal";         ///< optimal | standard | auxiliary
-  std::string resampling = "systematic";     ///< multinomial | residual | stratified | systematic
+  FilterAlgorithm algorithm = FilterAlgorithm::kOptimal;  ///< YAML: optimal | standard | auxiliary
+  Resampling resampling = Resampling::kSystematic;  ///< YAML: multinomial | residual | stratified | systematic
   double resample_ess = 0.5;                 ///< resample when ESS/N falls below this
   double resolution_m = 0.05;                ///< grid cell size
   double localize_lin_m = 0.2;               ///< filter update after this much travel ...
