@@ -403,10 +403,11 @@ def suite(root):
 def slam_vs_mrpt(root):
     """The FastSLAM harness's runs (tools/slam_vs_mrpt.sh): the scored set and the validation set."""
     out = ["## FastSLAM beside MRPT's rbpf-slam", "",
-           "`bash tools/slam_vs_mrpt.sh` (`results/slam_vs_mrpt.json`, the simulated logs of seed 1) "
+           "`bash tools/slam_vs_mrpt.sh` (`results/slam_vs_mrpt.json`, the logs simulated with seed 1) "
            "and `bash tools/slam_vs_mrpt.sh --logs DIR` on `tools/make_slam_logs.sh DIR build 2` "
-           "(`results/slam_vs_mrpt_validation.json`, seed 2, where the settings were chosen; MRPT's "
-           "two logs are in both): `activeslam_rawlog` with its defaults on every log and MRPT's "
+           "(`results/slam_vs_mrpt_validation.json`, the logs simulated with seed 2, where the "
+           "settings were chosen; MRPT's two logs are in both, so on those two the scored set is "
+           "not held out): `activeslam_rawlog` with its defaults on every log and MRPT's "
            "`rbpf-slam` with its stock ICP configuration, one after the other on the same machine "
            "(docs/slam.md), each once per seed (ours `--seed`, MRPT's `RANDOM_SEED`). ATE RMSE "
            "against the ground truth by nearest stamp, no alignment; ours is its most likely "
