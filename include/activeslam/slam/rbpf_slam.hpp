@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "activeslam/common/enum_names.hpp"
 #include "activeslam/slam/pose_estimator.hpp"
 
 namespace activeslam::slam {
