@@ -6,13 +6,14 @@
 # the executables the sanitized cli tests already run, over UDP multicast and under time limits
 # fitted to Release speed; the python ones need the binding, which is not built sanitized (an
 # uninstrumented python3 cannot load an ASan module without preloading ASan's runtime).
+# A test that runs past 20 minutes (--timeout 1200; a few set their own) is a hang: it fails.
 # Exit status: nonzero when either run has a failure or any sanitizer wrote a report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 status=0
 bash tools/build.sh
-ctest --test-dir build --output-on-failure -j 2 || status=1
+ctest --test-dir build --output-on-failure -j 2 --timeout 1200 || status=1
 
 bash tools/build.sh --sanitize
 # ASan's and LSan's reports go to files of their own, since the test scripts redirect or grep
@@ -26,7 +27,7 @@ mkdir -p "$reports"
 export ASAN_OPTIONS="halt_on_error=1:exitcode=86:log_exe_name=1:log_path=$PWD/$reports/asan:detect_leaks=1:strict_init_order=1:check_initialization_order=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:exitcode=86:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
-ctest --test-dir build-asan -L 'unit|cli' -LE slow --output-on-failure -j 2 || status=1
+ctest --test-dir build-asan -L 'unit|cli' -LE slow --output-on-failure -j 2 --timeout 1200 || status=1
 if compgen -G "$reports/*" > /dev/null; then
   echo "test.sh: sanitizer reports in $reports:" >&2
   for f in "$reports"/*; do

@@ -15,6 +15,7 @@
 #include <iomanip>
 #include <iostream>
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -75,6 +76,9 @@ std::vector<std::string> action_labels(const nav::PlannerParams& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The display probe of --view (below), in a process of its own: exit 0 when a window opens.
+  // _Exit: Qt's leftovers are not this program's leaks, and nothing else ran to flush.
+  if (argc == 2 && std::string(argv[1]) == "--probe-window") std::_Exit(report::can_open_window() ? 0 : 1);
   CLI::App cli{"activeslam_run: drive a simulated Turtlebot2 to the goal of a world"};
   std::string world_arg, out_dir, mirror_url;
   std::uint64_t seed = 1;
@@ -139,15 +143,21 @@ int main(int argc, char** argv) {
                    "xvfb-run for a virtual one)\n";
       return 2;
     }
-    // Qt aborts the process when it cannot reach the display: try in a child first.
-    const pid_t pid = fork();
-    if (pid == 0) {
-      const int devnull = open("/dev/null", O_WRONLY);
-      if (devnull >= 0) dup2(devnull, STDERR_FILENO);
-      std::_Exit(report::can_open_window() ? 0 : 1);
-    }
+    // Qt aborts the process when it cannot reach the display: try in a child first. The child
+    // is this program run afresh (kProbeWindow), not a fork: this process already has threads
+    // (OpenCV's), and a forked child can inherit a lock one of them held - the allocator's -
+    // and wait on it for ever.
+    posix_spawn_file_actions_t quiet_stderr;
+    posix_spawn_file_actions_init(&quiet_stderr);
+    posix_spawn_file_actions_addopen(&quiet_stderr, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+    char arg0[] = "activeslam_run";
+    char arg1[] = "--probe-window";
+    char* probe_argv[] = {arg0, arg1, nullptr};
+    pid_t pid = -1;
+    const int spawned = posix_spawn(&pid, "/proc/self/exe", &quiet_stderr, nullptr, probe_argv, environ);
+    posix_spawn_file_actions_destroy(&quiet_stderr);
     int status = 0;
-    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    if (spawned != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       std::cerr << "activeslam_run: --view cannot open a window on DISPLAY=" << display
                 << " (is an X server running there? xvfb-run gives a virtual one)\n";
       return 2;
