@@ -38,12 +38,14 @@ inline std::string read_text_file(const std::string& path, const std::string& wh
     throw ConfigError(path, "", "a directory, where the " + what + " was expected");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", "cannot open the " + what);
-  std::string text(kMaxSettingsFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxSettingsFileBytes)
+      throw ConfigError(path, "", "larger than 1 MiB, too large for the " + what);
+  }
   if (in.bad()) throw ConfigError(path, "", "cannot read the " + what);
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxSettingsFileBytes)
-    throw ConfigError(path, "", "larger than 1 MiB, too large for the " + what);
   return text;
 }
 

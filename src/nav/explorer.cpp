@@ -319,14 +319,12 @@ ExplorerParams parse_explorer_params(const std::string& yaml_text, const std::st
 }
 
 ExplorerParams load_explorer_params(const std::string& path, const ExplorerParams& base) {
-  // robot.yaml names this file, so its parser reads it: a device or a huge file there is
-  // refused, where reading it would exhaust memory or never end.
+  // robot.yaml names this file, so its parser reads it: anything but a regular file there is
+  // refused (read_text_file bounds the size).
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
     throw ConfigError(path, "", "not a regular file, so not an explorer settings file");
-  if (std::filesystem::is_regular_file(status) && std::filesystem::file_size(path, ec) > (1u << 20))
-    throw ConfigError(path, "", "larger than 1 MiB, so not an explorer settings file");
   return parse_explorer_params(common::read_text_file(path, "explorer settings file"), path, base);
 }
 
