@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -75,10 +76,13 @@ std::vector<std::string> action_labels(const nav::PlannerParams& p) {
 
 }  // namespace
 
+// The argument that makes this program the display probe of --view, and nothing else.
+constexpr char kProbeWindow[] = "--probe-window";
+
 int main(int argc, char** argv) {
   // The display probe of --view (below), in a process of its own: exit 0 when a window opens.
   // _Exit: Qt's leftovers are not this program's leaks, and nothing else ran to flush.
-  if (argc == 2 && std::string(argv[1]) == "--probe-window") std::_Exit(report::can_open_window() ? 0 : 1);
+  if (argc == 2 && std::string(argv[1]) == kProbeWindow) std::_Exit(report::can_open_window() ? 0 : 1);
   CLI::App cli{"activeslam_run: drive a simulated Turtlebot2 to the goal of a world"};
   std::string world_arg, out_dir, mirror_url;
   std::uint64_t seed = 1;
@@ -151,7 +155,8 @@ int main(int argc, char** argv) {
     posix_spawn_file_actions_init(&quiet_stderr);
     posix_spawn_file_actions_addopen(&quiet_stderr, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
     char arg0[] = "activeslam_run";
-    char arg1[] = "--probe-window";
+    char arg1[sizeof kProbeWindow];
+    std::memcpy(arg1, kProbeWindow, sizeof kProbeWindow);
     char* probe_argv[] = {arg0, arg1, nullptr};
     pid_t pid = -1;
     const int spawned = posix_spawn(&pid, "/proc/self/exe", &quiet_stderr, nullptr, probe_argv, environ);
