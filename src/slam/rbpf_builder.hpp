@@ -6,6 +6,8 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/slam/CMetricMapBuilderRBPF.h>
 
+#include "grid_refine.hpp"
+
 namespace activeslam::slam {
 
 // CMetricMapBuilderRBPF whose process() is MRPT 2.5.8's processActionObservation, except for
@@ -17,14 +19,19 @@ namespace activeslam::slam {
 // Two things MRPT's version does are left out because nothing here reads them: the
 // "new information" index of the best particle's match, and marking the averaged map stale
 // (inserting a scan marks it).
+// With set_refinement(iterations > 0), each particle's ICP pose is refined on its grid
+// (refine_pose_on_grid) before the sample is drawn round it: the one departure from MRPT, off
+// unless asked for.
 class RbpfBuilder : public mrpt::slam::CMetricMapBuilderRBPF {
  public:
   using CMetricMapBuilderRBPF::CMetricMapBuilderRBPF;
   void process(mrpt::obs::CActionCollection& action, mrpt::obs::CSensoryFrame& observations);
+  void set_refinement(const GridRefinement& r) { refinement_ = r; }
 
  private:
   void predict_and_update_optimal_grid(const mrpt::obs::CActionCollection& actions,
                                        const mrpt::obs::CSensoryFrame& sf);
+  GridRefinement refinement_{0};
 };
 
 }  // namespace activeslam::slam

@@ -120,7 +120,7 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
                  "motion_min_phi_rad", "min_valid_fraction", "max_step_translation_m",
                  "max_step_rotation_rad", "icp_max_iterations", "icp_threshold_dist_m",
                  "icp_threshold_ang_rad", "icp_smallest_threshold_dist_m", "icp_decimation",
-                 "icp_skip_covariance", "noise_from_scans", "gate_sigmas", "gate_min_xy_m",
+                 "icp_skip_covariance", "icp_refine_iterations", "noise_from_scans", "gate_sigmas", "gate_min_xy_m",
                  "gate_min_phi_rad", "max_map_side_m", "fit_distance_m", "divergence_fit",
                  "divergence_updates"});
   p.particles = r.integer("particles", p.particles, 1, 10000);
@@ -164,6 +164,7 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
       r.positive("icp_smallest_threshold_dist_m", p.icp_smallest_threshold_dist_m);
   p.icp_decimation = r.integer("icp_decimation", p.icp_decimation, 1, 1000);
   p.icp_skip_covariance = r.boolean("icp_skip_covariance", p.icp_skip_covariance);
+  p.icp_refine_iterations = r.integer("icp_refine_iterations", p.icp_refine_iterations, 0, 1000);
   p.noise_from_scans = r.boolean("noise_from_scans", p.noise_from_scans);
   p.gate_sigmas = r.non_negative("gate_sigmas", p.gate_sigmas);
   p.gate_min_xy_m = r.non_negative("gate_min_xy_m", p.gate_min_xy_m);
@@ -288,6 +289,7 @@ void RbpfSlam::Impl::build_filter() {
   // MRPT draws from one global generator: seed it from the run's seed.
   mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(seed, 5)));
   builder = std::make_unique<RbpfBuilder>(o);
+  builder->set_refinement({p.icp_refine_iterations, p.resolution_m, 2.0 * kPi / 180});
   // MRPT's particle filter logs every fallback to odometry on the console; keep it quiet.
   builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
   mrpt::poses::CPosePDFGaussian x0(CPose2D(X_FR0.x, X_FR0.y, X_FR0.yaw));

@@ -120,6 +120,7 @@ TEST(RbpfSlam, TheDocumentedSettingsFileIsTheDefaults) {
   EXPECT_DOUBLE_EQ(f.insert_lin_m, d.insert_lin_m);
   EXPECT_DOUBLE_EQ(f.icp_threshold_dist_m, d.icp_threshold_dist_m);
   EXPECT_EQ(f.icp_decimation, d.icp_decimation);
+  EXPECT_EQ(f.icp_refine_iterations, d.icp_refine_iterations);
   EXPECT_EQ(f.lf_decimation, d.lf_decimation);
   EXPECT_DOUBLE_EQ(f.lf_std_hit_m, d.lf_std_hit_m);
   EXPECT_DOUBLE_EQ(f.motion_xy_per_m, d.motion_xy_per_m);

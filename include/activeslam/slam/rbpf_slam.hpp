@@ -50,6 +50,10 @@ struct RbpfParams {
   double icp_smallest_threshold_dist_m = 0.1;
   int icp_decimation = 10;                   ///< correspondences: every n-th point (MRPT: 5)
   bool icp_skip_covariance = false;          ///< MRPT's finite-difference covariance
+  /// Steps refining ICP's pose on the grid's interpolated occupancy, which locates a wall
+  /// within a cell where ICP's cell centres do not (0: ICP's pose as it is). A refinement
+  /// that moves more than one cell or 2 degrees is refused.
+  int icp_refine_iterations = 10;
   // Likelihood field (Thrun) for weighting particles.
   double lf_std_hit_m = 0.05;
   double lf_max_corr_m = 0.3;
