@@ -188,6 +188,10 @@ endforeach()
 
 add_executable(activeslam_rawlog src/app/rawlog_main.cpp)
 target_link_libraries(activeslam_rawlog PRIVATE activeslam_app nlohmann_json::nlohmann_json)
+# read_rawlog_guarded's probe: activeslam_rawlog and the tests run it.
+add_executable(activeslam_rawlog_probe src/app/rawlog_probe_main.cpp)
+target_link_libraries(activeslam_rawlog_probe PRIVATE activeslam_slam_lib)
+add_dependencies(activeslam_rawlog activeslam_rawlog_probe)
 
 add_executable(activeslam_export src/app/export_main.cpp)
 target_link_libraries(activeslam_export PRIVATE activeslam_app)

@@ -58,6 +58,7 @@ target_compile_definitions(activeslam_tests PRIVATE
   ACTIVESLAM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs"
   ACTIVESLAM_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz"
   ACTIVESLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(activeslam_tests activeslam_rawlog_probe)  # read_rawlog_guarded runs it
 gtest_discover_tests(activeslam_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The command line, as a user runs it.

@@ -5,7 +5,7 @@
 // missed episode is put to the simulator as an oracle (sim::classify_miss): could any driver
 // have reached the goal? Success over the avoidable episodes is reported beside the raw rate.
 //
-// Workers are processes, not threads: MRPT's particle filter draws from MRPT's one global
+// Workers are processes (this program run again), not threads: MRPT's particle filter draws from MRPT's one global
 // random generator, which two filters in one process would share. Episode i is seeded from
 // (seed, i) alone, so the results do not depend on the number of workers, nor on --shard:
 // shards run anywhere (tools/ray_pipeline.py runs them on Ray) and --merge writes the result
@@ -13,12 +13,15 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -370,7 +373,16 @@ int main(int argc, char** argv) {
                  "explore: also end an episode once the map covers this fraction of the reachable "
                  "free area (default: when no reachable frontier is left)")
       ->check(CLI::Range(0.0, 1.0));
+  // Hidden: set only on the worker processes this program spawns (below).
+  int worker_index = -1;
+  std::string worker_dir;
+  cli.add_option("--worker", worker_index)->group("")->check(CLI::Range(0, 63));
+  cli.add_option("--worker-dir", worker_dir)->group("");
   CLI11_PARSE(cli, argc, argv);
+  if (worker_index >= 0 && (worker_dir.empty() || worker_index >= workers)) {
+    std::cerr << "activeslam_eval: --worker is for the worker processes it starts itself\n";
+    return 2;
+  }
   if (!merge_files.empty()) {
     try {
       const auto m = report::merge_shards("activeslam_eval", merge_files);
@@ -468,44 +480,57 @@ int main(int argc, char** argv) {
          for (const auto& w : worlds) a.push_back({{"name", w.name}, {"description", w.description}, {"file", w.source}});
          return a;
        }()}};
-  const fs::path tmp = fs::temp_directory_path() / ("activeslam_eval_" + std::to_string(getpid()));
-  fs::create_directories(tmp);
   // One task per (world, episode); episode i of a world has the same seed in a suite as alone.
   const int tasks = static_cast<int>(worlds.size()) * episodes;
   std::vector<int> mine;
   for (int t = 0; t < tasks; ++t)
     if (shard.contains(t)) mine.push_back(t);
   const int n_mine = static_cast<int>(mine.size());
-  std::vector<pid_t> pids;
-  for (int k = 0; k < workers; ++k) {
-    const pid_t pid = fork();
-    if (pid < 0) {
-      std::perror("activeslam_eval: fork");
+  if (worker_index >= 0) {
+    // A worker: this program run afresh by the one below with the same flags, so it has
+    // loaded and checked the same worlds; it runs every workers-th task from its index.
+    std::ofstream f(fs::path(worker_dir) / (std::to_string(worker_index) + ".jsonl"));
+    try {
+      for (int j = worker_index; j < n_mine; j += workers) {
+        const int t = mine[static_cast<size_t>(j)];
+        nlohmann::json row = run_one(worlds[static_cast<size_t>(t / episodes)], jitter, nav,
+                                     nav_options, seed, t % episodes, failures_dir, coverage_target);
+        row["task"] = t;
+        f << row.dump() << '\n' << std::flush;
+        if (worker_index == 0) std::cerr << "\r" << j + 1 << "/" << n_mine << std::flush;
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "\nactiveslam_eval: worker " << worker_index << ": " << e.what() << '\n';
       return 1;
     }
-    if (pid == 0) {
-      std::ofstream f(tmp / (std::to_string(k) + ".jsonl"));
-      try {
-        for (int j = k; j < n_mine; j += workers) {
-          const int t = mine[static_cast<size_t>(j)];
-          nlohmann::json row = run_one(worlds[static_cast<size_t>(t / episodes)], jitter, nav,
-                                       nav_options, seed, t % episodes, failures_dir, coverage_target);
-          row["task"] = t;
-          f << row.dump() << '\n' << std::flush;
-          if (k == 0) std::cerr << "\r" << j + 1 << "/" << n_mine << std::flush;
-        }
-      } catch (const std::exception& e) {
-        std::cerr << "\nactiveslam_eval: worker " << k << ": " << e.what() << '\n';
-        std::_Exit(1);
-      }
-      std::_Exit(0);
+    return f ? 0 : 1;
+  }
+  const fs::path tmp = fs::temp_directory_path() / ("activeslam_eval_" + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  // Workers are this program spawned afresh, not forks: a fork of a process that has threads
+  // (OpenCV's, MRPT's) can inherit a lock one of them held and wait on it for ever.
+  std::vector<pid_t> pids;
+  for (int k = 0; k < workers; ++k) {
+    std::vector<std::string> args(argv, argv + argc);
+    args.insert(args.end(), {"--worker", std::to_string(k), "--worker-dir", tmp.string()});
+    std::vector<char*> child_argv;
+    for (auto& a : args) child_argv.push_back(a.data());
+    child_argv.push_back(nullptr);
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, child_argv.data(), environ);
+    if (rc != 0) {
+      std::cerr << "activeslam_eval: cannot start a worker: " << std::strerror(rc) << '\n';
+      for (pid_t p : pids) waitpid(p, nullptr, 0);
+      fs::remove_all(tmp);
+      return 1;
     }
     pids.push_back(pid);
   }
   bool ok = true;
   for (pid_t p : pids) {
     int status = 0;
-    waitpid(p, &status, 0);
+    while (waitpid(p, &status, 0) < 0 && errno == EINTR) {
+    }
     ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   }
   std::cerr << '\n';

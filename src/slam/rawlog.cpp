@@ -23,6 +23,8 @@
 #include <limits>
 #include <sstream>
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -206,58 +208,75 @@ void check_ground_truth_covers(const Rawlog& log, const std::vector<std::pair<do
   }
 }
 
-Rawlog read_rawlog_guarded(const std::string& path, std::size_t headroom_bytes) {
-  std::error_code ec;
-  const auto file_bytes = std::filesystem::file_size(path, ec);
-  if (ec) return read_rawlog(path);  // missing or unreadable: the reader's own error
-  if (headroom_bytes == 0) headroom_bytes = std::max<std::size_t>(std::size_t{2} << 30, 100 * file_bytes);
+int probe_rawlog(const std::string& path, std::size_t headroom_bytes, int out_fd) {
   long pages = 0;
   if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
     if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
     std::fclose(f);
   }
   const auto limit = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + headroom_bytes;
+  const rlimit rl{limit, limit};
+  setrlimit(RLIMIT_AS, &rl);
+  int code = 0;
+  std::string msg;
+  try {
+    read_rawlog(path);
+  } catch (const ConfigError& e) {
+    code = 2;
+    const std::string what = e.what();
+    const std::size_t head = e.file().size() + 2 + (e.field().empty() ? 0 : e.field().size() + 2);
+    msg = e.file() + '\0' + e.field() + '\0' + (head <= what.size() ? what.substr(head) : what);
+  } catch (const std::bad_alloc&) {
+    code = 3;
+  } catch (const std::length_error&) {
+    code = 3;
+  } catch (const std::exception& e) {
+    code = 4;
+    msg = e.what();
+  }
+  for (std::size_t off = 0; off < msg.size();) {
+    const ssize_t n = write(out_fd, msg.data() + off, msg.size() - off);
+    if (n <= 0) break;
+    off += static_cast<std::size_t>(n);
+  }
+  return code;
+}
 
-  // The child's refusal comes back through a pipe as file, field and problem, so the parent
-  // throws the same ConfigError without reading (and allocating for) the file again.
+Rawlog read_rawlog_guarded(const std::string& path, std::size_t headroom_bytes,
+                           std::string probe_program) {
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  if (ec) return read_rawlog(path);  // missing or unreadable: the reader's own error
+  if (headroom_bytes == 0) headroom_bytes = std::max<std::size_t>(std::size_t{2} << 30, 100 * file_bytes);
+  if (probe_program.empty())
+    probe_program = (std::filesystem::read_symlink("/proc/self/exe", ec).parent_path() /
+                     kRawlogProbeProgram).string();
+  if (access(probe_program.c_str(), X_OK) != 0)
+    throw ConfigError(path, "",
+                      "cannot check it before reading: " + probe_program +
+                          ", which reads it in a process of its own, is missing (bash tools/build.sh builds it)");
+
+  // The probe is a program of its own, run afresh (not a fork: a fork of a process with
+  // threads can inherit a lock one of them held). Its refusal comes back through a pipe as
+  // file, field and problem, so this process throws the same ConfigError without reading
+  // (and allocating for) the file again.
   int fds[2];
-  if (pipe(fds) != 0) return read_rawlog(path);
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    return read_rawlog(path);
-  }
-  if (pid == 0) {
-    close(fds[0]);
-    const rlimit rl{limit, limit};
-    setrlimit(RLIMIT_AS, &rl);
-    int code = 0;
-    std::string msg;
-    try {
-      read_rawlog(path);
-    } catch (const ConfigError& e) {
-      code = 2;
-      const std::string what = e.what();
-      const std::size_t head = e.file().size() + 2 + (e.field().empty() ? 0 : e.field().size() + 2);
-      msg = e.file() + '\0' + e.field() + '\0' + (head <= what.size() ? what.substr(head) : what);
-    } catch (const std::bad_alloc&) {
-      code = 3;
-    } catch (const std::length_error&) {
-      code = 3;
-    } catch (const std::exception& e) {
-      code = 4;
-      msg = e.what();
-    }
-    for (std::size_t off = 0; off < msg.size();) {
-      const ssize_t n = write(fds[1], msg.data() + off, msg.size() - off);
-      if (n <= 0) break;
-      off += static_cast<std::size_t>(n);
-    }
-    _exit(code);
-  }
+  if (pipe2(fds, O_CLOEXEC) != 0) return read_rawlog(path);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  std::string headroom = std::to_string(headroom_bytes);
+  std::string program = probe_program, file = path;
+  char* argv[] = {program.data(), file.data(), headroom.data(), nullptr};
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
   close(fds[1]);
+  if (spawned != 0) {
+    close(fds[0]);
+    throw ConfigError(path, "", "cannot check it before reading: cannot run " + program + ": " +
+                                    std::strerror(spawned));
+  }
   std::string msg;
   char buf[4096];
   for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0 || (n < 0 && errno == EINTR);)

@@ -165,6 +165,18 @@ TEST(GuardedRawlog, ReadsWhatTheReaderReadsAndTurnsMrptCrashesAndHugeAllocations
   ASSERT_EQ(guarded.steps.size(), plain.steps.size());
   EXPECT_EQ(guarded.steps.back().scan.ranges_m, plain.steps.back().scan.ranges_m);
   EXPECT_EQ(guarded.first_utime, plain.first_utime);
+  // The probe program's verdict is the one given: a probe that fails (/bin/false) refuses a
+  // good file, and a missing probe is named.
+  for (const std::string probe : {"/bin/false", "/nonexistent/activeslam_rawlog_probe"}) {
+    try {
+      slam::read_rawlog_guarded(path, 0, probe);
+      ADD_FAILURE() << "read with the probe " << probe;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), path);
+      const std::string why = probe == "/bin/false" ? "MRPT's reader failed on it" : probe + ", which reads it";
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
 #if defined(__SANITIZE_ADDRESS__)
   // Under AddressSanitizer the child's SIGSEGV and failed allocation are ASan's to report (a
   // report file and exit 86, by design of the sanitized run), not a signal or bad_alloc the

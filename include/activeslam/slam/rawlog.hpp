@@ -31,13 +31,24 @@ struct Rawlog {
 /// truncated, holds no 2D laser scans, or is not a rawlog.
 Rawlog read_rawlog(const std::string& path);
 
-/// read_rawlog, first tried in a child process, for files from outside: MRPT's deserializers
-/// trust the counts and types a file gives, so a corrupt rawlog can make them dereference
-/// null or allocate gigabytes. The child reads with its address space limited to what it had
-/// plus `headroom_bytes` (0: 2 GiB or 100 times the file's size, the larger). A child killed
-/// by a signal or out of memory is a ConfigError naming the file; a child's ConfigError is
-/// thrown here as it was. Only a file the child read is read again here.
-Rawlog read_rawlog_guarded(const std::string& path, std::size_t headroom_bytes = 0);
+/// The program that read_rawlog_guarded runs: `activeslam_rawlog_probe FILE HEADROOM_BYTES`.
+inline constexpr const char* kRawlogProbeProgram = "activeslam_rawlog_probe";
+
+/// read_rawlog, first tried in a process of its own, for files from outside: MRPT's
+/// deserializers trust the counts and types a file gives, so a corrupt rawlog can make them
+/// dereference null or allocate gigabytes. The probe program (`probe_program`; empty: the
+/// kRawlogProbeProgram beside this executable) reads with its address space limited to what
+/// it had plus `headroom_bytes` (0: 2 GiB or 100 times the file's size, the larger). A probe
+/// killed by a signal or out of memory is a ConfigError naming the file; a probe's ConfigError
+/// is thrown here as it was. Only a file the probe read is read again here. A missing probe
+/// program is a ConfigError naming it.
+Rawlog read_rawlog_guarded(const std::string& path, std::size_t headroom_bytes = 0,
+                           std::string probe_program = "");
+
+/// The probe's work: reads `path` with the address space limited as above, writes a refusal
+/// to `out_fd` (file, field and problem, NUL-separated) and returns the probe's exit status:
+/// 0 read, 2 refused (a ConfigError), 3 out of memory, 4 another failure (its message written).
+int probe_rawlog(const std::string& path, std::size_t headroom_bytes, int out_fd);
 
 /// Reads a ground-truth file of "timestamp_s x y yaw" lines (MRPT's *.GT.txt; '#' and '%'
 /// lines are comments). Throws ConfigError naming the file and line for a missing file, a
