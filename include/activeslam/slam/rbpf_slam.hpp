@@ -52,8 +52,9 @@ struct RbpfParams {
   bool icp_skip_covariance = false;          ///< MRPT's finite-difference covariance
   /// Steps refining ICP's pose on the grid's interpolated occupancy, which locates a wall
   /// within a cell where ICP's cell centres do not (0: ICP's pose as it is). A refinement
-  /// that moves more than one cell or 2 degrees is refused.
-  int icp_refine_iterations = 10;
+  /// that moves more than one cell or 2 degrees is refused. Off here, where it would make an
+  /// update 2.3x longer (BM_SlamUpdate/30); activeslam_rawlog runs 10.
+  int icp_refine_iterations = 0;
   // Likelihood field (Thrun) for weighting particles.
   double lf_std_hit_m = 0.05;
   double lf_max_corr_m = 0.3;
