@@ -1,8 +1,6 @@
 // activeslam_rawlog_probe FILE HEADROOM_BYTES: reads an MRPT rawlog in a process of its own,
 // its address space limited, for slam::read_rawlog_guarded (which runs it and reads its exit
-// status and stdout; include/activeslam/slam/rawlog.hpp).
-#include <unistd.h>
-
+// status and the refusal it writes to descriptor 3; include/activeslam/slam/rawlog.hpp).
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -16,5 +14,6 @@ int main(int argc, char** argv) {
     std::cerr << "usage: activeslam_rawlog_probe FILE HEADROOM_BYTES (run by activeslam_rawlog)\n";
     return 64;
   }
-  return activeslam::slam::probe_rawlog(argv[1], static_cast<std::size_t>(headroom), STDOUT_FILENO);
+  return activeslam::slam::probe_rawlog(argv[1], static_cast<std::size_t>(headroom),
+                                        activeslam::slam::kRawlogProbeVerdictFd);
 }

@@ -264,7 +264,8 @@ Rawlog read_rawlog_guarded(const std::string& path, std::size_t headroom_bytes,
   if (pipe2(fds, O_CLOEXEC) != 0) return read_rawlog(path);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  // The verdict on a descriptor of its own: MRPT may print to stdout while it reads.
+  posix_spawn_file_actions_adddup2(&actions, fds[1], kRawlogProbeVerdictFd);
   std::string headroom = std::to_string(headroom_bytes);
   std::string program = probe_program, file = path;
   char* argv[] = {program.data(), file.data(), headroom.data(), nullptr};

@@ -31,8 +31,10 @@ struct Rawlog {
 /// truncated, holds no 2D laser scans, or is not a rawlog.
 Rawlog read_rawlog(const std::string& path);
 
-/// The program that read_rawlog_guarded runs: `activeslam_rawlog_probe FILE HEADROOM_BYTES`.
+/// The program that read_rawlog_guarded runs: `activeslam_rawlog_probe FILE HEADROOM_BYTES`,
+/// which writes its verdict to descriptor kRawlogProbeVerdictFd.
 inline constexpr const char* kRawlogProbeProgram = "activeslam_rawlog_probe";
+inline constexpr int kRawlogProbeVerdictFd = 3;
 
 /// read_rawlog, first tried in a process of its own, for files from outside: MRPT's
 /// deserializers trust the counts and types a file gives, so a corrupt rawlog can make them
