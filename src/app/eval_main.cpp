@@ -5,11 +5,11 @@
 // missed episode is put to the simulator as an oracle (sim::classify_miss): could any driver
 // have reached the goal? Success over the avoidable episodes is reported beside the raw rate.
 //
-// Workers are processes (this program run again), not threads: MRPT's particle filter draws from MRPT's one global
-// random generator, which two filters in one process would share. Episode i is seeded from
-// (seed, i) alone, so the results do not depend on the number of workers, nor on --shard:
-// shards run anywhere (tools/ray_pipeline.py runs them on Ray) and --merge writes the result
-// of the unsplit run from their files.
+// Workers are processes (this program run again), not threads: MRPT's particle filter draws
+// from MRPT's one global random generator, which two filters in one process would share.
+// Episode i is seeded from (seed, i) alone, so the results do not depend on the number of
+// workers, nor on --shard: shards run anywhere (tools/ray_pipeline.py runs them on Ray) and
+// --merge writes the result of the unsplit run from their files.
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
