@@ -20,8 +20,10 @@ struct NormalEquations {
   int on_grid = 0;
 };
 
-NormalEquations linearise(const COccupancyGridMap2D& g, const std::vector<float>& x_R,
-                          const std::vector<float>& y_R, const CPose2D& X_MR) {
+NormalEquations linearise(const COccupancyGridMap2D& g, const mrpt::maps::CPointsMap& points_R,
+                          const CPose2D& X_MR) {
+  const auto& x_R = points_R.getPointsBufferRef_x();
+  const auto& y_R = points_R.getPointsBufferRef_y();
   const double res = g.getResolution(), x0 = g.getXMin(), y0 = g.getYMin();
   const int nx = static_cast<int>(g.getSizeX()), ny = static_cast<int>(g.getSizeY());
   const auto& cells = g.getRawMap();
@@ -61,12 +63,11 @@ NormalEquations linearise(const COccupancyGridMap2D& g, const std::vector<float>
 
 }  // namespace
 
-CPose2D refine_pose_on_grid(const COccupancyGridMap2D& grid, const std::vector<float>& x_R,
-                            const std::vector<float>& y_R, const CPose2D& start,
-                            const GridRefinement& params) {
-  if (params.iterations <= 0 || x_R.size() != y_R.size()) return start;
+CPose2D refine_pose_on_grid(const COccupancyGridMap2D& grid, const mrpt::maps::CPointsMap& points_R,
+                            const CPose2D& start, const GridRefinement& params) {
+  if (params.iterations <= 0) return start;
   CPose2D X = start;
-  NormalEquations e = linearise(grid, x_R, y_R, X);
+  NormalEquations e = linearise(grid, points_R, X);
   if (e.on_grid < 20) return start;
   double lambda = 1e-3;
   for (int it = 0; it < params.iterations; ++it) {
@@ -77,7 +78,7 @@ CPose2D refine_pose_on_grid(const COccupancyGridMap2D& grid, const std::vector<f
     std::array<double, 3> d{};
     for (int a = 0; a < 3; ++a) d[a] = A_inv(a, 0) * e.b[0] + A_inv(a, 1) * e.b[1] + A_inv(a, 2) * e.b[2];
     const CPose2D Y(X.x() + d[0], X.y() + d[1], X.phi() + d[2]);
-    NormalEquations f = linearise(grid, x_R, y_R, Y);
+    NormalEquations f = linearise(grid, points_R, Y);
     if (f.cost < e.cost) {
       X = Y;
       e = f;

@@ -3,9 +3,8 @@
 #pragma once
 
 #include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/maps/CPointsMap.h>
 #include <mrpt/poses/CPose2D.h>
-
-#include <vector>
 
 namespace activeslam::slam {
 
@@ -15,8 +14,8 @@ struct GridRefinement {
   double max_turn_rad = 0.035;  ///< ... and one turned further than this
 };
 
-// The pose X_MR near `start` at which the scan's points (x_R[i], y_R[i], in the robot's frame)
-// fall on the most occupied cells: Levenberg-Marquardt on sum_i (1 - occupancy(X_MR * p_i))^2,
+// The pose X_MR near `start` at which the scan's points (`points_R`, in the robot's frame) fall
+// on the most occupied cells: Levenberg-Marquardt on sum_i (1 - occupancy(X_MR * p_i))^2,
 // the occupancy interpolated bilinearly between cell centres (Kohlbrecher et al. 2011, Hector
 // SLAM). ICP against a grid pairs points with cell centres, which is good to about half a cell;
 // the interpolated occupancy has a slope between cells and so locates a wall within one.
@@ -24,8 +23,7 @@ struct GridRefinement {
 // on the grid or the result moved beyond the bounds: then the scan fits a different wall
 // better than the one ICP matched, and ICP's answer stands.
 mrpt::poses::CPose2D refine_pose_on_grid(const mrpt::maps::COccupancyGridMap2D& grid,
-                                         const std::vector<float>& x_R,
-                                         const std::vector<float>& y_R,
+                                         const mrpt::maps::CPointsMap& points_R,
                                          const mrpt::poses::CPose2D& start,
                                          const GridRefinement& params);
 

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
-#include <vector>
 
 namespace activeslam::slam {
 
@@ -96,9 +95,6 @@ void RbpfBuilder::predict_and_update_optimal_grid(const mrpt::obs::CActionCollec
   local_points.insertionOptions.minDistBetweenLaserPoints = 0.02f;
   local_points.insertionOptions.isPlanarMap = true;
   sf.insertObservationsInto(local_points);
-  const auto& xs = local_points.getPointsBufferRef_x();
-  const auto& ys = local_points.getPointsBufferRef_y();
-  const std::vector<float> x_R(xs.begin(), xs.end()), y_R(ys.begin(), ys.end());
   mrpt::math::CVectorDouble rnd;
   size_t i = 0;
   for (auto it = mapPDF.m_particles.begin(); it != mapPDF.m_particles.end(); ++it, ++i) {
@@ -109,7 +105,7 @@ void RbpfBuilder::predict_and_update_optimal_grid(const mrpt::obs::CActionCollec
     mrpt::poses::CPosePDFGaussian icp_estimate;
     icp_estimate.copyFrom(
         *icp.Align(grid.get(), &local_points, CPose2D(initial_estimate), icp_info));
-    icp_estimate.mean = refine_pose_on_grid(*grid, x_R, y_R, icp_estimate.mean, refinement_);
+    icp_estimate.mean = refine_pose_on_grid(*grid, local_points, icp_estimate.mean, refinement_);
     // As in MRPT, the Gaussian is taken before a poor match would fall back to odometry, so the
     // fallback never reaches the sample (gate() in rbpf_slam.cpp holds such particles).
     mrpt::poses::CPose3DPDFGaussian final_gauss(icp_estimate);

@@ -2,6 +2,7 @@
 // same correspondences, and the same particles after every filter update.
 #include "../../src/slam/grid_matching.hpp"
 #include "../../src/slam/rbpf_builder.hpp"
+#include "room.hpp"
 
 #include <gtest/gtest.h>
 
@@ -126,7 +127,7 @@ TEST(GridMatching, LeavesAllCorrespondencesToMrpt) {
   expect_same_matching(g, pts, CPose2D(0.1, 0.2, 0.3), p, "all correspondences");
 }
 
-// A scan of a 4 x 3 m room with a pillar, from pose (x, y, yaw), by ray casting.
+// A scan of the room (room.hpp), from pose (x, y, yaw), by ray casting.
 mrpt::obs::CObservation2DRangeScan::Ptr room_scan(double x, double y, double yaw) {
   auto o = mrpt::obs::CObservation2DRangeScan::Create();
   const int n = 180;
@@ -135,15 +136,7 @@ mrpt::obs::CObservation2DRangeScan::Ptr room_scan(double x, double y, double yaw
   o->maxRange = 8.f;
   for (int i = 0; i < n; ++i) {
     const double a = yaw - o->aperture / 2 + o->aperture * i / (n - 1);
-    const double dx = std::cos(a), dy = std::sin(a);
-    double r = 1e9;
-    if (dx > 1e-9) r = std::min(r, (4.0 - x) / dx);
-    if (dx < -1e-9) r = std::min(r, -x / dx);
-    if (dy > 1e-9) r = std::min(r, (3.0 - y) / dy);
-    if (dy < -1e-9) r = std::min(r, -y / dy);
-    // The pillar: a disc of radius 0.2 m at (2.8, 1.0).
-    const double px = x - 2.8, py = y - 1.0, b = px * dx + py * dy, c = px * px + py * py - 0.04;
-    if (b * b - c > 0 && -b - std::sqrt(b * b - c) > 0) r = std::min(r, -b - std::sqrt(b * b - c));
+    const double r = activeslam::test::room_range(x, y, a);
     o->setScanRange(i, static_cast<float>(r + 0.01 * std::sin(7.0 * i)));
     o->setScanRangeValidity(i, true);
   }

@@ -1,6 +1,7 @@
 // Refining a scan's pose on an occupancy grid (src/slam/grid_refine.hpp): it finds the pose
 // ICP's cell centres cannot, and never goes further than its bounds.
 #include "../../src/slam/grid_refine.hpp"
+#include "room.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,10 +22,10 @@ using mrpt::poses::CPose2D;
 
 namespace {
 
-// A 360-degree scan of a 4 x 3 m room with a pillar of radius 0.2 m at (2.8, 1.0), taken from
-// X_MR, with 1 cm of range noise: beam i at yaw -pi + 2 pi i / n. MRPT lays the beams out one
-// way for its grid insertion (aperture / n apart) and another for its points (aperture / (n - 1)
-// apart), so the scan is given to each its own way (as rbpf_slam.cpp's Layout does).
+// A 360-degree scan of the room (room.hpp), taken from X_MR, with 1 cm of range noise: beam i
+// at yaw -pi + 2 pi i / n. MRPT lays the beams out one way for its grid insertion (aperture / n
+// apart) and another for its points (aperture / (n - 1) apart), so the scan is given to each
+// its own way (as rbpf_slam.cpp's Layout does).
 enum class For { kGrid, kPoints };
 mrpt::obs::CObservation2DRangeScan scan_of_room(const CPose2D& X_MR, std::mt19937& rng, For use) {
   std::normal_distribution<double> noise(0.0, 0.01);
@@ -42,14 +43,7 @@ mrpt::obs::CObservation2DRangeScan scan_of_room(const CPose2D& X_MR, std::mt1993
   }
   for (int i = 0; i < n; ++i) {
     const double a = X_MR.phi() - M_PI + step * i;
-    const double dx = std::cos(a), dy = std::sin(a), x = X_MR.x(), y = X_MR.y();
-    double r = 1e9;
-    if (dx > 1e-9) r = std::min(r, (4.0 - x) / dx);
-    if (dx < -1e-9) r = std::min(r, -x / dx);
-    if (dy > 1e-9) r = std::min(r, (3.0 - y) / dy);
-    if (dy < -1e-9) r = std::min(r, -y / dy);
-    const double px = x - 2.8, py = y - 1.0, b = px * dx + py * dy, c = px * px + py * py - 0.04;
-    if (b * b - c > 0 && -b - std::sqrt(b * b - c) > 0) r = std::min(r, -b - std::sqrt(b * b - c));
+    const double r = activeslam::test::room_range(X_MR.x(), X_MR.y(), a);
     o.setScanRange(i, static_cast<float>(r + noise(rng)));
     o.setScanRangeValidity(i, true);
   }
@@ -59,7 +53,6 @@ mrpt::obs::CObservation2DRangeScan scan_of_room(const CPose2D& X_MR, std::mt1993
 struct Fixture {
   COccupancyGridMap2D grid{-1.f, 5.f, -1.f, 4.f, 0.05f};
   mrpt::maps::CSimplePointsMap pts;
-  std::vector<float> x_R, y_R;
   CPose2D truth{1.43, 1.37, 0.31};
 
   Fixture() {
@@ -70,8 +63,6 @@ struct Fixture {
       for (int k = 0; k < 3; ++k) grid.insertObservation(scan_of_room(X, rng, For::kGrid), mrpt::poses::CPose3D(X));
     pts.insertionOptions.minDistBetweenLaserPoints = 0.02f;
     pts.insertObservation(scan_of_room(truth, rng, For::kPoints));
-    x_R.assign(pts.getPointsBufferRef_x().begin(), pts.getPointsBufferRef_x().end());
-    y_R.assign(pts.getPointsBufferRef_y().begin(), pts.getPointsBufferRef_y().end());
   }
 };
 
@@ -93,13 +84,13 @@ TEST(GridRefinement, FindsThePoseWithinACell) {
     const double a = k * M_PI / 4, d = 0.015 + 0.01 * (k % 3) / 2;
     const CPose2D start(f.truth.x() + d * std::cos(a), f.truth.y() + d * std::sin(a),
                         f.truth.phi() + (k % 2 ? 1 : -1) * 0.01);
-    const CPose2D X = refine_pose_on_grid(f.grid, f.x_R, f.y_R, start, GridRefinement{});
+    const CPose2D X = refine_pose_on_grid(f.grid, f.pts, start, GridRefinement{});
     EXPECT_LT(shift(X, f.truth), 0.007) << "start " << k;
     EXPECT_LT(turn(X, f.truth), 0.009) << "start " << k;
 
     mrpt::slam::CICP::TReturnInfo info;
     const CPose2D I = icp.Align(&f.grid, &f.pts, start, info)->getMeanVal();
-    const CPose2D R = refine_pose_on_grid(f.grid, f.x_R, f.y_R, I, GridRefinement{});
+    const CPose2D R = refine_pose_on_grid(f.grid, f.pts, I, GridRefinement{});
     EXPECT_LT(shift(R, f.truth), 0.007) << "start " << k << ", after ICP";
     EXPECT_LT(shift(R, f.truth), shift(I, f.truth) / 3) << "start " << k << ", after ICP";
     EXPECT_LT(turn(R, f.truth), 0.009) << "start " << k << ", after ICP";
@@ -111,7 +102,7 @@ TEST(GridRefinement, NoIterationsLeaveTheStart) {
   const CPose2D start(f.truth.x() + 0.02, f.truth.y(), f.truth.phi());
   GridRefinement none;
   none.iterations = 0;
-  const CPose2D X = refine_pose_on_grid(f.grid, f.x_R, f.y_R, start, none);
+  const CPose2D X = refine_pose_on_grid(f.grid, f.pts, start, none);
   EXPECT_EQ(X.x(), start.x());
   EXPECT_EQ(X.y(), start.y());
   EXPECT_EQ(X.phi(), start.phi());
@@ -125,7 +116,7 @@ TEST(GridRefinement, NeverMovesBeyondItsBounds) {
   for (int k = 0; k < 50; ++k) {
     const CPose2D start(f.truth.x() + u(rng), f.truth.y() + u(rng), f.truth.phi() + v(rng));
     const GridRefinement p;
-    const CPose2D X = refine_pose_on_grid(f.grid, f.x_R, f.y_R, start, p);
+    const CPose2D X = refine_pose_on_grid(f.grid, f.pts, start, p);
     EXPECT_LE(shift(X, start), p.max_shift_m) << "start " << k;
     EXPECT_LE(turn(X, start), p.max_turn_rad) << "start " << k;
     moved += shift(X, start) > 0.0;
@@ -136,7 +127,7 @@ TEST(GridRefinement, NeverMovesBeyondItsBounds) {
 TEST(GridRefinement, APoseOffTheGridIsLeftAlone) {
   const Fixture f;
   const CPose2D start(40.0, 40.0, 0.0);
-  const CPose2D X = refine_pose_on_grid(f.grid, f.x_R, f.y_R, start, GridRefinement{});
+  const CPose2D X = refine_pose_on_grid(f.grid, f.pts, start, GridRefinement{});
   EXPECT_EQ(X.x(), start.x());
   EXPECT_EQ(X.y(), start.y());
 }
