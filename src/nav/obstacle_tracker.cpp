@@ -14,17 +14,31 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Cluster {
   std::vector<Vec2> points_M;
+  std::vector<int> beams;
   Vec2 centre_M;
+  bool structure = false;
 };
+
+// Whether a point ends within one cell of a cell at least `pct` occupied.
+bool on_occupied(const slam::OccupancyGrid& map, const Vec2& q_M, int pct) {
+  const int ix = static_cast<int>(std::floor((q_M.x - map.origin_x_m) / map.resolution_m));
+  const int iy = static_cast<int>(std::floor((q_M.y - map.origin_y_m) / map.resolution_m));
+  for (int y = std::max(0, iy - 1); y <= std::min(map.height - 1, iy + 1); ++y)
+    for (int x = std::max(0, ix - 1); x <= std::min(map.width - 1, ix + 1); ++x)
+      if (map.at(x, y) >= pct) return true;
+  return false;
+}
 
 }  // namespace
 
 ObstacleTracker::ObstacleTracker(const ObstacleTrackerParams& p) : p_(p) {
   if (!(p.range_max_m > 0 && p.segment_gap_m > 0 && p.max_width_m > 0 && p.min_points >= 1 &&
         p.gate_m > 0 && p.window_s > 0 && p.min_span_s > 0 && p.min_span_s <= p.window_s &&
-        p.lost_s > 0 && p.moving_speed_mps >= 0))
+        p.lost_s > 0 && p.moving_speed_mps >= 0 && p.structure_occupied_pct > 50 &&
+        p.structure_occupied_pct <= 100 && p.structure_fraction > 0 && p.structure_fraction <= 1))
     throw std::invalid_argument("ObstacleTrackerParams: distances and times must be > 0, "
-                                "min_points >= 1, min_span_s <= window_s");
+                                "min_points >= 1, min_span_s <= window_s, "
+                                "structure_occupied_pct in (50, 100], structure_fraction in (0, 1]");
 }
 
 void ObstacleTracker::reset() {
@@ -35,7 +49,8 @@ void ObstacleTracker::reset() {
 }
 
 const std::vector<TrackedObstacle>& ObstacleTracker::update(const sensors::LaserScan& scan,
-                                                            const Pose2& X_RL, const Pose2& X_MR) {
+                                                            const Pose2& X_RL, const Pose2& X_MR,
+                                                            const slam::OccupancyGrid* map) {
   const double t = scan.utime * 1e-6;
   // A clock that runs backwards is a new episode (or a replayed log): start over.
   if (t < now_s_) reset();
@@ -104,11 +119,17 @@ const std::vector<TrackedObstacle>& ObstacleTracker::update(const sensors::Laser
     if (!far_beside(first, static_cast<long>(first) - 1) || !far_beside(last, static_cast<long>(last) + 1))
       continue;
     Cluster c;
-    for (size_t k = 0; k < count; ++k) c.points_M.push_back(X_MR.transform(pt[(first + k) % n]));
+    for (size_t k = 0; k < count; ++k) {
+      c.points_M.push_back(X_MR.transform(pt[(first + k) % n]));
+      c.beams.push_back(static_cast<int>((first + k) % n));
+    }
+    size_t on_map = 0;
     for (const auto& q : c.points_M) {
       c.centre_M.x += q.x / count;
       c.centre_M.y += q.y / count;
+      if (map && on_occupied(*map, q, p_.structure_occupied_pct)) ++on_map;
     }
+    c.structure = map && on_map >= p_.structure_fraction * count;
     clusters.push_back(std::move(c));
   }
 
@@ -152,9 +173,15 @@ const std::vector<TrackedObstacle>& ObstacleTracker::update(const sensors::Laser
                            (clusters[c].centre_M.y - h.front().second.y) / span};
     tr.centre_M = clusters[c].centre_M;
     tr.points_M = std::move(clusters[c].points_M);
-    tr.moving = std::hypot(tr.velocity_M_mps.x, tr.velocity_M_mps.y) >= p_.moving_speed_mps;
+    tr.beams = std::move(clusters[c].beams);
+    tr.structure = clusters[c].structure;
+    tr.has_velocity = span >= p_.min_span_s - 1e-9;
+    tr.moving = !tr.structure && std::hypot(tr.velocity_M_mps.x, tr.velocity_M_mps.y) >= p_.moving_speed_mps;
+    tr.has_moved = tr.has_moved || tr.moving;
     last_seen_s_[k] = t;
   }
+  for (size_t k = 0; k < tracks_.size(); ++k)
+    if (last_seen_s_[k] != t) tracks_[k].beams.clear();
   for (size_t k = tracks_.size(); k-- > 0;)
     if (t - last_seen_s_[k] > p_.lost_s) {
       tracks_.erase(tracks_.begin() + static_cast<long>(k));
@@ -162,6 +189,16 @@ const std::vector<TrackedObstacle>& ObstacleTracker::update(const sensors::Laser
       last_seen_s_.erase(last_seen_s_.begin() + static_cast<long>(k));
     }
   return tracks_;
+}
+
+sensors::LaserScan ObstacleTracker::without_movers(const sensors::LaserScan& scan) const {
+  sensors::LaserScan out = scan;
+  for (const auto& tr : tracks_)
+    if (!tr.structure && (tr.has_moved || !tr.has_velocity))
+      for (int b : tr.beams)
+        if (b >= 0 && static_cast<size_t>(b) < out.ranges_m.size())
+          out.ranges_m[static_cast<size_t>(b)] = std::numeric_limits<float>::quiet_NaN();
+  return out;
 }
 
 std::vector<Vec2> ObstacleTracker::predicted_points(const std::vector<double>& times_s) const {

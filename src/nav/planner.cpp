@@ -93,7 +93,7 @@ std::vector<Vec2> still_points_M(const std::vector<Vec2>& pts_R, const Pose2& X_
 Decision ClassicalPlanner::decide(const PlanInput& in) {
   const Vec2 here{in.X_MR.x, in.X_MR.y};
   const std::vector<Vec2> pts_R = sensors::scan_points(in.scan, in.X_RL, 3.0);
-  if (p_.track_moving) tracker_.update(in.scan, in.X_RL, in.X_MR);
+  if (p_.track_moving) tracker_.update(in.scan, in.X_RL, in.X_MR, in.map);
   if (in.map) {
     const std::vector<Vec2> pts_M = to_map(pts_R, in.X_MR);
     if (path_.empty() || ++since_plan_ >= 5 || path_blocked(path_, pts_M, here, 1.5, 0.25)) {
@@ -157,7 +157,7 @@ Decision HybridPlanner::decide(const PlanInput& in) {
   // The avoidance network's frames stay current whichever mode drives.
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<float>& obs = builder_.push(in.scan, in.X_RL, in.X_MR, in.goal_M, in.X_OR);
-  tracker_.update(in.scan, in.X_RL, in.X_MR);
+  tracker_.update(in.scan, in.X_RL, in.X_MR, in.map);
   double ahead = std::numeric_limits<double>::infinity();
   for (const auto& q : pts_R)
     if (std::abs(std::atan2(q.y, q.x)) < p_.avoid_half_angle_rad) ahead = std::min(ahead, std::hypot(q.x, q.y));

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -103,6 +104,88 @@ TEST(ObstacleTracker, WallSeenBetweenTwoObstaclesIsNotAnObject) {
   for (const auto& t : tracks) EXPECT_NEAR(std::hypot(t.centre_M.x, t.centre_M.y), 1.0, 0.01);
 }
 
+// A post 1 m away whose returns slide round the robot by 3 beams per scan (0.26 m/s at 1 m),
+// as a door's jamb slides while the robot turns past it. Scans are 0.2 s apart.
+std::vector<bool> moving_after(const slam::OccupancyGrid* map, int occupied_pct) {
+  ObstacleTracker tracker;
+  std::vector<bool> moving;
+  for (int k = 0; k < 8; ++k) {
+    auto s = ring_scan(std::numeric_limits<double>::infinity(), 200'000 * k);
+    for (int i = 100 + 3 * k; i < 108 + 3 * k; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;
+    slam::OccupancyGrid m;
+    if (map) {
+      m = *map;
+      std::replace(m.cells.begin(), m.cells.end(), std::int8_t{100}, static_cast<std::int8_t>(occupied_pct));
+    }
+    const auto& tracks = tracker.update(s, {}, {}, map ? &m : nullptr);
+    moving.push_back(tracks.size() == 1 && tracks.front().moving);
+  }
+  return moving;
+}
+
+// 5 cm cells round the robot, the 1 m circle occupied from beam `first` to beam `last`.
+slam::OccupancyGrid arc_map(int first, int last) {
+  slam::OccupancyGrid map;
+  map.width = map.height = 60;
+  map.origin_x_m = map.origin_y_m = -1.5;
+  map.cells.assign(3600, 0);
+  for (int i = first; i <= last; ++i) {
+    const double a = -kPi + i * 2 * kPi / 360;
+    const int ix = static_cast<int>(std::floor((std::cos(a) + 1.5) / 0.05));
+    const int iy = static_cast<int>(std::floor((std::sin(a) + 1.5) / 0.05));
+    map.cells[static_cast<size_t>(iy * 60 + ix)] = 100;
+  }
+  return map;
+}
+
+TEST(ObstacleTracker, AClusterOnTheMapsOccupiedCellsNeverMoves) {
+  const slam::OccupancyGrid map = arc_map(95, 140);
+  // Without the map the sliding post reads as walking once min_span_s has passed ...
+  const auto alone = moving_after(nullptr, 100);
+  EXPECT_TRUE(alone.back());
+  // ... with it, never; a map whose cells there are only weakly occupied (one glimpse of a
+  // passer-by) leaves it walking.
+  for (bool m : moving_after(&map, 100)) EXPECT_FALSE(m);
+  EXPECT_TRUE(moving_after(&map, 70).back());
+  // Off the occupied cells (the wall the map holds is elsewhere), it walks as before.
+  const slam::OccupancyGrid elsewhere = arc_map(200, 245);
+  EXPECT_EQ(moving_after(&elsewhere, 100), alone);
+}
+
+// Which of a scan's beams a map of what stays put is built from: a walker's are withheld
+// from its first sight on, and after it stops; a post's only while it is younger than
+// min_span_s; a wall's end never.
+TEST(ObstacleTracker, WithholdsTheBeamsOfWhatMayWalk) {
+  auto withheld = [](const sensors::LaserScan& in, const sensors::LaserScan& out) {
+    std::vector<int> b;
+    for (size_t i = 0; i < in.ranges_m.size(); ++i)
+      if (std::isnan(out.ranges_m[i]) && !std::isnan(in.ranges_m[i])) b.push_back(static_cast<int>(i));
+    return b;
+  };
+  auto beams = [](int first, int count) {
+    std::vector<int> b;
+    for (int i = first; i < first + count; ++i) b.push_back(i);
+    return b;
+  };
+  const slam::OccupancyGrid wall = arc_map(290, 300);
+  ObstacleTracker tracker;
+  for (int k = 0; k < 12; ++k) {
+    auto s = ring_scan(std::numeric_limits<double>::infinity(), 200'000 * k);
+    const int walker = k < 8 ? 100 + 3 * k : 100 + 3 * 7;  // walks for 1.4 s, then stands
+    for (int i = walker; i < walker + 8; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;
+    for (int i = 200; i < 208; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;  // a post
+    for (int i = 292; i < 298; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;  // on the map
+    tracker.update(s, {}, {}, &wall);
+    const std::vector<int> w = withheld(s, tracker.without_movers(s));
+    std::vector<int> expected = beams(walker, 8);
+    if (k < 3) {  // younger than min_span_s: the post may yet walk
+      const auto post = beams(200, 8);
+      expected.insert(expected.end(), post.begin(), post.end());
+    }
+    EXPECT_EQ(w, expected) << "scan " << k;
+  }
+}
+
 TEST(ObstacleTracker, BadBeamsBreakClustersAndABackwardClockStartsOver) {
   auto s = ring_scan(std::numeric_limits<double>::infinity(), 1'000'000);
   for (int i = 100; i < 110; ++i) s.ranges_m[static_cast<size_t>(i)] = 1.0f;
@@ -120,6 +203,9 @@ TEST(ObstacleTracker, BadBeamsBreakClustersAndABackwardClockStartsOver) {
   ObstacleTrackerParams bad;
   bad.min_span_s = 2 * bad.window_s;
   EXPECT_THROW(ObstacleTracker{bad}, std::invalid_argument);
+  ObstacleTrackerParams weak;
+  weak.structure_occupied_pct = 50;  // unknown-looking cells would count as walls
+  EXPECT_THROW(ObstacleTracker{weak}, std::invalid_argument);
 }
 
 }  // namespace

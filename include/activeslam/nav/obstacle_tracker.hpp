@@ -11,6 +11,7 @@
 
 #include "activeslam/common/pose2.hpp"
 #include "activeslam/sensors/lidar.hpp"
+#include "activeslam/slam/occupancy_grid.hpp"
 
 namespace activeslam::nav {
 
@@ -25,6 +26,11 @@ struct ObstacleTrackerParams {
   double min_span_s = 0.6;          ///< a younger track has no velocity yet
   double lost_s = 0.6;              ///< a track unseen this long is dropped
   double moving_speed_mps = 0.15;   ///< slower tracks count as static (pose noise, viewpoint)
+  /// With a map: a cluster whose returns mostly (structure_fraction) end within one cell of a
+  /// cell at least structure_occupied_pct occupied is part of what the map holds (a door's
+  /// jamb, a wall's end), whose outline slides as the viewpoint changes; it never moves.
+  int structure_occupied_pct = 80;
+  double structure_fraction = 0.5;
 };
 
 struct TrackedObstacle {
@@ -32,7 +38,11 @@ struct TrackedObstacle {
   Vec2 centre_M;                ///< mean of the latest cluster's returns, map frame
   Vec2 velocity_M_mps;          ///< zero while the track spans less than min_span_s
   std::vector<Vec2> points_M;   ///< the latest cluster's returns
+  std::vector<int> beams;       ///< their beams in the latest scan (empty when it missed the track)
   bool moving = false;          ///< speed at least moving_speed_mps
+  bool has_moved = false;       ///< moving at some update of its life (a person who stopped)
+  bool has_velocity = false;    ///< spans min_span_s: its velocity is measured
+  bool structure = false;       ///< its latest cluster lies on the map's occupied cells
 };
 
 class ObstacleTracker {
@@ -40,10 +50,19 @@ class ObstacleTracker {
   explicit ObstacleTracker(const ObstacleTrackerParams& p = {});
 
   /// One scan, taken at scan.utime with the robot at X_MR. Scans must come in time order.
+  /// `map` (optional, in the frame of X_MR): clusters on its well-established occupied cells
+  /// are static structure.
   const std::vector<TrackedObstacle>& update(const sensors::LaserScan& scan, const Pose2& X_RL,
-                                             const Pose2& X_MR);
+                                             const Pose2& X_MR,
+                                             const slam::OccupancyGrid* map = nullptr);
   void reset();
   const std::vector<TrackedObstacle>& tracks() const { return tracks_; }
+
+  /// `scan` (the one of the latest update) with the beams of every track seen in it that may
+  /// walk made NaN (no return known): what a map of what stays put should be built from.
+  /// A track may walk unless it lies on the map's structure, or it has been watched for
+  /// min_span_s and never moved.
+  sensors::LaserScan without_movers(const sensors::LaserScan& scan) const;
 
   /// The returns of every moving track, carried along its velocity to each of `times_s`
   /// from the latest scan: where it will be if it keeps walking.
