@@ -146,7 +146,7 @@ activeslam_module(report DEPS bus sim slam common
   PUBLIC_EXTERNAL nlohmann_json::nlohmann_json
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
 activeslam_module(node DEPS report bus nav sim slam sensors common
-  SOURCES src/node/sim_node.cpp src/node/nav_node.cpp src/node/episode.cpp src/node/robot_config.cpp
+  SOURCES src/node/sim_node.cpp src/node/nav_node.cpp src/node/mover_filter.cpp src/node/episode.cpp src/node/robot_config.cpp
           src/node/robot_controller.cpp
           src/node/soak.cpp
   PUBLIC_EXTERNAL nlohmann_json::nlohmann_json

@@ -168,10 +168,25 @@ EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed
   const auto planner = nav::make_planner(params.planner);
   const auto est_ptr = make_estimator(params);
   est_ptr->initialize(world.robot.start);
+  // As SlamNode does it: the scans without what may walk, the tracker on the map as MAP
+  // would carry it (map_rate_hz of sensor time).
+  const bool without_movers = params.slam_without_movers && estimator == slam::EstimatorKind::kRbpf;
+  MoverFilter movers(params.X_RL);
+  movers.restart(world.robot.start);
+  std::int64_t last_map_utime = -1;
   std::vector<slam::PoseEstimate> estimates;
   Recorder rec(sim, seed);
   while (!sim.last_result().done()) {
-    const slam::PoseEstimate est = est_ptr->update(sim.scan(), sim.odometry());
+    const sensors::OdometryReading& odom = sim.odometry();
+    const slam::PoseEstimate est =
+        est_ptr->update(without_movers ? movers.filter(sim.scan(), odom) : sim.scan(), odom);
+    movers.estimated(est.X_MR, odom);
+    if (without_movers && params.map_rate_hz > 0 &&
+        (last_map_utime < 0 || odom.utime - last_map_utime >= 1e6 / params.map_rate_hz))
+      if (auto grid = est_ptr->map()) {
+        movers.set_map(std::move(*grid));
+        last_map_utime = odom.utime;
+      }
     estimates.push_back(est);
     const nav::Decision d =
         planner->decide({sim.scan(), params.X_RL, est.X_MR, world.goal.position});

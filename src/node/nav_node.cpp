@@ -38,7 +38,7 @@ std::unique_ptr<slam::PoseEstimator> make_estimator(const NavParams& p) {
 // --- SLAM --------------------------------------------------------------------------------
 
 SlamNode::SlamNode(bus::Bus& bus, const NavParams& params)
-    : bus_(bus), params_(params), estimator_(make_estimator(params)) {
+    : bus_(bus), params_(params), estimator_(make_estimator(params)), movers_(params.X_RL) {
   bus_.subscribe<activeslam::pose_estimate_t>(
       params_.channels.initial_pose, [this](const activeslam::pose_estimate_t& m) {
         // Latched: repeats carry the same utime and change nothing.
@@ -49,10 +49,12 @@ SlamNode::SlamNode(bus::Bus& bus, const NavParams& params)
         }
         initial_pose_utime_ = m.utime;
         estimator_->initialize(bus::pose_of(m));
+        movers_.restart(bus::pose_of(m));
       });
   bus_.subscribe<activeslam::laser_scan_t>(params_.channels.scan, [this](const activeslam::laser_scan_t& m) {
     if (!estimator_->initialized() && params_.default_start) {
       estimator_->initialize(*params_.default_start);
+      movers_.restart(*params_.default_start);
       initial_pose_utime_ = m.utime;  // a later INITIAL_POSE is a re-start, as any other
     }
     scan_ = m;
@@ -83,7 +85,11 @@ void SlamNode::maybe_tick() {
     std::cerr << params_.log_prefix << ": SCAN/ODOM time went back "
               << (last_pose_msg_->utime - utime) * 1e-6 << " s: a restarted driver; carrying on\n";
   }
-  const slam::PoseEstimate est = estimator_->update(bus::from_lcm(*scan_), *odom_);
+  const bool without_movers =
+      params_.slam_without_movers && params_.estimator == slam::EstimatorKind::kRbpf;
+  const sensors::LaserScan scan = bus::from_lcm(*scan_);
+  const slam::PoseEstimate est = estimator_->update(without_movers ? movers_.filter(scan, *odom_) : scan, *odom_);
+  movers_.estimated(est.X_MR, *odom_);
   if (params_.after_slam_update) params_.after_slam_update();
   estimates_.push_back(est);
   last_pose_msg_ = bus::make_pose(utime, est.X_MR, est.covariance, est.num_particles,
@@ -109,6 +115,7 @@ void SlamNode::maybe_tick() {
     if (auto grid = estimator_->map()) {
       bus_.publish(params_.channels.map, bus::to_lcm(*grid, utime));
       last_map_utime_ = utime;
+      if (without_movers) movers_.set_map(std::move(*grid));
     }
   }
 }

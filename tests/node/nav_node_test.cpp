@@ -325,5 +325,55 @@ TEST(SlamNode, AnnouncesADivergenceOnEvent) {
   EXPECT_NE(events[0].detail.find("fitted the map"), std::string::npos) << events[0].detail;
 }
 
+// The paper's walker crosses in front of a robot that turns on the spot (a scan goes into the
+// maps every 0.35 rad turned). Each MAP is searched for occupied cells on the walker's line,
+// where nothing stands: with the movers' returns withheld from the filter there are few.
+TEST(SlamNode, KeepsAWalkingPersonOutOfTheMap) {
+  const sim::WorldSpec w = sim::load_world_file(sim::resolve_world_path("dynamic"));
+  const size_t person = 2;
+  ASSERT_EQ(w.obstacles[person].type, sim::ObstacleType::kPerson);
+  auto cells_on_person = [&](bool without_movers, std::uint64_t* mover_beams) {
+    bus::Bus b(bus::kInProcessUrl);
+    NavParams p;
+    p.X_RL = w.lidar.X_RL;
+    p.slam_without_movers = without_movers;
+    SlamNode slam(b, p);
+    sim::Simulator sim(w, 3);
+    const double line_x = w.obstacles[person].path.front().x;
+    const double line_y0 = w.obstacles[person].path.front().y, line_y1 = w.obstacles[person].path.back().y;
+    int on_person = 0;
+    b.subscribe<activeslam::occupancy_grid_t>(ch::kMap, [&](const activeslam::occupancy_grid_t& m) {
+      int before = on_person;
+      for (int y = 0; y < m.height; ++y)
+        for (int x = 0; x < m.width; ++x) {
+          const Vec2 c{m.origin_x_m + (x + 0.5) * m.resolution_m, m.origin_y_m + (y + 0.5) * m.resolution_m};
+          on_person += m.cells[static_cast<size_t>(y * m.width + x)] >= 65 && std::abs(c.x - line_x) < 0.35 &&
+                       c.y > line_y0 && c.y < line_y1;
+        }
+      if (std::getenv("DBGT")) { const auto& X = sim.ground_truth().obstacles[person].X_WO; std::fprintf(stderr, "map t=%.1f cells=%d person=(%.2f,%.2f) robot yaw=%.0f\n", m.utime*1e-6, on_person-before, X.x, X.y, sim.ground_truth().X_WR.yaw*57.3); }
+    });
+    b.publish(ch::kInitialPose, bus::make_pose(0, w.robot.start, {}, 0, 0));
+    for (int k = 0; k < 150; ++k) {
+      sensors::LaserScan s = sim.scan();
+      s.utime = k * 200000;
+      sensors::OdometryReading o = sim.odometry();
+      o.utime = s.utime;
+      b.publish(ch::kScan, bus::to_lcm(s, w.dt_s));
+      b.publish(ch::kOdom, bus::to_lcm(o));
+      b.handle_pending();
+      sim.step({0.0, 0.3});
+    }
+    *mover_beams = slam.mover_beams();
+    return on_person;
+  };
+  std::uint64_t beams_kept = 0, beams_withheld = 0;
+  const int kept = cells_on_person(false, &beams_kept);
+  const int withheld = cells_on_person(true, &beams_withheld);
+  EXPECT_EQ(beams_kept, 0u);
+  EXPECT_GT(beams_withheld, 300u);
+  EXPECT_GT(kept, 20);
+  EXPECT_LT(withheld, kept / 5) << "kept " << kept << " beams " << beams_withheld;
+}
+
 }  // namespace
 }  // namespace activeslam::node

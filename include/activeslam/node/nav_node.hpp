@@ -18,6 +18,7 @@
 #include "activeslam/bus/channels.hpp"
 #include "activeslam/bus/staleness.hpp"
 #include "activeslam/nav/planner.hpp"
+#include "activeslam/node/mover_filter.hpp"
 #include "activeslam/sensors/depth_net.hpp"
 #include "activeslam/slam/dead_reckoning.hpp"
 #include "activeslam/slam/rbpf_slam.hpp"
@@ -50,6 +51,8 @@ struct NavParams {
   /// the pseudo-scan the planner steers on, and the pseudo-scan's settings.
   std::string depth_model = "fcrn_depth";
   sensors::PseudoScanParams pseudo_scan;
+  /// rbpf: the filter is given each scan without the returns of what may walk (MoverFilter).
+  bool slam_without_movers = true;
   /// Test hook: called after every filter update (activeslam_robot's --test-slam-delay-ms
   /// slows SLAM with it to show the control loop does not wait for it).
   std::function<void()> after_slam_update;
@@ -70,6 +73,8 @@ class SlamNode {
   std::uint64_t out_of_order() const { return out_of_order_; }
   /// Times SCAN/ODOM time went back so far that the drivers were taken as restarted.
   std::uint64_t clock_restarts() const { return clock_restarts_; }
+  /// Beams withheld from the filter because they fell on a moving track.
+  std::uint64_t mover_beams() const { return movers_.withheld_beams(); }
 
  private:
   void maybe_tick();
@@ -85,6 +90,7 @@ class SlamNode {
   bool slam_diverged_ = false;  // as last announced on EVENT
   std::int64_t last_map_utime_ = -1;
   std::uint64_t initial_poses_ignored_ = 0;
+  MoverFilter movers_;
 };
 
 class PlannerNode {
