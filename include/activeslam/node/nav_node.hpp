@@ -73,7 +73,7 @@ class SlamNode {
   std::uint64_t out_of_order() const { return out_of_order_; }
   /// Times SCAN/ODOM time went back so far that the drivers were taken as restarted.
   std::uint64_t clock_restarts() const { return clock_restarts_; }
-  /// Beams withheld from the filter because they fell on a moving track.
+  /// Beams withheld from the filter because they fell on a track that may walk (MoverFilter).
   std::uint64_t mover_beams() const { return movers_.withheld_beams(); }
 
  private:
