@@ -65,6 +65,11 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
   Twist escape = best;
   double escape_clear = -std::numeric_limits<double>::infinity();
   double escape_score = -std::numeric_limits<double>::infinity();
+  const double start_distance = std::hypot(target.x, target.y);
+  const bool wait = p.wait_for_movers && p.allow_stop && !moving.points_R.empty();
+  Twist best_stop{0.0, 0.0}, best_progress{0.0, 0.0};
+  double best_stop_score = -std::numeric_limits<double>::infinity();
+  double best_progress_score = -std::numeric_limits<double>::infinity();
   for (int iv = p.allow_stop ? 0 : 1; iv <= p.speed_samples; ++iv) {
     const double v = p.max_speed_mps * iv / p.speed_samples;
     const double horizon = p.min_arc_m > 0 && v > 0 ? std::max(p.horizon_s, p.min_arc_m / v) : p.horizon_s;
@@ -111,9 +116,22 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
                            p.clearance_weight * std::min(1.0, clearance - p.robot_radius_m) +
                            p.speed_weight * v / p.max_speed_mps;
       if (score > best_score) best_score = score, best = {v, w};
+      if (wait) {
+        const double progress = start_distance - std::hypot(target.x - x, target.y - y);
+        if (v == 0.0 && score > best_stop_score) best_stop_score = score, best_stop = {v, w};
+        if (v > 0.0 && progress >= p.wait_min_progress * v * horizon && score > best_progress_score)
+          best_progress_score = score, best_progress = {v, w};
+      }
     }
   }
   if (best_score == -std::numeric_limits<double>::infinity() && !moving.points_R.empty()) return escape;
+  // With people about, an arc that gains little on the target is wandering (round and round
+  // a door a person walks through): the best of the arcs that do gain, or waiting where it
+  // stands (or turning there), whichever scores higher, lets them pass.
+  if (wait && best.v_mps > 0.0 && best_progress_score < best_score) {
+    if (best_stop_score > best_progress_score) return best_stop;
+    if (best_progress_score > -std::numeric_limits<double>::infinity()) return best_progress;
+  }
   return best;
 }
 

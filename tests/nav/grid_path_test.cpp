@@ -145,6 +145,47 @@ TEST(Dwa, ChecksArcsAgainstMoversAndNeverEscapesIntoAWall) {
   EXPECT_GT(clearance, p.robot_radius_m + p.safety_m) << t.v_mps << " " << t.omega_radps;
 }
 
+// How much nearer the target the end of the arc (v, w) driven for horizon_s lies.
+double arc_progress_m(const DwaParams& p, const Twist& c, const Vec2& target) {
+  double x = 0, y = 0, th = 0;
+  const int steps = static_cast<int>(std::lround(p.horizon_s / p.sim_dt_s));
+  for (int k = 0; k < steps; ++k) {
+    x += c.v_mps * p.sim_dt_s * std::cos(th + 0.5 * c.omega_radps * p.sim_dt_s);
+    y += c.v_mps * p.sim_dt_s * std::sin(th + 0.5 * c.omega_radps * p.sim_dt_s);
+    th += c.omega_radps * p.sim_dt_s;
+  }
+  return std::hypot(target.x, target.y) - std::hypot(target.x - x, target.y - y);
+}
+
+// A person 1.1 m ahead, a little to the right, walks off to the left and toward the robot;
+// the target is 3 m away, 29 degrees left. The plain DWA's best arc curls right, away from
+// the target; waiting for movers takes an arc that gains at least a quarter of its length.
+TEST(Dwa, WaitsForAPersonRatherThanWanderOff) {
+  DwaParams p;
+  p.allow_stop = true;
+  const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
+  MovingObstacles person;
+  for (int k = 1; k <= n; ++k) {
+    const double cx = 1.1 - 0.3 * k * p.sim_dt_s, cy = -0.4 + 0.3 * k * p.sim_dt_s;
+    person.points_R.push_back({{cx, cy}, {cx + 0.07, cy + 0.18}, {cx + 0.07, cy - 0.18}});
+  }
+  const Vec2 target{3.0 * std::cos(0.5), 3.0 * std::sin(0.5)};
+  const Twist wander = dwa_command({}, target, p, person);
+  p.wait_for_movers = true;
+  const Twist wait = dwa_command({}, target, p, person);
+  ASSERT_GT(wander.v_mps, 0.0);
+  EXPECT_LT(arc_progress_m(p, wander, target), p.wait_min_progress * wander.v_mps * p.horizon_s);
+  EXPECT_TRUE(wait.v_mps == 0.0 ||
+              arc_progress_m(p, wait, target) >= p.wait_min_progress * wait.v_mps * p.horizon_s)
+      << "drove at " << wait.v_mps << " m/s, turning " << wait.omega_radps;
+  // Nobody about: the same command as without the rule.
+  p.wait_for_movers = false;
+  const Twist alone = dwa_command({}, target, p);
+  p.wait_for_movers = true;
+  EXPECT_EQ(dwa_command({}, target, p).v_mps, alone.v_mps);
+  EXPECT_EQ(dwa_command({}, target, p).omega_radps, alone.omega_radps);
+}
+
 TEST(Dwa, StepsAsideForAPersonWalkingDownTheCorridorAtIt) {
   DwaParams p;
   p.allow_stop = true;

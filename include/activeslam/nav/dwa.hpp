@@ -27,6 +27,11 @@ struct DwaParams {
   /// Also sample v = 0: turning in place and waiting, for a person crossing ahead or a dead
   /// end. Scored like any arc, so it drives only when no moving arc scores higher.
   bool allow_stop = false;
+  /// With allow_stop and moving obstacles about: an arc whose end is not at least
+  /// wait_min_progress x its length nearer the target than the robot is wanders, and the
+  /// best safe stop (or turn in place) beats it unless a safe arc that does gain scores higher.
+  bool wait_for_movers = false;
+  double wait_min_progress = 0.25;
   /// An arc closer than radius + this to where a moving obstacle will be is refused: a
   /// person's predicted position is less sure than a wall's.
   double moving_safety_m = 0.25;

@@ -102,6 +102,7 @@ struct ClassicalParams {
   DwaParams dwa = [] {
     DwaParams d;
     d.allow_stop = true;
+    d.wait_for_movers = true;
     return d;
   }();
   bool track_moving = true;        ///< false: every return is treated as standing still
