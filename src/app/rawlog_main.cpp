@@ -14,6 +14,7 @@
 
 #include "activeslam/bus/ros_import.hpp"
 #include "activeslam/node/mover_filter.hpp"
+#include "activeslam/node/nav_node.hpp"
 #include "activeslam/report/metrics.hpp"
 #include "activeslam/report/outputs.hpp"
 #include "activeslam/slam/rawlog.hpp"
@@ -115,11 +116,10 @@ int main(int argc, char** argv) {
   slam::RbpfSlam slam(params, seed);
   slam.initialize(X_MR_start);
   // A bag is given to the filter as activeslam_run and activeslam_robot give it their scans:
-  // without what may walk, tracked on the map as MAP carries it (once a second).
+  // without what may walk, tracked on the map as MAP carries it.
   const bool without_movers = !bag_path.empty();
   node::MoverFilter movers(params.X_RL);
   movers.restart(X_MR_start);
-  std::int64_t last_map_utime = -1;
   std::vector<std::int64_t> utime;
   std::vector<Pose2> odom;
   for (const auto& st : log.steps) {
@@ -128,11 +128,7 @@ int main(int argc, char** argv) {
       if (r > max_range_m) r = std::numeric_limits<float>::infinity();
     if (without_movers) scan = movers.filter(scan, st.odom);
     movers.estimated(slam.update(scan, st.odom).X_MR, st.odom);
-    if (without_movers && (last_map_utime < 0 || st.odom.utime - last_map_utime >= 1000000))
-      if (auto grid = slam.map()) {
-        movers.set_map(std::move(*grid));
-        last_map_utime = st.odom.utime;
-      }
+    if (without_movers) movers.refresh_map(slam, st.odom.utime, node::NavParams{}.map_rate_hz);
     utime.push_back(st.odom.utime);
     // A bag's odometry frame starts wherever the driver began; drawn from the start pose,
     // the odometry trajectory shares the map frame with SLAM's and the ground truth.

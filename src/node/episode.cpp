@@ -173,7 +173,6 @@ EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed
   const bool without_movers = params.slam_without_movers && estimator == slam::EstimatorKind::kRbpf;
   MoverFilter movers(params.X_RL);
   movers.restart(world.robot.start);
-  std::int64_t last_map_utime = -1;
   std::vector<slam::PoseEstimate> estimates;
   Recorder rec(sim, seed);
   while (!sim.last_result().done()) {
@@ -181,12 +180,7 @@ EpisodeRecord run_direct_episode(const sim::WorldSpec& world, std::uint64_t seed
     const slam::PoseEstimate est =
         est_ptr->update(without_movers ? movers.filter(sim.scan(), odom) : sim.scan(), odom);
     movers.estimated(est.X_MR, odom);
-    if (without_movers && params.map_rate_hz > 0 &&
-        (last_map_utime < 0 || odom.utime - last_map_utime >= 1e6 / params.map_rate_hz))
-      if (auto grid = est_ptr->map()) {
-        movers.set_map(std::move(*grid));
-        last_map_utime = odom.utime;
-      }
+    if (without_movers) movers.refresh_map(*est_ptr, odom.utime, params.map_rate_hz);
     estimates.push_back(est);
     const nav::Decision d =
         planner->decide({sim.scan(), params.X_RL, est.X_MR, world.goal.position});

@@ -9,6 +9,7 @@ void MoverFilter::restart(const Pose2& X_MR) {
   map_.reset();
   X_MR_ = X_MR;
   X_OR_.reset();
+  map_utime_ = -1;
 }
 
 sensors::LaserScan MoverFilter::filter(const sensors::LaserScan& scan, const sensors::OdometryReading& odom) {
@@ -23,6 +24,14 @@ sensors::LaserScan MoverFilter::filter(const sensors::LaserScan& scan, const sen
 void MoverFilter::estimated(const Pose2& X_MR, const sensors::OdometryReading& odom) {
   X_MR_ = X_MR;
   X_OR_ = odom.X_OR;
+}
+
+void MoverFilter::refresh_map(const slam::PoseEstimator& estimator, std::int64_t utime, double map_rate_hz) {
+  if (map_rate_hz <= 0 || (map_utime_ >= 0 && utime - map_utime_ < 1e6 / map_rate_hz)) return;
+  if (auto grid = estimator.map()) {
+    map_ = std::move(*grid);
+    map_utime_ = utime;
+  }
 }
 
 }  // namespace activeslam::node

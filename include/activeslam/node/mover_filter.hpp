@@ -13,6 +13,7 @@
 #include "activeslam/sensors/lidar.hpp"
 #include "activeslam/sensors/odometry.hpp"
 #include "activeslam/slam/occupancy_grid.hpp"
+#include "activeslam/slam/pose_estimator.hpp"
 
 namespace activeslam::node {
 
@@ -29,6 +30,9 @@ class MoverFilter {
   void estimated(const Pose2& X_MR, const sensors::OdometryReading& odom);
   /// The filter's map as last published (structure the tracker never takes for a walker).
   void set_map(slam::OccupancyGrid map) { map_ = std::move(map); }
+  /// Where no MAP is published: the estimator's map taken at map_rate_hz of sensor time, as
+  /// SlamNode's MAP would carry it, after the update of the step at `utime`.
+  void refresh_map(const slam::PoseEstimator& estimator, std::int64_t utime, double map_rate_hz);
   /// Beams withheld so far.
   std::uint64_t withheld_beams() const { return withheld_beams_; }
 
@@ -38,6 +42,7 @@ class MoverFilter {
   std::optional<slam::OccupancyGrid> map_;
   Pose2 X_MR_;                 // the latest estimate (or the start) ...
   std::optional<Pose2> X_OR_;  // ... and the odometry then
+  std::int64_t map_utime_ = -1;  // refresh_map's latest map
   std::uint64_t withheld_beams_ = 0;
 };
 
