@@ -31,6 +31,40 @@ double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles&
   return nearest;
 }
 
+// With moving obstacles every arc may be refused (a person walking at the robot): then each
+// arc, up to the escape's limits, is driven only as far as what stays put allows and held
+// there, and the one that keeps farthest from the movers over moving_horizon_s drives: a
+// sidestep to the corridor's wall and a wait there, never into the wall, and never a freeze
+// in the person's path because every way out ends at a wall within the horizon.
+Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaParams& p,
+                     const MovingObstacles& moving) {
+  const double v_max = p.escape_max_speed_mps > 0 ? p.escape_max_speed_mps : p.max_speed_mps;
+  const double w_max = p.escape_max_yaw_rate_radps > 0 ? p.escape_max_yaw_rate_radps : p.max_yaw_rate_radps;
+  Twist escape{0.0, target.y >= 0 ? w_max : -w_max};
+  double escape_clear = -std::numeric_limits<double>::infinity();
+  double escape_score = -std::numeric_limits<double>::infinity();
+  for (int iv = p.allow_stop ? 0 : 1; iv <= p.speed_samples; ++iv) {
+    const double v = v_max * iv / p.speed_samples;
+    const double horizon = p.min_arc_m > 0 && v > 0 ? std::max(p.horizon_s, p.min_arc_m / v) : p.horizon_s;
+    const int steps = std::max(1, static_cast<int>(std::lround(horizon / p.sim_dt_s)));
+    for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
+      const double w = -w_max + 2 * w_max * iw / std::max(1, p.yaw_rate_samples - 1);
+      const double clear = held_mover_clearance(obs, moving, p, v, w, steps);
+      // The arc's heading at its end, as the main search scores it.
+      double x = 0, y = 0, th = 0;
+      for (int k = 0; k < steps; ++k) {
+        x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
+        y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
+        th += w * p.sim_dt_s;
+      }
+      const double s = 1.0 - std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th)) / kPi;
+      if (clear > escape_clear + 1e-9 || (clear > escape_clear - 1e-9 && s > escape_score))
+        escape_clear = clear, escape_score = s, escape = {v, w};
+    }
+  }
+  return escape;
+}
+
 }  // namespace
 
 // hypot, twenty times dearer than a squared distance, is taken only of the points within a
@@ -57,14 +91,6 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
   Twist best{0.0, target.y >= 0 ? p.max_yaw_rate_radps : -p.max_yaw_rate_radps};
   double best_score = -std::numeric_limits<double>::infinity();
   const double moving_extra = p.moving_safety_m - p.safety_m;
-  // With moving obstacles every arc may be refused (a person walking at the robot): then
-  // each arc is driven only as far as what stays put allows and held there, and the one
-  // that keeps farthest from the movers over moving_horizon_s drives: a sidestep to the
-  // corridor's wall and a wait there, never into the wall, and never a freeze in the
-  // person's path because every way out ends at a wall within the horizon.
-  Twist escape = best;
-  double escape_clear = -std::numeric_limits<double>::infinity();
-  double escape_score = -std::numeric_limits<double>::infinity();
   const double start_distance = std::hypot(target.x, target.y);
   const bool wait = p.wait_for_movers && p.allow_stop && !moving.points_R.empty();
   Twist best_stop{0.0, 0.0}, best_progress{0.0, 0.0};
@@ -103,15 +129,7 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
         }
       }
       const double heading_error = std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th));
-      if (clearance <= p.robot_radius_m + p.safety_m) {
-        if (!moving.points_R.empty()) {
-          const double clear = held_mover_clearance(obs, moving, p, v, w, steps);
-          const double s = 1.0 - heading_error / kPi;
-          if (clear > escape_clear + 1e-9 || (clear > escape_clear - 1e-9 && s > escape_score))
-            escape_clear = clear, escape_score = s, escape = {v, w};
-        }
-        continue;
-      }
+      if (clearance <= p.robot_radius_m + p.safety_m) continue;
       const double score = p.heading_weight * (1.0 - heading_error / kPi) +
                            p.clearance_weight * std::min(1.0, clearance - p.robot_radius_m) +
                            p.speed_weight * v / p.max_speed_mps;
@@ -124,7 +142,8 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
       }
     }
   }
-  if (best_score == -std::numeric_limits<double>::infinity() && !moving.points_R.empty()) return escape;
+  if (best_score == -std::numeric_limits<double>::infinity() && !moving.points_R.empty())
+    return escape_command(obs, target, p, moving);
   // With people about, an arc that gains little on the target is wandering (round and round
   // a door a person walks through): the best of the arcs that do gain, or waiting where it
   // stands (or turning there), whichever scores higher, lets them pass.

@@ -228,5 +228,51 @@ TEST(Dwa, StepsAsideForAPersonWalkingDownTheCorridorAtIt) {
   EXPECT_GT(nearest, p.robot_radius_m) << "the robot waited in the person's path";
 }
 
+
+// A person who does not react comes up from behind at 0.7 m/s, nearly on the robot's line in a
+// 2.4 m corridor, 0.31 m behind it, disc to disc. At the cruising 0.4 m/s and 1 rad/s no arc
+// gets the robot out of the way in time; at the escape's limits (the base's 0.7 m/s, 1.5 rad/s)
+// the sidestep clears it.
+double overtaken_nearest_m(const DwaParams& p) {
+  const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
+  std::vector<Vec2> walls;
+  for (double x = -3.0; x <= 10.0; x += 0.05) walls.push_back({x, 1.2}), walls.push_back({x, -1.2});
+  const auto person = [](double t_s) { return Vec2{-0.74 + 0.7 * t_s, -0.06}; };
+  double x = 0, y = 0, th = 0, nearest = 1e9;
+  for (int step = 0; step < 20; ++step) {
+    const double t_s = step * 0.2;
+    const Pose2 X_RW = Pose2{x, y, th}.inverse();
+    std::vector<Vec2> walls_R;
+    for (const auto& w : walls) walls_R.push_back(X_RW.transform(w));
+    MovingObstacles moving;
+    for (int k = 1; k <= n; ++k) {
+      moving.points_R.emplace_back();
+      const Vec2 c = person(t_s + k * p.sim_dt_s);
+      for (double a = -1.2; a <= 1.21; a += 0.4)  // the arc of its disc that faces the robot
+        moving.points_R.back().push_back(X_RW.transform(Vec2{c.x + 0.25 * std::cos(a), c.y + 0.25 * std::sin(a)}));
+    }
+    const Twist c = dwa_command(walls_R, X_RW.transform(Vec2{10.0, 0.0}), p, moving);
+    for (int k = 0; k < 2; ++k) {
+      x += c.v_mps * p.sim_dt_s * std::cos(th + 0.5 * c.omega_radps * p.sim_dt_s);
+      y += c.v_mps * p.sim_dt_s * std::sin(th + 0.5 * c.omega_radps * p.sim_dt_s);
+      th += c.omega_radps * p.sim_dt_s;
+      const Vec2 q = person(t_s + (k + 1) * p.sim_dt_s);
+      nearest = std::min(nearest, std::hypot(q.x - x, q.y - y) - 0.25);
+    }
+    EXPECT_LT(std::abs(y), 1.2 - p.robot_radius_m) << "into the wall at step " << step;
+  }
+  return nearest;
+}
+
+TEST(Dwa, HurriesOutOfTheWayOfAFasterPersonFromBehind) {
+  DwaParams p;
+  p.allow_stop = true;
+  p.wait_for_movers = true;
+  EXPECT_LT(overtaken_nearest_m(p), p.robot_radius_m) << "the cruising limits were enough";
+  p.escape_max_speed_mps = 0.7;
+  p.escape_max_yaw_rate_radps = 1.5;
+  EXPECT_GT(overtaken_nearest_m(p), p.robot_radius_m + 0.05);
+}
+
 }  // namespace
 }  // namespace activeslam::nav

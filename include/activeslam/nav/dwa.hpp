@@ -43,6 +43,11 @@ struct DwaParams {
   /// least this long (a control period and a margin): it is driven that long before the
   /// next decision, and then stopped short of the wall it leads to.
   double escape_commit_s = 0.4;
+  /// The escape's arcs are sampled up to these (0: max_speed_mps, max_yaw_rate_radps): a
+  /// person faster than the robot's cruising speed, coming from behind or across, is got out
+  /// of the way of only at more than that speed.
+  double escape_max_speed_mps = 0.0;
+  double escape_max_yaw_rate_radps = 0.0;
   double heading_weight = 1.0;
   double clearance_weight = 0.5;   ///< per metre of clearance, counted up to 1 m
   double speed_weight = 0.4;

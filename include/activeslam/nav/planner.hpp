@@ -103,6 +103,8 @@ struct ClassicalParams {
     DwaParams d;
     d.allow_stop = true;
     d.wait_for_movers = true;
+    d.escape_max_speed_mps = 0.7;  // the Kobuki's top speed
+    d.escape_max_yaw_rate_radps = 1.5;
     return d;
   }();
   bool track_moving = true;        ///< false: every return is treated as standing still
