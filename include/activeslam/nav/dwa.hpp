@@ -43,9 +43,9 @@ struct DwaParams {
   /// least this long (a control period and a margin): it is driven that long before the
   /// next decision, and then stopped short of the wall it leads to.
   double escape_commit_s = 0.4;
-  /// The escape's arcs are sampled up to these (0: max_speed_mps, max_yaw_rate_radps): a
-  /// person faster than the robot's cruising speed, coming from behind or across, is got out
-  /// of the way of only at more than that speed.
+  /// The escape's arcs are sampled up to these (0: max_speed_mps, max_yaw_rate_radps): the
+  /// robot gets out of the way of a person faster than its cruising speed, close behind it or
+  /// crossing, only by moving faster than it cruises.
   double escape_max_speed_mps = 0.0;
   double escape_max_yaw_rate_radps = 0.0;
   double heading_weight = 1.0;
