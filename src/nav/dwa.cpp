@@ -8,6 +8,21 @@ namespace activeslam::nav {
 
 namespace {
 
+// How long an arc at speed v is rolled out for, and in how many steps of sim_dt_s.
+double arc_horizon_s(const DwaParams& p, double v) {
+  return p.min_arc_m > 0 && v > 0 ? std::max(p.horizon_s, p.min_arc_m / v) : p.horizon_s;
+}
+int arc_steps(const DwaParams& p, double horizon_s) {
+  return std::max(1, static_cast<int>(std::lround(horizon_s / p.sim_dt_s)));
+}
+
+// One step of sim_dt_s along the arc (v, w), by its midpoint heading.
+void advance_on_arc(const DwaParams& p, double v, double w, double& x, double& y, double& th) {
+  x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
+  y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
+  th += w * p.sim_dt_s;
+}
+
 // The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
 // `steps` steps, stops short of the first step that would bring it within robot radius +
 // safety of what stays put, and holds its place from then on. -infinity when a moving arc
@@ -45,18 +60,13 @@ Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const Dwa
   double escape_score = -std::numeric_limits<double>::infinity();
   for (int iv = p.allow_stop ? 0 : 1; iv <= p.speed_samples; ++iv) {
     const double v = v_max * iv / p.speed_samples;
-    const double horizon = p.min_arc_m > 0 && v > 0 ? std::max(p.horizon_s, p.min_arc_m / v) : p.horizon_s;
-    const int steps = std::max(1, static_cast<int>(std::lround(horizon / p.sim_dt_s)));
+    const int steps = arc_steps(p, arc_horizon_s(p, v));
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double w = -w_max + 2 * w_max * iw / std::max(1, p.yaw_rate_samples - 1);
       const double clear = held_mover_clearance(obs, moving, p, v, w, steps);
       // The arc's heading at its end, as the main search scores it.
       double x = 0, y = 0, th = 0;
-      for (int k = 0; k < steps; ++k) {
-        x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
-        y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
-        th += w * p.sim_dt_s;
-      }
+      for (int k = 0; k < steps; ++k) advance_on_arc(p, v, w, x, y, th);
       const double s = 1.0 - std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th)) / kPi;
       if (clear > escape_clear + 1e-9 || (clear > escape_clear - 1e-9 && s > escape_score))
         escape_clear = clear, escape_score = s, escape = {v, w};
@@ -98,8 +108,8 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
   double best_progress_score = -std::numeric_limits<double>::infinity();
   for (int iv = p.allow_stop ? 0 : 1; iv <= p.speed_samples; ++iv) {
     const double v = p.max_speed_mps * iv / p.speed_samples;
-    const double horizon = p.min_arc_m > 0 && v > 0 ? std::max(p.horizon_s, p.min_arc_m / v) : p.horizon_s;
-    const int steps = std::max(1, static_cast<int>(std::lround(horizon / p.sim_dt_s)));
+    const double horizon = arc_horizon_s(p, v);
+    const int steps = arc_steps(p, horizon);
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double w = -p.max_yaw_rate_radps +
                        2 * p.max_yaw_rate_radps * iw / std::max(1, p.yaw_rate_samples - 1);
@@ -107,9 +117,7 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
       double still_clearance = clearance;
       int k = 0;
       for (; k < steps && clearance > p.robot_radius_m + p.safety_m; ++k) {
-        x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
-        y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
-        th += w * p.sim_dt_s;
+        advance_on_arc(p, v, w, x, y, th);
         still_clearance = std::min(still_clearance, nearest_distance_m(obs, x, y));
         clearance = std::min(clearance, still_clearance);
         if (!moving.points_R.empty()) {

@@ -228,7 +228,6 @@ TEST(Dwa, StepsAsideForAPersonWalkingDownTheCorridorAtIt) {
   EXPECT_GT(nearest, p.robot_radius_m) << "the robot waited in the person's path";
 }
 
-
 // A person who does not react comes up from behind at 0.7 m/s, nearly on the robot's line in a
 // 2.4 m corridor, 0.31 m behind it, disc to disc. At the cruising 0.4 m/s and 1 rad/s no arc
 // gets the robot out of the way in time; at the escape's limits (the base's 0.7 m/s, 1.5 rad/s)
