@@ -294,14 +294,24 @@ int report_results(const nlohmann::json& header, const std::vector<nlohmann::jso
     std::cout << "| world | mode | episodes | success | success (avoidable) | collision static | "
                  "collision person | timeout | unavoidable | SPL | time s | path m | ATE m |\n"
               << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // Random worlds are too many for a row each: the table has one per layout, the json every world.
+  const bool random = header.contains("random") && !header["random"].is_null();
   nlohmann::json per_world = nlohmann::json::array();
   std::vector<const nlohmann::json*> all;
+  std::vector<std::pair<std::string, std::vector<const nlohmann::json*>>> groups;
   for (size_t w = 0; w < worlds.size(); ++w) {
     std::vector<const nlohmann::json*> mine;
     for (int i = 0; i < episodes; ++i) mine.push_back(&rows[w * static_cast<size_t>(episodes) + i]);
     all.insert(all.end(), mine.begin(), mine.end());
     nlohmann::json j = summary(mine);
-    row_out(worlds[w]["name"], j);
+    if (random) {
+      const std::string g = worlds[w]["group"];
+      auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& p) { return p.first == g; });
+      if (it == groups.end()) it = groups.insert(groups.end(), {g, {}});
+      it->second.insert(it->second.end(), mine.begin(), mine.end());
+    } else {
+      row_out(worlds[w]["name"], j);
+    }
     j["world"] = worlds[w]["name"];
     j["description"] = worlds[w]["description"];
     j["file"] = worlds[w]["file"];
@@ -309,8 +319,17 @@ int report_results(const nlohmann::json& header, const std::vector<nlohmann::jso
     for (const auto* r : mine) j["per_episode"].push_back(*r);
     per_world.push_back(std::move(j));
   }
+  nlohmann::json per_group = nlohmann::json::array();
+  for (const auto& [g, rs] : groups) {
+    nlohmann::json s = summary(rs);
+    const int n = static_cast<int>(rs.size()) / episodes;
+    row_out(std::to_string(n) + " random " + g + " world" + (n == 1 ? "" : "s"), s);
+    s["layout"] = g;
+    s["worlds"] = n;
+    per_group.push_back(std::move(s));
+  }
   const nlohmann::json overall = summary(all);
-  if (suite) row_out("all " + std::to_string(worlds.size()) + " worlds", overall);
+  if (suite) row_out("all " + std::to_string(worlds.size()) + (random ? " random" : "") + " worlds", overall);
   if (out_dir.empty()) return 0;
   fs::create_directories(out_dir);
   nlohmann::json j = settings;
@@ -319,6 +338,10 @@ int report_results(const nlohmann::json& header, const std::vector<nlohmann::jso
     j["suite"] = header["suite_dir"];
     j["episodes_per_world"] = episodes;
     j["overall"] = overall;
+    if (random) {
+      j["random"] = header["random"];
+      j["layouts"] = per_group;
+    }
     j["worlds"] = per_world;
     file = fs::path(out_dir) / "suite.json";
   } else {
@@ -345,10 +368,27 @@ int main(int argc, char** argv) {
   sim::JitterParams jitter;
   node::NavParams nav;
   app::NavOptions nav_options;
+  int random_worlds = 0;
+  std::uint64_t random_seed_base = 1ULL << 62;
+  sim::RandomWorldParams random_params;
+  random_params.layout = sim::WorldLayout::kMix;
   auto* world_opt = cli.add_option("--world", world_args, "world file, or a name in worlds/ (repeatable)");
   auto* suite_opt = cli.add_option("--suite", suite_dir, "every *.yaml in this directory (e.g. worlds/benchmark)")
       ->excludes(world_opt);
-  cli.add_option("--episodes", episodes, "episodes per world")->capture_default_str()->check(CLI::Range(1, 100000));
+  auto* random_opt =
+      cli.add_option("--random", random_worlds,
+                     "N random worlds of the generator (--layout; world seeds from --random-seed-base "
+                     "on), as activeslam_worldgen writes them, not jittered; one episode each "
+                     "unless --episodes")
+          ->check(CLI::Range(1, 100000))->excludes(world_opt)->excludes(suite_opt);
+  cli.add_option("--random-seed-base", random_seed_base,
+                 "first random world's seed: the held-out test worlds start at 2^62, validation at "
+                 "2^61, training stays below")
+      ->capture_default_str()->needs(random_opt);
+  app::add_enum_option(cli, "--layout", random_params.layout, sim::kWorldLayoutNames, "random worlds' layout")
+      ->needs(random_opt);
+  auto* episodes_opt =
+      cli.add_option("--episodes", episodes, "episodes per world")->capture_default_str()->check(CLI::Range(1, 100000));
   cli.add_option("--seed", seed, "seeds the jitter and every episode")->capture_default_str();
   cli.add_option("--workers", workers, "worker processes")->capture_default_str()->check(CLI::Range(1, 64));
   cli.add_option("--jitter-m", jitter.obstacle_m, "obstacle jitter per axis, m")->capture_default_str();
@@ -366,7 +406,7 @@ int main(int argc, char** argv) {
   cli.add_option("--merge", merge_files,
                  "run nothing: merge the shard files of one run (every K of N) into the result "
                  "of the unsplit run")
-      ->excludes(world_opt)->excludes(suite_opt)->excludes(shard_opt);
+      ->excludes(world_opt)->excludes(suite_opt)->excludes(shard_opt)->excludes(random_opt);
   nav_options.add_to(cli, nav, /*with_seed=*/false);
   double coverage_target = 0.0;
   cli.add_option("--coverage-target", coverage_target,
@@ -419,12 +459,29 @@ int main(int argc, char** argv) {
     }
     std::sort(world_args.begin(), world_args.end());
   }
-  if (world_args.empty()) {
-    std::cerr << "activeslam_eval: give --world (one or more) or --suite DIR\n";
+  if (world_args.empty() && random_worlds == 0) {
+    std::cerr << "activeslam_eval: give --world (one or more), --suite DIR or --random N\n";
     return 2;
   }
-  const bool suite = world_args.size() > 1 || !suite_dir.empty();
+  const bool suite = world_args.size() > 1 || !suite_dir.empty() || random_worlds > 0;
   std::vector<sim::WorldSpec> worlds;
+  std::vector<std::string> layouts;  // the generator's layout of each random world
+  if (random_worlds > 0) {
+    if (episodes_opt->count() == 0) episodes = 1;
+    jitter = {0.0, 0.0, 0.0};
+    for (int i = 0; i < random_worlds; ++i) {
+      const std::uint64_t s = random_seed_base + static_cast<std::uint64_t>(i);
+      try {
+        worlds.push_back(sim::generate_random_world(random_params, s));
+      } catch (const std::exception& e) {
+        std::cerr << "activeslam_eval: --random: " << e.what() << '\n';
+        return 2;
+      }
+      worlds.back().source = "activeslam_worldgen --layout " + std::string(sim::to_string(random_params.layout)) +
+                             " --seed " + std::to_string(s);
+      layouts.emplace_back(sim::to_string(sim::layout_of(random_params, s)));
+    }
+  }
   for (const auto& a : world_args) {
     const auto w = app::load_world_or_report(a, "activeslam_eval");
     if (!w) return 2;
@@ -475,9 +532,17 @@ int main(int argc, char** argv) {
       {"suite", suite},
       {"suite_dir", suite_dir},
       {"episodes_per_world", episodes},
+      {"random", random_worlds > 0 ? nlohmann::json{{"worlds", random_worlds},
+                                                     {"seed_base", random_seed_base},
+                                                     {"layout", sim::to_string(random_params.layout)}}
+                                   : nlohmann::json(nullptr)},
       {"worlds", [&] {
          nlohmann::json a = nlohmann::json::array();
-         for (const auto& w : worlds) a.push_back({{"name", w.name}, {"description", w.description}, {"file", w.source}});
+         for (size_t k = 0; k < worlds.size(); ++k) {
+           const auto& w = worlds[k];
+           a.push_back({{"name", w.name}, {"description", w.description}, {"file", w.source}});
+           if (k < layouts.size()) a.back()["group"] = layouts[k];
+         }
          return a;
        }()}};
   // One task per (world, episode); episode i of a world has the same seed in a suite as alone.

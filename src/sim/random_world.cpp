@@ -161,7 +161,18 @@ std::optional<WorldSpec> try_room(const RandomWorldParams& P, Rng& rng, std::uin
   return w;
 }
 
+// Drawn before anything else, so that room worlds of the room layout keep their draws.
+WorldLayout draw_layout(const RandomWorldParams& P, Rng& rng) {
+  if (P.layout != WorldLayout::kMix) return P.layout;
+  return static_cast<WorldLayout>(rng.uniform_int(0, 2));
+}
+
 }  // namespace
+
+WorldLayout layout_of(const RandomWorldParams& P, std::uint64_t seed) {
+  Rng rng(seed, RngStream::kWorldGenerator);
+  return draw_layout(P, rng);
+}
 
 WorldSpec generate_random_world(const RandomWorldParams& P, std::uint64_t seed) {
   if (!(P.person_route_half_min_m > 0.0 && P.person_route_half_min_m <= P.person_route_half_max_m))
@@ -169,9 +180,7 @@ WorldSpec generate_random_world(const RandomWorldParams& P, std::uint64_t seed) 
                                 std::to_string(P.person_route_half_max_m) + "], got " +
                                 std::to_string(P.person_route_half_min_m));
   Rng rng(seed, RngStream::kWorldGenerator);
-  // Drawn before anything else, so that room worlds of the room layout keep their draws.
-  WorldLayout layout = P.layout;
-  if (layout == WorldLayout::kMix) layout = static_cast<WorldLayout>(rng.uniform_int(0, 2));
+  const WorldLayout layout = draw_layout(P, rng);
   for (int attempt = 0; attempt < 50; ++attempt) {
     std::optional<WorldSpec> w;
     switch (layout) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # activeslam_eval --suite on a 2-world x 2-episode suite: the table (a row per world and one
 # for the suite), suite.json (per world and overall, misses classified by the oracle), and
-# bad suites refused.
+# bad suites refused; --random's generated worlds grouped by layout.
 #   suite_test.sh ACTIVESLAM_EVAL WORLDS_DIR
 set -uo pipefail
 eval_bin=$1 worlds=$2
@@ -37,6 +37,34 @@ assert abs(o["success_rate"] - (short["success_rate"] + two["success_rate"]) / 2
 assert o["avoidable_episodes"] == 2 and o["unavoidable_rate"] == 0.5, o
 print("OK: suite.json per world and overall")
 PY
+# --random: the generator's worlds from a seed base, a table row per layout and one overall.
+base=4611686018427387904  # 2^62
+"$eval_bin" --random 3 --random-seed-base $base --mode classical --out "$T/random" > "$T/rtable" 2>/dev/null \
+    || { echo "FAIL: random eval exited $?"; fail=1; }
+grep -q '^| all 3 random worlds | classical | 3 | ' "$T/rtable" || { echo "FAIL: no random overall row: $(cat "$T/rtable")"; fail=1; }
+python3 - "$T" $base <<'PY' || fail=1
+import json, re, sys
+t, base = sys.argv[1], int(sys.argv[2])
+s = json.load(open(f"{t}/random/suite.json"))
+assert s["random"] == {"worlds": 3, "seed_base": base, "layout": "mix"}, s["random"]
+assert s["episodes_per_world"] == 1 and s["jitter"]["obstacle_m"] == 0.0, s["jitter"]
+names = [w["world"] for w in s["worlds"]]
+assert [int(n.rsplit("_", 1)[1]) for n in names] == [base, base + 1, base + 2], names
+layouts = {g["layout"]: g["worlds"] for g in s["layouts"]}
+for n in names:
+    kind = re.match(r"random_(office|corridors)_", n)
+    assert (kind.group(1) if kind else "room") in layouts, (n, layouts)
+assert sum(layouts.values()) == 3 and s["overall"]["episodes"] == 3, s["layouts"]
+rows = open(f"{t}/rtable").read()
+for g in s["layouts"]:
+    n = g["worlds"]
+    assert f"| {n} random {g['layout']} world{'s' if n > 1 else ''} | classical | {n} |" in rows, rows
+print("OK: random worlds by layout")
+PY
+out=$("$eval_bin" --random 2 --suite "$T/suite" 2>&1); rc=$?
+{ [ $rc -ne 0 ] && [ $rc -lt 128 ]; } || { echo "FAIL: --random with --suite: exit $rc: $out"; fail=1; }
+out=$("$eval_bin" --world two_static --layout office 2>&1); rc=$?
+{ [ $rc -ne 0 ] && [ $rc -lt 128 ]; } || { echo "FAIL: --layout without --random: exit $rc: $out"; fail=1; }
 out=$("$eval_bin" --suite "$T/empty" --episodes 1 2>&1); rc=$?
 { [ $rc -eq 2 ] && grep -q "$T/empty: no \*.yaml" <<<"$out"; } || { echo "FAIL: empty suite: exit $rc: $out"; fail=1; }
 out=$("$eval_bin" --suite "$T/suite" --world two_static --episodes 1 2>&1); rc=$?

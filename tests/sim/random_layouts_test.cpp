@@ -249,9 +249,11 @@ TEST(RandomLayouts, MixDrawsEveryLayout) {
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
     const WorldSpec w = generate_random_world(p, seed);
     ASSERT_NO_THROW(validate_world(w));
-    kinds[w.name.rfind("random_office_", 0) == 0      ? "office"
-          : w.name.rfind("random_corridors_", 0) == 0 ? "corridors"
-                                                      : "room"]++;
+    const std::string kind = w.name.rfind("random_office_", 0) == 0      ? "office"
+                             : w.name.rfind("random_corridors_", 0) == 0 ? "corridors"
+                                                                         : "room";
+    kinds[kind]++;
+    EXPECT_EQ(to_string(layout_of(p, seed)), kind) << "seed " << seed;  // activeslam_eval --random's groups
   }
   EXPECT_EQ(kinds.size(), 3u);
   for (const auto& [k, n] : kinds) EXPECT_GE(n, 3) << k;

@@ -83,6 +83,8 @@ struct RandomWorldParams {
 /// Throws std::runtime_error if no valid world is found in a bounded number of tries
 /// (only with params that leave no room).
 WorldSpec generate_random_world(const RandomWorldParams& params, std::uint64_t seed);
+/// The layout generate_random_world draws for this seed (params.layout itself unless kMix).
+WorldLayout layout_of(const RandomWorldParams& params, std::uint64_t seed);
 
 /// Seeded jitter of a given world, for evaluation over many episodes of one scenario: start
 /// and goal positions, the start heading, static obstacles and people's routes each moved by
