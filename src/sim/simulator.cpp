@@ -165,7 +165,7 @@ struct Simulator::Impl : sensors::RayCaster {
       const b2Vec2 rp = robot->GetPosition();
       const b2Vec2 rv = robot->GetLinearVelocity();
       agents.push_back({{rp.x, rp.y}, {rv.x, rv.y}, world.robot.radius_m, true});
-      static_gaps(at, o.radius_m);
+      static_gaps(at, o.radius_m, wk.cycle[wk.next]);
       const Vec2 a = social_acceleration(sp, {at, wk.velocity, o.radius_m, false}, o.speed_mps,
                                          wk.cycle[wk.next], agents, gaps);
       next_velocities[k] = social_velocity_step(sp, wk.velocity, a, o.speed_mps, h, gaps);
@@ -177,13 +177,23 @@ struct Simulator::Impl : sensors::RayCaster {
     }
   }
 
-  void static_gaps(const Vec2& at, double radius_m) {
+  void static_gaps(const Vec2& at, double radius_m, const Vec2& waypoint) {
     b2Transform id;
     id.SetIdentity();
     gaps.clear();
+    // The straight walk to the waypoint, as a segment: a surface is off the route when the
+    // segment stays farther from it than the person's radius and the repulsion's decay length
+    // (a waypoint closer to a wall than that is approached as a wall is).
+    const bool walking = distance(at, waypoint) > 1e-6;
+    b2EdgeShape route;
+    if (walking)
+      route.SetTwoSided(b2Vec2(static_cast<float>(at.x), static_cast<float>(at.y)),
+                        b2Vec2(static_cast<float>(waypoint.x), static_cast<float>(waypoint.y)));
     for (const auto& s : shapes) {
       const detail::DiscGap g = detail::disc_gap(at, radius_m, s.shape(), id);
-      gaps.push_back({g.distance_m, g.normal});
+      const bool off =
+          walking && detail::surface_distance(route, id, s.shape(), id) > radius_m + world.social.wall_b_m;
+      gaps.push_back({g.distance_m, g.normal, off});
     }
   }
 

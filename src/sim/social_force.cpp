@@ -73,8 +73,14 @@ Vec2 social_acceleration(const SocialForceParams& p, const SocialAgent& self,
   }
   for (const auto& s : statics) {
     const double mag = p.wall_a_mps2 * std::exp(-s.distance_m / p.wall_b_m);
-    a.x += mag * s.normal.x;
-    a.y += mag * s.normal.y;
+    Vec2 f{mag * s.normal.x, mag * s.normal.y};
+    // Both jambs of a door push back: at a walking speed of 0.3-0.6 m/s, where the drive is
+    // v0 / tau = 0.6-1.2 m/s², their sum stops a person in front of a door of 0.9 m that it
+    // fits through with room to spare. A surface off the route only steers.
+    const double against = dot(f, e);
+    if (s.off_route && has_heading && against < 0.0) f = {f.x - against * e.x, f.y - against * e.y};
+    a.x += f.x;
+    a.y += f.y;
   }
   return a;
 }

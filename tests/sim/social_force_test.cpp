@@ -279,6 +279,27 @@ TEST(SocialPeople, NeverEnterWallsOrStaticObstacles) {
   }
 }
 
+// The narrowest door the suite and the generator draw (0.8 m clear) at the slowest walk they
+// draw (0.3 m/s): the jambs' repulsion alone outweighs that drive and would hold the person in
+// front of a door it fits through.
+TEST(SocialPeople, WalkThroughADoorTheyFitThrough) {
+  WorldSpec w = fine_room();  // the robot stands at (10, 10), 5 m from the door
+  w.walls.push_back({{8, 0}, {8, 14.6}, 0.1});
+  w.walls.push_back({{8, 15.4}, {8, 20}, 0.1});
+  w.obstacles.push_back(social_person({{5, 15}, {11, 15}}, 0.3));
+  Simulator sim(w, 1);
+  int through = -1, back = -1;
+  for (int k = 0; k < 1600 && back < 0; ++k) {  // 80 s; 12 m at 0.3 m/s is 40 s
+    sim.step({0, 0});
+    const Vec2 p = at(sim, 0);
+    if (through < 0 && p.x > 9.0) through = k;
+    if (through >= 0 && p.x < 7.0) back = k;
+  }
+  EXPECT_GE(through, 0) << "held in front of the door at [" << at(sim, 0).x << ", " << at(sim, 0).y << "]";
+  EXPECT_GE(back, 0) << "did not come back through the door";
+  EXPECT_GT(expect_never_in_a_wall(w, 1600, "door"), 0.0);
+}
+
 std::uint64_t hash_of_social_run(const WorldSpec& w, std::uint64_t seed) {
   Simulator sim(w, seed);
   std::uint64_t h = fnv1a(nullptr, 0);

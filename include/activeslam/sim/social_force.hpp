@@ -36,10 +36,14 @@ struct SocialAgent {
 
 /// A static surface as the person sees it: the gap between its disc and the surface, and
 /// the unit normal from the surface's nearest point toward the person's centre ({0, 0}
-/// when the centre lies inside the shape, which then exerts nothing).
+/// when the centre lies inside the shape, which then exerts nothing). `off_route`: the
+/// person's disc, walking straight to its waypoint, passes the surface with room to spare (a
+/// door's jambs as it walks through the door); such a surface steers it sideways but never
+/// holds it back.
 struct StaticGap {
   double distance_m = 0.0;
   Vec2 normal;
+  bool off_route = false;
 };
 
 /// The person's waypoints in the order it walks them, one period: 0, 1, ..., n-1, n-2, ..., 1
