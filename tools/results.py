@@ -8,6 +8,8 @@ Python's standard library only (run with /usr/bin/python3); tools/results.sh cal
                                          "<json path> <world> <mode> <sensor>"
   results.py --list-suites               the suite runs `results.sh run` makes, one a line:
                                          "<json path> <mode>"
+  results.py --list-randoms              the random-world runs `results.sh run` makes, one a
+                                         line: "<json path> <mode>"
 
 Reads (paths relative to the repository root):
   results/stamp.json                  {"commit": ..., "machine": ...}
@@ -15,6 +17,9 @@ Reads (paths relative to the repository root):
   results/camera/<world>-d3qn.json    activeslam_eval's eval.json, --sensor camera
   results/suite/<mode>.json           activeslam_eval --suite worlds/benchmark's suite.json
   results/suite_test/<mode>.json      the same with --seed 2 (shown when present), by hand
+  results/random/<mode>.json          activeslam_eval --random 200 --mode M (the test worlds)
+  results/random_validation/<mode>.json  --random 400 --random-seed-base 2^61 (shown when
+                                      present), by hand
   results/slam_vs_mrpt.json           tools/slam_vs_mrpt.sh's json (seed-1 simulated logs), by hand
   results/slam_vs_mrpt_validation.json  the same on the seed-2 logs (--logs), by hand
   results/robot_deadlines.json        tools/robot_deadlines.sh's json, by hand
@@ -58,6 +63,14 @@ def evals():
 def suites():
     """(relative json path, mode) of every run over the benchmark suite the page shows."""
     return [(f"results/suite/{m}.json", m) for m in MODES]
+
+
+RANDOM_WORLDS = 200  # the held-out test worlds of the generator, from seed 2^62 on
+
+
+def randoms():
+    """(relative json path, mode) of every run over the generator's random test worlds."""
+    return [(f"results/random/{m}.json", m) for m in MODES]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -396,6 +409,64 @@ def suite(root):
         *out,
         "",
         "The worlds: " + described + ".",
+        "",
+    ]
+
+
+def random_worlds(root):
+    loaded = []
+    for rel, m in randoms():
+        s = need(read_json(root, rel), rel, "mode", "random", "overall", "layouts", "episodes_per_world")
+        if s["mode"] != m:
+            raise Missing(f"{rel}: holds mode {s['mode']}; expected {m}")
+        loaded.append((rel, s))
+    first_rel, first = loaded[0]
+    for rel, s in loaded[1:]:
+        for k in ("random", "episodes_per_world", "seed", "estimator"):
+            if s.get(k) != first.get(k):
+                raise Missing(f"{rel}: {k} {s.get(k)} where {first_rel} has {first.get(k)}: "
+                              "rerun `bash tools/results.sh run`")
+
+    def cell(r):
+        return (f"{pct(r['success_rate'])} · {pct(r['collision_static_rate'])} / "
+                f"{pct(r['collision_person_rate'])} · {pct(r['timeout_rate'])} · {fixed(r['spl'], 2)}")
+
+    layouts = [g["layout"] for g in first["layouts"]]
+    out = ["| layout | worlds | " + " | ".join(f"`{s['mode']}`" for _, s in loaded) + " |",
+           "|---|---|" + "---|" * len(loaded)]
+    for name in layouts:
+        rows = [next(g for g in s["layouts"] if g["layout"] == name) for _, s in loaded]
+        out.append(f"| {name} | {rows[0]['worlds']} | " + " | ".join(cell(r) for r in rows) + " |")
+    out.append(f"| **all** | {first['random']['worlds']} | " +
+               " | ".join(cell(s["overall"]) for _, s in loaded) + " |")
+    if remeasured_text(loaded):
+        out += ["", remeasured_text(loaded)]
+    validation = []
+    for _, m in randoms():
+        rel = f"results/random_validation/{m}.json"
+        if not os.path.exists(os.path.join(root, rel)):
+            continue
+        v = need(read_json(root, rel), rel, "mode", "random", "overall", "commit")
+        o = v["overall"]
+        validation.append(f"`{m}` {pct(o['success_rate'])} ({pct(o['collision_static_rate'])} / "
+                          f"{pct(o['collision_person_rate'])} collisions, {pct(o['timeout_rate'])} timeouts, "
+                          f"SPL {fixed(o['spl'], 2)}; {v['random']['worlds']} worlds from seed "
+                          f"{v['random']['seed_base']} on, commit `{v['commit']}`, `{rel}`)")
+    if validation:
+        out += ["", "On the validation worlds, where changes to the planners and the simulator are "
+                "judged (`build/activeslam_eval --random 400 --random-seed-base 2305843009213693952 "
+                "--mode M`, seeds 2^61 on): " + "; ".join(validation) + "."]
+    r = first["random"]
+    return [
+        "## Planner modes on random worlds of the generator",
+        "",
+        f"`build/activeslam_eval --random {r['worlds']} --mode M` (`results/random/M.json`): "
+        f"{r['worlds']} worlds of the generator's `{r['layout']}` layout from seed {r['seed_base']} "
+        "(2^62) on, which no training, validation or tuning uses, one episode each, the same in "
+        "every mode; the full stack, FastSLAM included. Each cell: success · collisions with "
+        "static obstacles / with people · timeouts · SPL.",
+        "",
+        *out,
         "",
     ]
 
@@ -1033,7 +1104,7 @@ def wrap(lines, width=100):
 
 
 def render(root):
-    lines = (stamp(root) + headline(root) + suite(root) + slam_vs_mrpt(root) + robot_deadlines(root) + camera(root)
+    lines = (stamp(root) + headline(root) + suite(root) + random_worlds(root) + slam_vs_mrpt(root) + robot_deadlines(root) + camera(root)
              + explore(root) + models(root) + pipeline(root) + ray(root) + sb3(root) + bench(root) + soak(root) + footer())
     return "\n".join(wrap(lines)).rstrip("\n") + "\n"
 
@@ -1044,6 +1115,7 @@ def main():
     ap.add_argument("--out", help="where to write (default: ROOT/docs/results.md)")
     ap.add_argument("--list-evals", action="store_true")
     ap.add_argument("--list-suites", action="store_true")
+    ap.add_argument("--list-randoms", action="store_true")
     a = ap.parse_args()
     if a.list_evals:
         for rel, w, m, sensor in evals():
@@ -1052,6 +1124,10 @@ def main():
     if a.list_suites:
         for rel, m in suites():
             print(rel, m)
+        return 0
+    if a.list_randoms:
+        for rel, m in randoms():
+            print(rel, m, RANDOM_WORLDS)
         return 0
     try:
         text = render(a.root)

@@ -6,13 +6,14 @@
 #   bash tools/results.sh run [--episodes N] [--suite-episodes N]
 #                                              measure, then render: every planner mode on the
 #                                              paper worlds (and camera mode), N episodes each
-#                                              (default 100), and on worlds/benchmark (default
-#                                              N per world); the benchmarks; OpenCV-vs-PyTorch
+#                                              (default 100), on worlds/benchmark (default
+#                                              N per world) and on the generator's 200 random
+#                                              test worlds; the benchmarks; OpenCV-vs-PyTorch
 #                                              parity of every model; the stamp
 #   bash tools/results.sh rerun --mode M [--episodes N] [--suite-episodes N]
-#                                              measure mode M's evaluations and suite run again
-#                                              (defaults as run), each file stamped with its own
-#                                              "commit" and "machine", then render
+#                                              measure mode M's evaluations, suite and random
+#                                              runs again (defaults as run), each file stamped
+#                                              with its own "commit" and "machine", then render
 #   bash tools/results.sh bench                measure the benchmarks again into
 #                                              results/bench.json, stamped with its own
 #                                              "commit" and "machine", then render
@@ -22,6 +23,8 @@
 #   results/headline/<world>-<mode>.json  activeslam_eval --world W --mode M --seed 1 (eval.json)
 #   results/camera/<world>-d3qn.json    the same with --sensor camera
 #   results/suite/<mode>.json           activeslam_eval --suite worlds/benchmark --mode M --seed 1
+#   results/random/<mode>.json          activeslam_eval --random 200 --mode M (the generator's
+#                                        held-out test worlds, from seed 2^62 on)
 #   results/bench.json                  Google Benchmark's JSON, 5 repetitions, aggregates only
 #                                        ("commit" and "machine" added by `bench`)
 #   results/parity.json                 {"policy": {NAME: {"reference_rows", "max_abs_diff"}},
@@ -73,6 +76,14 @@ measure() {
         --seed 1 --out "$out" 2>/dev/null | tail -n 1
     cp "$out/suite.json" "$stage/$rel"
   done < <("$PY" tools/results.py --list-suites)
+  mkdir -p "$stage/results/random"
+  while read -r rel mode worlds; do
+    [ -z "$only" ] || [ "$mode" = "$only" ] || continue
+    echo "results.sh: $worlds random test worlds, $mode" >&2
+    out="$stage/random-$mode"
+    "$BUILD/activeslam_eval" --random "$worlds" --mode "$mode" --out "$out" 2>/dev/null | tail -n 1
+    cp "$out/suite.json" "$stage/$rel"
+  done < <("$PY" tools/results.py --list-randoms)
 }
 
 # episode_options ARGS...: sets episodes, suite_episodes (and mode, for rerun) from the options.
@@ -157,7 +168,7 @@ case $cmd in
     COMMIT="$commit" MACHINE="$machine" "$PY" -c \
         'import json, os; print(json.dumps({"commit": os.environ["COMMIT"], "machine": os.environ["MACHINE"]}, indent=2))' \
         > "$stage/results/stamp.json"
-    rm -rf results/headline results/camera results/suite
+    rm -rf results/headline results/camera results/suite results/random
     mkdir -p results
     cp -r "$stage/results/." results/
     render
