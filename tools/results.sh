@@ -184,6 +184,7 @@ case $cmd in
     trap 'rm -rf "$stage"' EXIT
     measure "$stage" "$episodes" "$suite_episodes" "$mode"
     for f in $(cd "$stage" && find results -name '*.json'); do
+      mkdir -p "$(dirname "$f")"
       stamp_json "$stage/$f" "$f"
       echo "results.sh: wrote $f" >&2
     done
