@@ -26,6 +26,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "activeslam/app/cli.hpp"
@@ -101,11 +102,15 @@ nlohmann::json explore_row(const sim::WorldSpec& base, const sim::WorldSpec& w, 
   return row;
 }
 
+// `world_seed`: a generated world's seed, mixed into its episodes' seeds, so that the episodes
+// of different random worlds draw different sensor noise; none for a world file, whose
+// episode i is seeded from (seed, i) alone, in a suite as on its own.
 nlohmann::json run_one(const sim::WorldSpec& base, const sim::JitterParams& jitter,
                        const node::NavParams& nav_cli, const app::NavOptions& nav_options,
-                       std::uint64_t seed, int i,
+                       std::uint64_t seed, std::optional<std::uint64_t> world_seed, int i,
                        const std::string& failures_dir, double coverage_target) {
-  const std::uint64_t episode_seed = mix_seed(seed, 1000 + static_cast<std::uint64_t>(i));
+  const std::uint64_t episode_seed =
+      mix_seed(world_seed ? mix_seed(seed, *world_seed) : seed, 1000 + static_cast<std::uint64_t>(i));
   const sim::WorldSpec w = sim::jitter_world(base, jitter, episode_seed);
   node::NavParams nav = nav_options.for_world(w, nav_cli);
   nav.seed = episode_seed;
@@ -466,6 +471,7 @@ int main(int argc, char** argv) {
   const bool suite = world_args.size() > 1 || !suite_dir.empty() || random_worlds > 0;
   std::vector<sim::WorldSpec> worlds;
   std::vector<std::string> layouts;  // the generator's layout of each random world
+  std::vector<std::uint64_t> world_seeds;  // and its seed
   if (random_worlds > 0) {
     if (episodes_opt->count() == 0) episodes = 1;
     jitter = {0.0, 0.0, 0.0};
@@ -480,6 +486,7 @@ int main(int argc, char** argv) {
       worlds.back().source = "activeslam_worldgen --layout " + std::string(sim::to_string(random_params.layout)) +
                              " --seed " + std::to_string(s);
       layouts.emplace_back(sim::to_string(sim::layout_of(random_params, s)));
+      world_seeds.push_back(s);
     }
   }
   for (const auto& a : world_args) {
@@ -558,8 +565,10 @@ int main(int argc, char** argv) {
     try {
       for (int j = worker_index; j < n_mine; j += workers) {
         const int t = mine[static_cast<size_t>(j)];
-        nlohmann::json row = run_one(worlds[static_cast<size_t>(t / episodes)], jitter, nav,
-                                     nav_options, seed, t % episodes, failures_dir, coverage_target);
+        const auto w = static_cast<size_t>(t / episodes);
+        nlohmann::json row = run_one(worlds[w], jitter, nav, nav_options, seed,
+                                     w < world_seeds.size() ? std::optional(world_seeds[w]) : std::nullopt, t % episodes,
+                                     failures_dir, coverage_target);
         row["task"] = t;
         f << row.dump() << '\n' << std::flush;
         if (worker_index == 0) std::cerr << "\r" << j + 1 << "/" << n_mine << std::flush;

@@ -55,6 +55,8 @@ for n in names:
     kind = re.match(r"random_(office|corridors)_", n)
     assert (kind.group(1) if kind else "room") in layouts, (n, layouts)
 assert sum(layouts.values()) == 3 and s["overall"]["episodes"] == 3, s["layouts"]
+seeds = [w["per_episode"][0]["seed"] for w in s["worlds"]]
+assert len(set(seeds)) == 3, seeds  # each world's episodes draw their own noise
 rows = open(f"{t}/rtable").read()
 for g in s["layouts"]:
     n = g["worlds"]
