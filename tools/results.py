@@ -439,8 +439,11 @@ def random_worlds(root):
         out.append(f"| {name} | {rows[0]['worlds']} | " + " | ".join(cell(r) for r in rows) + " |")
     out.append(f"| **all** | {first['random']['worlds']} | " +
                " | ".join(cell(s["overall"]) for _, s in loaded) + " |")
-    if remeasured_text(loaded):
-        out += ["", remeasured_text(loaded)]
+    by = {}
+    for rel, d in loaded:
+        where = f"commit `{d['commit']}`" if d.get("commit") else "the page's stamp"
+        by.setdefault(where, []).append(f"`{rel}`")
+    out += ["", " ".join(f"Measured at {where}: {', '.join(r)}." for where, r in sorted(by.items()))]
     validation = []
     for _, m in randoms():
         rel = f"results/random_validation/{m}.json"
