@@ -281,12 +281,7 @@ def eval_table(root, rows, label_mode):
             raise Missing(f"{rel}: holds world {ev['world']}, mode {ev['mode']}, sensor "
                           f"{ev['sensor']}; expected {w}, {m}, {sensor}")
         loaded.append((rel, ev))
-    first_rel, first = loaded[0]
-    for rel, ev in loaded[1:]:
-        for k in ("episodes", "seed", "jitter", "estimator"):
-            if ev.get(k) != first.get(k):
-                raise Missing(f"{rel}: {k} {ev.get(k)} where {first_rel} has {first.get(k)}: "
-                              "rerun `bash tools/results.sh run`")
+    first = same_settings(loaded, "episodes", "seed", "jitter", "estimator")
     out = ["| world | mode | success | collision | timeout | SPL | time s | path m | ATE m |",
            "|---|---|---|---|---|---|---|---|---|"]
     notes = []
@@ -304,14 +299,26 @@ def eval_table(root, rows, label_mode):
     return first, out, notes
 
 
-def remeasured_text(loaded):
+def same_settings(loaded, *keys):
+    """The first of the (relative path, json) runs, after checking that every other holds the
+    same value of each key (the table compares them side by side)."""
+    first_rel, first = loaded[0]
+    for rel, d in loaded[1:]:
+        for k in keys:
+            if d.get(k) != first.get(k):
+                raise Missing(f"{rel}: {k} {d.get(k)} where {first_rel} has {first.get(k)}: "
+                              "rerun `bash tools/results.sh run`")
+    return first
+
+
+def remeasured_text(loaded, how=" (`bash tools/results.sh rerun`)"):
     """The files measured again after the page's stamp (`results.sh rerun` writes "commit"
-    into each), by commit; empty when none was."""
+    into each; `how` names the command), by commit; empty when none was."""
     by = {}
     for rel, d in loaded:
         if d.get("commit"):
             by.setdefault(d["commit"], []).append(f"`{rel}`")
-    return " ".join(f"Measured again at commit `{c}` (`bash tools/results.sh rerun`): {', '.join(r)}."
+    return " ".join(f"Measured again at commit `{c}`{how}: {', '.join(r)}."
                     for c, r in sorted(by.items()))
 
 
@@ -355,13 +362,10 @@ def suite(root):
         if s["mode"] != m:
             raise Missing(f"{rel}: holds mode {s['mode']}; expected {m}")
         loaded.append((rel, s))
-    first_rel, first = loaded[0]
+    first = same_settings(loaded, "episodes_per_world", "seed", "jitter", "estimator")
+    first_rel = loaded[0][0]
     names = [w["world"] for w in first["worlds"]]
     for rel, s in loaded[1:]:
-        for k in ("episodes_per_world", "seed", "jitter", "estimator"):
-            if s.get(k) != first.get(k):
-                raise Missing(f"{rel}: {k} {s.get(k)} where {first_rel} has {first.get(k)}: "
-                              "rerun `bash tools/results.sh run`")
         if [w["world"] for w in s["worlds"]] != names:
             raise Missing(f"{rel}: other worlds than {first_rel}: rerun `bash tools/results.sh run`")
 
@@ -420,12 +424,7 @@ def random_worlds(root):
         if s["mode"] != m:
             raise Missing(f"{rel}: holds mode {s['mode']}; expected {m}")
         loaded.append((rel, s))
-    first_rel, first = loaded[0]
-    for rel, s in loaded[1:]:
-        for k in ("random", "episodes_per_world", "seed", "estimator"):
-            if s.get(k) != first.get(k):
-                raise Missing(f"{rel}: {k} {s.get(k)} where {first_rel} has {first.get(k)}: "
-                              "rerun `bash tools/results.sh run`")
+    first = same_settings(loaded, "random", "episodes_per_world", "seed", "estimator")
 
     def cell(r):
         return (f"{pct(r['success_rate'])} · {pct(r['collision_static_rate'])} / "
@@ -439,11 +438,8 @@ def random_worlds(root):
         out.append(f"| {name} | {rows[0]['worlds']} | " + " | ".join(cell(r) for r in rows) + " |")
     out.append(f"| **all** | {first['random']['worlds']} | " +
                " | ".join(cell(s["overall"]) for _, s in loaded) + " |")
-    by = {}
-    for rel, d in loaded:
-        where = f"commit `{d['commit']}`" if d.get("commit") else "the page's stamp"
-        by.setdefault(where, []).append(f"`{rel}`")
-    out += ["", " ".join(f"Measured at {where}: {', '.join(r)}." for where, r in sorted(by.items()))]
+    if remeasured_text(loaded, how=""):
+        out += ["", remeasured_text(loaded, how="")]
     validation = []
     for _, m in randoms():
         rel = f"results/random_validation/{m}.json"
