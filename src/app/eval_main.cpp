@@ -470,8 +470,7 @@ int main(int argc, char** argv) {
   }
   const bool suite = world_args.size() > 1 || !suite_dir.empty() || random_worlds > 0;
   std::vector<sim::WorldSpec> worlds;
-  std::vector<std::string> layouts;  // the generator's layout of each random world
-  std::vector<std::uint64_t> world_seeds;  // and its seed
+  std::vector<std::uint64_t> world_seeds;  // of the random worlds, which come first
   if (random_worlds > 0) {
     if (episodes_opt->count() == 0) episodes = 1;
     jitter = {0.0, 0.0, 0.0};
@@ -485,7 +484,6 @@ int main(int argc, char** argv) {
       }
       worlds.back().source = "activeslam_worldgen --layout " + std::string(sim::to_string(random_params.layout)) +
                              " --seed " + std::to_string(s);
-      layouts.emplace_back(sim::to_string(sim::layout_of(random_params, s)));
       world_seeds.push_back(s);
     }
   }
@@ -548,7 +546,8 @@ int main(int argc, char** argv) {
          for (size_t k = 0; k < worlds.size(); ++k) {
            const auto& w = worlds[k];
            a.push_back({{"name", w.name}, {"description", w.description}, {"file", w.source}});
-           if (k < layouts.size()) a.back()["group"] = layouts[k];
+           if (k < world_seeds.size())
+             a.back()["group"] = sim::to_string(sim::layout_of(random_params, world_seeds[k]));
          }
          return a;
        }()}};
