@@ -18,7 +18,7 @@ Reads (paths relative to the repository root):
   results/suite/<mode>.json           activeslam_eval --suite worlds/benchmark's suite.json
   results/suite_test/<mode>.json      the same with --seed 2 (shown when present), by hand
   results/random/<mode>.json          activeslam_eval --random 200 --mode M (the test worlds)
-  results/random_validation/<mode>.json  --random 400 --random-seed-base 2^61 (shown when
+  results/random_validation/<mode>.json  --random N --random-seed-base 2^61 (shown when
                                       present), by hand
   results/slam_vs_mrpt.json           tools/slam_vs_mrpt.sh's json (seed-1 simulated logs), by hand
   results/slam_vs_mrpt_validation.json  the same on the seed-2 logs (--logs), by hand
@@ -440,21 +440,22 @@ def random_worlds(root):
                " | ".join(cell(s["overall"]) for _, s in loaded) + " |")
     if remeasured_text(loaded, how=""):
         out += ["", remeasured_text(loaded, how="")]
-    validation = []
+    validation, validation_worlds = [], set()
     for _, m in randoms():
         rel = f"results/random_validation/{m}.json"
         if not os.path.exists(os.path.join(root, rel)):
             continue
         v = need(read_json(root, rel), rel, "mode", "random", "overall", "commit")
         o = v["overall"]
+        validation_worlds.add(v["random"]["worlds"])
         validation.append(f"`{m}` {pct(o['success_rate'])} ({pct(o['collision_static_rate'])} / "
                           f"{pct(o['collision_person_rate'])} collisions, {pct(o['timeout_rate'])} timeouts, "
                           f"SPL {fixed(o['spl'], 2)}; {v['random']['worlds']} worlds from seed "
                           f"{v['random']['seed_base']} on, commit `{v['commit']}`, `{rel}`)")
     if validation:
         out += ["", "On the validation worlds, where changes to the planners and the simulator are "
-                "judged (`build/activeslam_eval --random 400 --random-seed-base 2305843009213693952 "
-                "--mode M`, seeds 2^61 on): " + "; ".join(validation) + "."]
+                f"judged (`build/activeslam_eval --random {'/'.join(str(n) for n in sorted(validation_worlds))} "
+                "--random-seed-base 2305843009213693952 --mode M`, seeds 2^61 on): " + "; ".join(validation) + "."]
     r = first["random"]
     return [
         "## Planner modes on random worlds of the generator",
