@@ -38,7 +38,7 @@ double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles&
       const double ny = y + v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
       held = held || nearest_distance_m(obs, nx, ny) <= p.robot_radius_m + p.safety_m;
       if (!held) x = nx, y = ny, th += w * p.sim_dt_s;
-      if (held && v != 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
+      if (held && v > 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
     }
     const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
     nearest = std::min(nearest, nearest_distance_m(now, x, y));
@@ -58,12 +58,9 @@ Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const Dwa
   Twist escape{0.0, target.y >= 0 ? w_max : -w_max};
   double escape_clear = -std::numeric_limits<double>::infinity();
   double escape_score = -std::numeric_limits<double>::infinity();
-  // Backing away at escape_reverse_mps and half of it, then standing, and every forward speed.
-  const int reverse_samples = p.escape_reverse_mps > 0 ? 2 : 0;
-  for (int iv = -reverse_samples; iv <= p.speed_samples; ++iv) {
-    if (iv == 0 && !p.allow_stop) continue;
-    const double v = iv < 0 ? p.escape_reverse_mps * iv / reverse_samples : v_max * iv / p.speed_samples;
-    const int steps = arc_steps(p, arc_horizon_s(p, std::abs(v)));
+  for (int iv = p.allow_stop ? 0 : 1; iv <= p.speed_samples; ++iv) {
+    const double v = v_max * iv / p.speed_samples;
+    const int steps = arc_steps(p, arc_horizon_s(p, v));
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double w = -w_max + 2 * w_max * iw / std::max(1, p.yaw_rate_samples - 1);
       const double clear = held_mover_clearance(obs, moving, p, v, w, steps);

@@ -273,51 +273,5 @@ TEST(Dwa, HurriesOutOfTheWayOfAFasterPersonFromBehind) {
   EXPECT_GT(overtaken_nearest_m(p), p.robot_radius_m + 0.05);
 }
 
-// A person walking down a 0.8 m corridor at a robot that stands in it, 1 m apart: there is no
-// sidestep and no standing still, at any forward speed. Backing out of the corridor ahead of
-// the person (the corridor opens 1 m behind the robot) and then aside is the way out.
-double backed_out_nearest_m(const DwaParams& p) {
-  const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
-  std::vector<Vec2> walls;
-  for (double x = -1.0; x <= 4.0; x += 0.05) walls.push_back({x, 0.4}), walls.push_back({x, -0.4});
-  const auto person = [](double t_s) { return Vec2{1.0 - 0.35 * t_s, 0.0}; };
-  double x = 0, y = 0, th = 0, nearest = 1e9;
-  for (int step = 0; step < 25; ++step) {
-    const double t_s = step * 0.2;
-    const Pose2 X_RW = Pose2{x, y, th}.inverse();
-    std::vector<Vec2> walls_R;
-    for (const auto& w : walls) walls_R.push_back(X_RW.transform(w));
-    MovingObstacles moving;
-    for (int k = 1; k <= n; ++k) {
-      moving.points_R.emplace_back();
-      const Vec2 c = person(t_s + k * p.sim_dt_s);
-      for (double a = -1.2; a <= 1.21; a += 0.4)  // the arc of its disc that faces the robot
-        moving.points_R.back().push_back(X_RW.transform(Vec2{c.x - 0.25 * std::cos(a), c.y + 0.25 * std::sin(a)}));
-    }
-    const Twist c = dwa_command(walls_R, X_RW.transform(Vec2{4.0, 0.0}), p, moving);
-    for (int k = 0; k < 2; ++k) {
-      x += c.v_mps * p.sim_dt_s * std::cos(th + 0.5 * c.omega_radps * p.sim_dt_s);
-      y += c.v_mps * p.sim_dt_s * std::sin(th + 0.5 * c.omega_radps * p.sim_dt_s);
-      th += c.omega_radps * p.sim_dt_s;
-      const Vec2 q = person(t_s + (k + 1) * p.sim_dt_s);
-      nearest = std::min(nearest, std::hypot(q.x - x, q.y - y) - 0.25);
-      for (const auto& w : walls)
-        EXPECT_GT(std::hypot(w.x - x, w.y - y), p.robot_radius_m) << "into the wall at step " << step;
-    }
-  }
-  return nearest;
-}
-
-TEST(Dwa, BacksAwayFromAPersonWalkingAtItDownANarrowCorridor) {
-  DwaParams p;
-  p.allow_stop = true;
-  p.wait_for_movers = true;
-  p.escape_max_speed_mps = 0.7;
-  p.escape_max_yaw_rate_radps = 1.5;
-  EXPECT_LT(backed_out_nearest_m(p), p.robot_radius_m) << "forward escapes were enough";
-  p.escape_reverse_mps = 0.3;
-  EXPECT_GT(backed_out_nearest_m(p), p.robot_radius_m);
-}
-
 }  // namespace
 }  // namespace activeslam::nav

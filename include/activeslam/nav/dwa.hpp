@@ -48,10 +48,6 @@ struct DwaParams {
   /// crossing, only by moving faster than it cruises.
   double escape_max_speed_mps = 0.0;
   double escape_max_yaw_rate_radps = 0.0;
-  /// The escape also backs away, at up to this (0: never): a person walking at a robot in a
-  /// door or a corner is got out of the way of only backwards. The scan sees behind the robot
-  /// as well as ahead, and a backward arc is held short of what stays put like any other.
-  double escape_reverse_mps = 0.0;
   double heading_weight = 1.0;
   double clearance_weight = 0.5;   ///< per metre of clearance, counted up to 1 m
   double speed_weight = 0.4;

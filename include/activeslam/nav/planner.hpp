@@ -105,7 +105,6 @@ struct ClassicalParams {
     d.wait_for_movers = true;
     d.escape_max_speed_mps = 0.7;  // the Kobuki's top speed
     d.escape_max_yaw_rate_radps = 1.5;
-    d.escape_reverse_mps = 0.3;
     return d;
   }();
   bool track_moving = true;        ///< false: every return is treated as standing still
