@@ -438,24 +438,24 @@ def random_worlds(root):
         out.append(f"| {name} | {rows[0]['worlds']} | " + " | ".join(cell(r) for r in rows) + " |")
     out.append(f"| **all** | {first['random']['worlds']} | " +
                " | ".join(cell(s["overall"]) for _, s in loaded) + " |")
-    if remeasured_text(loaded, how=""):
-        out += ["", remeasured_text(loaded, how="")]
-    validation, validation_worlds = [], set()
+    remeasured = remeasured_text(loaded, how="")
+    if remeasured:
+        out += ["", remeasured]
+    validation = []
     for _, m in randoms():
         rel = f"results/random_validation/{m}.json"
         if not os.path.exists(os.path.join(root, rel)):
             continue
         v = need(read_json(root, rel), rel, "mode", "random", "overall", "commit")
         o = v["overall"]
-        validation_worlds.add(v["random"]["worlds"])
         validation.append(f"`{m}` {pct(o['success_rate'])} ({pct(o['collision_static_rate'])} / "
                           f"{pct(o['collision_person_rate'])} collisions, {pct(o['timeout_rate'])} timeouts, "
                           f"SPL {fixed(o['spl'], 2)}; {v['random']['worlds']} worlds from seed "
                           f"{v['random']['seed_base']} on, commit `{v['commit']}`, `{rel}`)")
     if validation:
         out += ["", "On the validation worlds, where changes to the planners and the simulator are "
-                f"judged (`build/activeslam_eval --random {'/'.join(str(n) for n in sorted(validation_worlds))} "
-                "--random-seed-base 2305843009213693952 --mode M`, seeds 2^61 on): " + "; ".join(validation) + "."]
+                "judged (`build/activeslam_eval --random N --random-seed-base 2305843009213693952 "
+                "--mode M`, seeds 2^61 on): " + "; ".join(validation) + "."]
     r = first["random"]
     return [
         "## Planner modes on random worlds of the generator",
