@@ -62,11 +62,20 @@ Extent world_extent(const sim::WorldSpec& w) {
   const double t = w.room.wall_thickness_m;
   Extent e{-t, -t, w.room.width_m + t, w.room.height_m + t};
   for (const auto& wall : w.walls) {
+    // The simulator's box: the segment widened by half the thickness on either side, no
+    // further past its ends.
+    const double len = std::hypot(wall.to.x - wall.from.x, wall.to.y - wall.from.y);
     const double h = wall.thickness_m / 2;
-    e.min_x_m = std::min({e.min_x_m, wall.from.x - h, wall.to.x - h});
-    e.min_y_m = std::min({e.min_y_m, wall.from.y - h, wall.to.y - h});
-    e.max_x_m = std::max({e.max_x_m, wall.from.x + h, wall.to.x + h});
-    e.max_y_m = std::max({e.max_y_m, wall.from.y + h, wall.to.y + h});
+    const double nx = len > 0 ? -(wall.to.y - wall.from.y) / len * h : h;
+    const double ny = len > 0 ? (wall.to.x - wall.from.x) / len * h : h;
+    for (const auto& end : {wall.from, wall.to})
+      for (const double sign : {-1.0, 1.0}) {
+        const double x = end.x + sign * nx, y = end.y + sign * ny;
+        e.min_x_m = std::min(e.min_x_m, x);
+        e.min_y_m = std::min(e.min_y_m, y);
+        e.max_x_m = std::max(e.max_x_m, x);
+        e.max_y_m = std::max(e.max_y_m, y);
+      }
   }
   return e;
 }

@@ -2,6 +2,8 @@
 // short soak that runs exactly the steps asked for and samples memory at start, middle and end.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "activeslam/node/soak.hpp"
 #include "activeslam/sim/world_io.hpp"
 
@@ -18,7 +20,23 @@ TEST(Soak, WorldExtentTakesInTheWallsAndInteriorWalls) {
   EXPECT_DOUBLE_EQ(e.max_side_m(), 6.2);
   w.walls.push_back({{3.0, -1.0}, {3.0, 4.0}, 0.2});  // one that runs out of the room
   e = world_extent(w);
-  EXPECT_DOUBLE_EQ(e.min_y_m, -1.1);
+  EXPECT_DOUBLE_EQ(e.min_y_m, -1.0);  // widened across the wall, not past its ends
+  EXPECT_DOUBLE_EQ(e.max_x_m, 6.1);
+}
+
+TEST(Soak, WorldExtentOfAThickWallIsItsBox) {
+  sim::WorldSpec w;
+  w.room = {14.0, 10.0, 0.1};
+  // A 3 m thick block against the right-hand wall, as corridor_network builds them.
+  w.walls.push_back({{11.5, 3.0}, {14.0, 3.0}, 3.0});
+  Extent e = world_extent(w);
+  EXPECT_DOUBLE_EQ(e.max_x_m, 14.1);
+  EXPECT_DOUBLE_EQ(e.min_y_m, -0.1);
+  // A diagonal wall reaches out by its corners: half the thickness times cos 45 degrees.
+  w.walls.assign(1, {{13.0, 9.0}, {15.0, 11.0}, 0.2});
+  e = world_extent(w);
+  EXPECT_NEAR(e.max_x_m, 15.0 + 0.1 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(e.max_y_m, 11.0 + 0.1 / std::sqrt(2.0), 1e-12);
 }
 
 TEST(Soak, MappedExtentIsTheKnownCellsOnly) {
