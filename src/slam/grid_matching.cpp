@@ -92,9 +92,10 @@ void MatchingGrid::determineMatching2D(const mrpt::maps::CMetricMap* other_map,
       }
     };
     for (int r = 0; r <= range; ++r) {
-      // x2idx truncates, so a point lies within 1 cell of its cell's edge: every cell of ring r
-      // is more than (r - 2) cells from it, and none is nearer than the nearest found.
-      if (best_cx >= 0 && r >= 2 && mrpt::square((r - 2) * m_resolution) > min_dist) break;
+      // A point lies in its cell (x2idx truncates; float error is far below a tenth of a cell),
+      // and ring r's centres are r cells from that cell's centre along one axis: every one is
+      // more than (r - 0.6) cells from the point, and none is nearer than the nearest found.
+      if (best_cx >= 0 && mrpt::square((r - 0.6f) * m_resolution) > min_dist) break;
       const int x0 = std::max(cx_min, cx0 - r), x1 = std::min(cx_max, cx0 + r);
       const int y0 = std::max(cy_min, cy0 - r), y1 = std::min(cy_max, cy0 + r);
       if (x0 > x1 || y0 > y1) continue;  // a point off the grid: this ring misses the window
