@@ -15,7 +15,7 @@ icp_threshold_dist_m: 0.3      # initial correspondence distance, m (MRPT: 0.75;
                                # window it sets is where the time goes)
 icp_threshold_ang_rad: 0.0026  # its growth with range, rad
 icp_smallest_threshold_dist_m: 0.1
-icp_decimation: 10             # use every n-th point for correspondences
+icp_decimation: 5              # use every n-th point for correspondences
 icp_skip_covariance: false
 icp_refine_iterations: 0       # refine ICP's pose on the interpolated grid (0: off)
 lf_std_hit_m: 0.05             # likelihood field: std of a hit, m

@@ -48,7 +48,7 @@ struct RbpfParams {
   double icp_threshold_dist_m = 0.3;         ///< initial correspondence distance (MRPT: 0.75)
   double icp_threshold_ang_rad = 0.0026;     ///< its growth with range, rad
   double icp_smallest_threshold_dist_m = 0.1;
-  int icp_decimation = 10;                   ///< correspondences: every n-th point (MRPT: 5)
+  int icp_decimation = 5;                    ///< correspondences: every n-th point (MRPT: 5)
   bool icp_skip_covariance = false;          ///< MRPT's finite-difference covariance
   /// Steps refining ICP's pose on the grid's interpolated occupancy, which locates a wall
   /// within a cell where ICP's cell centres do not (0: ICP's pose as it is). A refinement
