@@ -2,6 +2,7 @@
 // measured; static shapes and walls never read as moving.
 #include "common/scans.hpp"
 #include "activeslam/nav/obstacle_tracker.hpp"
+#include "activeslam/nav/planner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -86,6 +87,51 @@ TEST(ObstacleTracker, FindsAWalkerAndNothingElseMoves) {
   ASSERT_EQ(now.size(), later.size());
   ASSERT_FALSE(now.empty());
   EXPECT_NEAR(distance(now.front(), later.front()), 0.6, 0.15);
+}
+
+// The classical planner's tracker sees a person who turns round as walking back within
+// 0.5 s (two scans past the turn): with a one-second window the turn averages out for
+// longer, and a person who turns back at the end of a corridor walks into a robot that
+// still reads it as walking away. Along the straight its speed stays within 0.15 m/s.
+TEST(ObstacleTracker, ClassicalTrackerSeesATurnWithinHalfASecond) {
+  sim::WorldSpec w = sim::testing::open_room();
+  w.lidar.noise_std_m = 0.01;
+  w.obstacles = {sim::testing::person({{12.5, 8.0}, {12.5, 11.0}}, 0.6, sim::PathMode::kPingPong)};
+  sim::Simulator sim(w, 5);
+  ObstacleTracker tracker(ClassicalParams().tracker);
+  const Pose2& X_WO0 = sim.ground_truth().obstacles[0].X_WO;
+  Vec2 before{X_WO0.x, X_WO0.y};
+  double last_dir = 0, turned_at_s = -1, worst_lag_s = 0, worst_speed_error = 0;
+  int turns = 0;
+  for (int k = 0; k < 150; ++k) {
+    sim.step({0.0, 0.0});
+    const auto& gt = sim.ground_truth();
+    const Vec2 c{gt.obstacles[0].X_WO.x, gt.obstacles[0].X_WO.y};
+    const double vy = (c.y - before.y) / w.dt_s;
+    before = c;
+    const double t = (k + 1) * w.dt_s;
+    const double dir = vy > 0.3 ? 1 : vy < -0.3 ? -1 : 0;
+    if (dir != 0 && last_dir != 0 && dir != last_dir) turned_at_s = t - w.dt_s, ++turns;
+    if (dir != 0) last_dir = dir;
+    const auto& tracks = tracker.update(sim.scan(), w.lidar.X_RL, gt.X_WR);
+    const TrackedObstacle* track = nullptr;
+    for (const auto& tr : tracks)
+      if (distance(tr.centre_M, c) < 0.35) track = &tr;
+    if (k < 5 || !track) continue;
+    const bool walking_back = track->moving && track->velocity_M_mps.y * last_dir > 0.15;
+    if (turned_at_s >= 0) {
+      if (walking_back) {
+        worst_lag_s = std::max(worst_lag_s, t - turned_at_s);
+        turned_at_s = -1;
+      }
+    } else if (std::min(std::abs(c.y - 8.0), std::abs(c.y - 11.0)) > 0.6) {
+      worst_speed_error = std::max(worst_speed_error, std::abs(track->velocity_M_mps.y - vy));
+    }
+  }
+  ASSERT_GE(turns, 4);
+  EXPECT_LT(turned_at_s, 0) << "the last turn was never seen";
+  EXPECT_LE(worst_lag_s, 0.5 + 1e-9);
+  EXPECT_LT(worst_speed_error, 0.15);
 }
 
 sensors::LaserScan ring_scan(double range_m, std::int64_t utime) {
