@@ -111,13 +111,13 @@ struct ClassicalParams {
   /// A person can stop or turn round: for this long into each rollout a moving track's
   /// returns are also checked where they are now, beside where its velocity carries them.
   double moving_hold_s = 1.0;
-  /// Velocities over half a second: a person who turns round at the end of a corridor reads
+  /// Velocities over 0.7 s: a person who turns round at the end of a corridor reads
   /// as walking back within two scans, where a one-second window reads them as walking away,
   /// or standing, for four, while they walk into the robot.
   ObstacleTrackerParams tracker = [] {
     ObstacleTrackerParams t;
     t.min_span_s = 0.2;
-    t.window_s = 0.5;
+    t.window_s = 0.7;
     return t;
   }();
 };
