@@ -12,10 +12,11 @@ process and `--merge` writes eval.json / suite.json (activeslam_eval) or the --o
 wall times aside). A task whose worker is lost (killed, its node gone) runs again, up to
 --max-retries times; an evaluator that fails is an error, not retried.
 
-models: the shipped models' recipes (what tools/make_models.sh runs). Each training is a task
-of one CPU (1 torch thread), all of a model's runs at once, as many running as the cluster has
-CPUs; each distillation a task of its --torch-threads CPUs; the evaluation of the exported
-network sharded as above. `tiny` is the same pipeline in seconds (two seeds of a few thousand
+models: the shipped models' recipes (what tools/make_models.sh runs). The models named are
+built side by side, each by a driver thread of its own; each training is a task of one CPU (1
+torch thread), every model's runs at once, as many running as the cluster has CPUs; each
+distillation a task of its --torch-threads CPUs; the evaluation of the exported network sharded
+as above. `tiny` is the same pipeline in seconds (two seeds of a few thousand
 steps, one distillation, export, a sharded evaluation), for the tests.
 
 A cluster: every node has this repository, built, at the same path, and the models pipeline
@@ -34,7 +35,9 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 
@@ -283,17 +286,26 @@ RECIPES = {
 ALL_MODELS = ["goal", "paper", "avoid", "camera", "fcrn"]
 
 
+RECORD_LOCK = threading.Lock()
+
+
 def record(s: Settings, model: str, stage: str, wall_s: float, how: str):
     """One stage's wall time into s.times (a stage done before, `kept`, keeps its time)."""
+    with RECORD_LOCK:
+        record_locked(s, model, stage, wall_s, how)
+
+
+def record_locked(s: Settings, model: str, stage: str, wall_s: float, how: str):
     path = os.path.join(REPO, s.times)
     d = json.load(open(path)) if os.path.exists(path) else {"stages": []}
-    new = {"model": model, "stage": stage, "wall_s": int(round(wall_s)), "how": how}
+    st = stamp()
+    new = {"model": model, "stage": stage, "wall_s": int(round(wall_s)), "how": how, "commit": st["commit"]}
     old = [i for i, x in enumerate(d["stages"]) if (x["model"], x["stage"]) == (model, stage)]
     if not old:
         d["stages"].append(new)
     elif how != "kept":
         d["stages"][old[0]] = new
-    d["machine"] = stamp()["machine"]
+    d["machine"] = st["machine"]
     d["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
                                  text=True).stdout.strip()
     os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
@@ -343,8 +355,9 @@ def build_model(s: Settings, ray, name: str) -> None:
             cmd = [py, "tools/train_fcrn.py", "--out", run, "--no-progress"]
             show(s, "train", shlex.join(cmd))
             if not s.dry_run:
-                record(s, "fcrn", "train", ray.get(stage.options(num_cpus=2).remote(cmd, run + ".log")), "run")
-        for cmd in ([py, "tools/train_fcrn.py", "--epochs", "0", "--out", run, "--export", "fcrn_depth"],
+                record(s, "fcrn", "train", ray.get(stage.options(num_cpus=1).remote(cmd, run + ".log")), "run")
+        for cmd in ([py, "tools/train_fcrn.py", "--epochs", "0", "--out", run, "--export", "fcrn_depth",
+                     "--built-by", built_by],
                     [tool_path("activeslam_depth_eval"), "--parity"]):
             show(s, "export", shlex.join(cmd))
             if not s.dry_run:
@@ -473,8 +486,15 @@ def main(argv=None) -> int:
     try:
         if tool:
             return sharded_eval(s, ray, tool, rest)
-        for name in rest or ALL_MODELS:
-            build_model(s, ray, name)
+        names = rest or ALL_MODELS
+        # One driver thread per model: a model's stages wait on its own tasks only, so one
+        # that trains for an hour does not hold back another's distillation and evaluation.
+        t0 = time.time()
+        with ThreadPoolExecutor(len(names)) as pool:
+            for f in [pool.submit(build_model, s, ray, name) for name in names]:
+                f.result()
+        if len(names) > 1:
+            record(s, "+".join(names), "all, side by side", time.time() - t0, "run")
         return 0
     finally:
         ray.shutdown()

@@ -774,14 +774,18 @@ def pipeline(root):
                 "`bash tools/make_models.sh` has not timed a stage on this tree yet "
                 f"(it writes `{rel}`).", ""]
     d = need(read_json(root, rel), rel, "stages", "commit", "machine")
-    rows, train, rest, batch = [], {}, {}, set()
+    rows, train, rest, batch, together = [], {}, {}, set(), []
     for st in d["stages"]:
         need(st, rel, "model", "stage", "wall_s", "how")
-        rows.append(f"| `{st['model']}` | {st['stage']} | {minutes(st['wall_s'])} | {st['how']} |")
+        rows.append(f"| `{st['model']}` | {st['stage']} | {minutes(st['wall_s'])} | {st['how']} | "
+                    f"`{st.get('commit', d['commit'])}` |")
         # A model's runs train at once (`all trainings`: the first start to the last end, or
-        # without it the longest run), its later stages one by one.
+        # without it the longest run), its later stages one by one; models built by one command
+        # side by side have that command's time too (model `a+b`).
         m, t = st["model"], int(st["wall_s"])
-        if st["stage"] == "all trainings":
+        if "+" in m:
+            together.append(f"`{m.replace('+', '`, `')}` side by side {minutes(t)}")
+        elif st["stage"] == "all trainings":
             train[m] = t
             batch.add(m)
         elif st["stage"].startswith("train"):
@@ -789,20 +793,22 @@ def pipeline(root):
                 train[m] = max(train.get(m, 0), t)
         else:
             rest[m] = rest.get(m, 0) + t
-    models = list(dict.fromkeys(st["model"] for st in d["stages"]))
+    models = list(dict.fromkeys(st["model"] for st in d["stages"] if "+" not in st["model"]))
     sums = ", ".join(f"`{m}` {minutes(train.get(m, 0) + rest.get(m, 0))}" for m in models)
-    sums += f"; all {minutes(sum(train.values()) + sum(rest.values()))}"
+    sums += f"; all, one after the other, {minutes(sum(train.values()) + sum(rest.values()))}"
+    if together:
+        sums += "; " + "; ".join(together)
     return [
         "## The model pipeline",
         "",
-        f"`bash tools/make_models.sh` (`{rel}`), commit `{d['commit']}`, {d['machine']}: each "
+        f"`bash tools/make_models.sh` (`{rel}`), {d['machine']}: each "
         "stage's wall time (the stages are Ray tasks, `tools/ray_pipeline.py`: runs of one model "
         "train at once, as many as there are CPUs, each timed on its own, `all trainings` from "
         "the first start to the last end; `kept`: done before, 0 s; `resumed`: continued from "
         f"its checkpoint, the time of the last part). Wall time by model: {sums}.",
         "",
-        "| model | stage | wall time | how |",
-        "|---|---|---|---|",
+        "| model | stage | wall time | how | commit |",
+        "|---|---|---|---|---|",
         *rows,
         "",
     ]

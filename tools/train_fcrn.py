@@ -65,6 +65,7 @@ class Settings:
     out: str = "runs/fcrn_s1"
     export: str = ""               # write models/<export>.onnx and its card after training
     models_dir: str = "models"
+    built_by: str = ""             # the command that built the network, for the card (with the commit)
     progress: bool = True
 
 
@@ -292,7 +293,7 @@ def export(net: nn.Module, s: Settings, name: str, checkpoint: dict) -> None:
     with open(ref, "wb") as f:
         f.write(rgb[0].tobytes())   # H x W x 3 uint8
         f.write(out.tobytes())      # H/4 x W/4 float32, little endian
-    from export_onnx import fnv1a64  # the policy's export: one hash for every card
+    from export_onnx import fnv1a64, provenance_lines  # the policy's export: one hash, one stamp
     data = open(onnx_path, "rb").read()
     m = checkpoint["metrics"]
     st = checkpoint["settings"]
@@ -325,6 +326,7 @@ def export(net: nn.Module, s: Settings, name: str, checkpoint: dict) -> None:
         '  loss: "berHu, c = 0.2 max |error| of the batch"',
         f"  settings: {json.dumps(json.dumps(st))}",
         f'  torch: "{torch.__version__}"',
+        *(provenance_lines(s.built_by, s.models_dir) if s.built_by else []),
         "export:",
         f"  opset: {OPSET}",
         '  exporter: "torch.onnx.export, dynamo=False"',
