@@ -81,11 +81,21 @@ Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const Dwa
 // relative 1e-9 of the nearest squared distance. Both are accurate to about 1e-16, so the point
 // whose hypot is least is always among them.
 double nearest_distance_m(const std::vector<Vec2>& pts, double x, double y) {
-  double min_sq = std::numeric_limits<double>::infinity();
-  for (const auto& o : pts) {
-    const double dx = o.x - x, dy = o.y - y;
-    min_sq = std::min(min_sq, dx * dx + dy * dy);
+  // Four running minima, so that each comparison need not wait for the one before; the least
+  // of them is the least of all (a NaN is passed over by each alike).
+  const double inf = std::numeric_limits<double>::infinity();
+  double m0 = inf, m1 = inf, m2 = inf, m3 = inf;
+  const size_t n = pts.size(), n4 = n - n % 4;
+  const auto sq = [&](size_t i) {
+    const double dx = pts[i].x - x, dy = pts[i].y - y;
+    return dx * dx + dy * dy;
+  };
+  for (size_t i = 0; i < n4; i += 4) {
+    m0 = std::min(m0, sq(i)), m1 = std::min(m1, sq(i + 1));
+    m2 = std::min(m2, sq(i + 2)), m3 = std::min(m3, sq(i + 3));
   }
+  for (size_t i = n4; i < n; ++i) m0 = std::min(m0, sq(i));
+  const double min_sq = std::min(std::min(m0, m1), std::min(m2, m3));
   if (!(min_sq < std::numeric_limits<double>::infinity())) return min_sq;
   const double cut = min_sq * (1 + 1e-9);
   double nearest = std::numeric_limits<double>::infinity();

@@ -3,7 +3,11 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 
+#include "activeslam/nav/dwa.hpp"
+#include "activeslam/nav/planner.hpp"
 #include "activeslam/node/episode.hpp"
 #include "activeslam/policy/observation.hpp"
 #include "activeslam/policy/q_policy.hpp"
@@ -235,5 +239,78 @@ void BM_DepthForward(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_DepthForward)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The classical planner's DWA on four_static's scan from the start (returns within 3 m, as
+// the planner takes them): the nearest-point distance at every step of every arc it rolls out,
+// by one running minimum of the squared distances (/0, the plain loop) and by
+// nav::nearest_distance_m's four (/1), which give the same bits; and one whole decision with a
+// person walking at the robot.
+std::vector<Vec2> start_scan_points() {
+  const sim::WorldSpec w = four_static(360);
+  sim::Simulator sim(w, 1);
+  const sensors::Lidar lidar(w.lidar);
+  Rng rng(1);
+  sensors::LaserScan scan;
+  lidar.scan_into(w.robot.start, sim, rng, 0, scan);
+  return sensors::scan_points(scan, Pose2{}, 3.0);
+}
+
+std::vector<Vec2> arc_points(const nav::DwaParams& p) {
+  std::vector<Vec2> q;
+  for (int iv = 0; iv <= p.speed_samples; ++iv)
+    for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
+      const double v = p.max_speed_mps * iv / p.speed_samples;
+      const double w = -p.max_yaw_rate_radps + 2 * p.max_yaw_rate_radps * iw / (p.yaw_rate_samples - 1);
+      double x = 0, y = 0, th = 0;
+      for (int k = 0; k < 15; ++k) {
+        x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
+        y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
+        th += w * p.sim_dt_s;
+        q.push_back({x, y});
+      }
+    }
+  return q;
+}
+
+double one_minimum(const std::vector<Vec2>& pts, double x, double y) {
+  double min_sq = std::numeric_limits<double>::infinity();
+  for (const auto& o : pts) min_sq = std::min(min_sq, (o.x - x) * (o.x - x) + (o.y - y) * (o.y - y));
+  if (!(min_sq < std::numeric_limits<double>::infinity())) return min_sq;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& o : pts)
+    if ((o.x - x) * (o.x - x) + (o.y - y) * (o.y - y) <= min_sq * (1 + 1e-9))
+      nearest = std::min(nearest, std::hypot(o.x - x, o.y - y));
+  return nearest;
+}
+
+void BM_NearestDistance(benchmark::State& state) {
+  const std::vector<Vec2> pts = start_scan_points();
+  const std::vector<Vec2> queries = arc_points(nav::ClassicalParams{}.dwa);
+  for (auto _ : state) {
+    double sum = 0;
+    if (state.range(0) == 0) {
+      for (const auto& q : queries) sum += one_minimum(pts, q.x, q.y);
+    } else {
+      for (const auto& q : queries) sum += nav::nearest_distance_m(pts, q.x, q.y);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(queries.size()));
+  state.counters["points"] = static_cast<double>(pts.size());
+}
+BENCHMARK(BM_NearestDistance)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_DwaCommand(benchmark::State& state) {
+  const std::vector<Vec2> pts = start_scan_points();
+  const nav::DwaParams p = nav::ClassicalParams{}.dwa;
+  nav::MovingObstacles moving;  // a person 2.5 m ahead walking at the robot at 0.5 m/s
+  for (int k = 1; k <= 30; ++k) {
+    moving.points_R.emplace_back();
+    for (int i = 0; i < 8; ++i)
+      moving.points_R.back().push_back({2.5 - 0.05 * k + 0.2 * std::cos(i * 0.785), 0.2 * std::sin(i * 0.785)});
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(nav::dwa_command(pts, {3.0, 0.5}, p, moving));
+}
+BENCHMARK(BM_DwaCommand)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
