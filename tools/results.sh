@@ -14,6 +14,8 @@
 #                                              measure mode M's evaluations, suite and random
 #                                              runs again (defaults as run), each file stamped
 #                                              with its own "commit" and "machine", then render
+#   bash tools/results.sh parity               OpenCV-vs-PyTorch parity of every model card
+#                                              again into results/parity.json, then render
 #   bash tools/results.sh bench                measure the benchmarks again into
 #                                              results/bench.json, stamped with its own
 #                                              "commit" and "machine", then render
@@ -86,6 +88,37 @@ measure() {
   done < <("$PY" tools/results.py --list-randoms)
 }
 
+# parity_json FILE: OpenCV DNN against PyTorch on every model card's reference, into FILE.
+parity_json() {
+  echo "results.sh: parity" >&2
+  # parity FORMAT EXE FIELD SED: one json entry per card of FORMAT, '"NAME": {"FIELD": X}',
+  # X read by SED from EXE's --parity line (extra fields may come before it, as SED gives).
+  parity() {
+    local format=$1 exe=$2 sed_expr=$3 sep="" card line name fields
+    for card in models/*.yaml; do
+      grep -q "^format: $format" "$card" || continue
+      line=$("$BUILD/$exe" --model "$card" --parity)
+      name=${line%%:*}
+      fields=$(sed -n "$sed_expr" <<< "$line")
+      [ -n "$fields" ] || { echo "results.sh: cannot read '$line'" >&2; exit 1; }
+      printf '%s  "%s": {%s}' "$sep" "$name" "$fields"
+      sep=$',\n'
+    done
+  }
+  {
+    echo '{"policy": {'
+    # "NAME: 64 reference rows, max |Q_opencv - Q_torch| = X, within 1e-4"
+    parity activeslam-policy activeslam_policy_eval \
+        's/^[^:]*: \([0-9]*\) reference rows.*= \([-0-9.eE+]*\),.*/"reference_rows": \1, "max_abs_diff": \2/p'
+    printf '\n}, "depth": {\n'
+    # "NAME: OpenCV DNN vs PyTorch on FILE: max |difference| X m"
+    parity activeslam-depth activeslam_depth_eval 's/.*max |difference| \([-0-9.eE+]*\) m$/"max_abs_diff_m": \1/p'
+    printf '\n}}\n'
+  } > "$1.tmp"
+  "$PY" -m json.tool "$1.tmp" > /dev/null
+  mv "$1.tmp" "$1"
+}
+
 # episode_options ARGS...: sets episodes, suite_episodes (and mode, for rerun) from the options.
 episode_options() {
   episodes=100 suite_episodes="" mode=""
@@ -138,32 +171,7 @@ case $cmd in
     stage=$(mktemp -d)
     trap 'rm -rf "$stage"' EXIT
     measure "$stage" "$episodes" "$suite_episodes"
-    echo "results.sh: parity" >&2
-    # parity FORMAT EXE FIELD SED: one json entry per card of FORMAT, '"NAME": {"FIELD": X}',
-    # X read by SED from EXE's --parity line (extra fields may come before it, as SED gives).
-    parity() {
-      local format=$1 exe=$2 sed_expr=$3 sep="" card line name fields
-      for card in models/*.yaml; do
-        grep -q "^format: $format" "$card" || continue
-        line=$("$BUILD/$exe" --model "$card" --parity)
-        name=${line%%:*}
-        fields=$(sed -n "$sed_expr" <<< "$line")
-        [ -n "$fields" ] || { echo "results.sh: cannot read '$line'" >&2; exit 1; }
-        printf '%s  "%s": {%s}' "$sep" "$name" "$fields"
-        sep=$',\n'
-      done
-    }
-    {
-      echo '{"policy": {'
-      # "NAME: 64 reference rows, max |Q_opencv - Q_torch| = X, within 1e-4"
-      parity activeslam-policy activeslam_policy_eval \
-          's/^[^:]*: \([0-9]*\) reference rows.*= \([-0-9.eE+]*\),.*/"reference_rows": \1, "max_abs_diff": \2/p'
-      printf '\n}, "depth": {\n'
-      # "NAME: OpenCV DNN vs PyTorch on FILE: max |difference| X m"
-      parity activeslam-depth activeslam_depth_eval 's/.*max |difference| \([-0-9.eE+]*\) m$/"max_abs_diff_m": \1/p'
-      printf '\n}}\n'
-    } > "$stage/results/parity.json"
-    "$PY" -m json.tool "$stage/results/parity.json" > /dev/null
+    parity_json "$stage/results/parity.json"
     benchmarks "$stage/results/bench.json"
     COMMIT="$commit" MACHINE="$machine" "$PY" -c \
         'import json, os; print(json.dumps({"commit": os.environ["COMMIT"], "machine": os.environ["MACHINE"]}, indent=2))' \
@@ -190,6 +198,14 @@ case $cmd in
     done
     render
     echo "results.sh: measured $mode again (commit $commit, $machine)" ;;
+  parity)
+    [ $# -eq 0 ] || { echo "results.sh: parity takes no options" >&2; exit 2; }
+    for exe in activeslam_policy_eval activeslam_depth_eval; do
+      [ -x "$BUILD/$exe" ] || { echo "results.sh: $BUILD/$exe is missing; build first: bash tools/build.sh" >&2; exit 2; }
+    done
+    parity_json results/parity.json
+    render
+    echo "results.sh: wrote results/parity.json" ;;
   bench)
     [ $# -eq 0 ] || { echo "results.sh: bench takes no options" >&2; exit 2; }
     [ -x "$BUILD/activeslam_bench" ] || { echo "results.sh: $BUILD/activeslam_bench is missing; build first: bash tools/build.sh" >&2; exit 2; }
@@ -201,6 +217,6 @@ case $cmd in
     render
     echo "results.sh: measured the benchmarks again (commit $commit, $machine)" ;;
   *)
-    echo "results.sh: unknown command '$cmd' (render, check, run [--episodes N], rerun --mode M or bench)" >&2
+    echo "results.sh: unknown command '$cmd' (render, check, run [--episodes N], rerun --mode M, parity or bench)" >&2
     exit 2 ;;
 esac
