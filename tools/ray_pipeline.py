@@ -135,6 +135,13 @@ def timed_stage(cmd: list[str], log: str | None) -> float:
     return time.time() - t0
 
 
+def started_stage(cmd: list[str], log: str | None) -> float:
+    """A pipeline stage: runs cmd (its output to log); when it started (time.time())."""
+    t0 = time.time()
+    run_command(cmd, log)
+    return t0
+
+
 def tool_path(tool: str) -> str:
     return os.path.join(REPO, os.environ.get("ACTIVESLAM_PIPELINE_BUILD", "build"), tool)
 
@@ -295,10 +302,15 @@ def record(s: Settings, model: str, stage: str, wall_s: float, how: str):
         record_locked(s, model, stage, wall_s, how)
 
 
+# The tree the pipeline started from (tools/stamp.sh's commit, taken before any stage writes
+# models/): every stage it records was built by that.
+START_STAMP: dict = {}
+
+
 def record_locked(s: Settings, model: str, stage: str, wall_s: float, how: str):
     path = os.path.join(REPO, s.times)
     d = json.load(open(path)) if os.path.exists(path) else {"stages": []}
-    st = stamp()
+    st = START_STAMP or stamp()
     new = {"model": model, "stage": stage, "wall_s": int(round(wall_s)), "how": how, "commit": st["commit"]}
     old = [i for i, x in enumerate(d["stages"]) if (x["model"], x["stage"]) == (model, stage)]
     if not old:
@@ -418,8 +430,10 @@ def build_model(s: Settings, ray, name: str) -> None:
     show(s, "export", shlex.join(export))
     if s.dry_run:
         return
-    t0 = time.time()
-    ray.get(stage.options(num_cpus=1).remote(export, None))
+    # Timed from the export's start, not from its submission: side by side with other models'
+    # trainings it may wait for a CPU first.
+    started = ray.remote(max_retries=s.max_retries, retry_exceptions=False)(started_stage)
+    t0 = ray.get(started.options(num_cpus=1).remote(export, None))
     evaluation = os.path.join(os.path.dirname(nets[0]), "eval.json")
     rc = sharded_eval(s, ray, "activeslam_policy_eval",
                       ["--model", onnx, "--episodes", str(r["eval_episodes"]), "--out", evaluation])
@@ -482,6 +496,7 @@ def main(argv=None) -> int:
         for name in rest or ALL_MODELS:
             build_model(s, None, name)
         return 0
+    START_STAMP.update(stamp())
     ray = start_ray(s)
     try:
         if tool:
