@@ -3,7 +3,7 @@
 format: activeslam-policy-1
 name: d3qn_avoid
 onnx: d3qn_avoid.onnx
-onnx_fnv1a64: "0x31a4d2f1d528731d"
+onnx_fnv1a64: "0x2cc6fdc41535b6e8"
 algo: d3qn
 reward: paper
 reward_params:  # see README, Rewards
@@ -33,13 +33,15 @@ actions:  # [v_mps, omega_radps], index = network output
   - [0.2, -0.5235987755982988]
 outputs: 10
 training:
-  steps: 1350000
-  episodes: 5367
+  built_by: "bash tools/make_models.sh avoid"
+  commit: "2b22784"
+  steps: 1500000
+  episodes: 5853
   seed: 1
-  wall_time_s: 1017  # training time up to this network
-  selected: "the best of the validation runs every 150000 steps: step 1350000, score 0.852 on 128 worlds from seed 2^61"
+  wall_time_s: 821  # training time up to this network
+  selected: "validated every 150000 steps on 128 worlds from seed 2^61 (best.pt: the best of them); this network: step 1500000, score 0.883"
   world_seeds: "1 * 10^9 + k, k = 0, 1, ..."
-  settings: "{\"algo\": \"d3qn\", \"reward\": \"paper\", \"seed\": 1, \"total_steps\": 1500000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.0, \"person_margin_m\": 0.0, \"people_min\": 0, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"init_from\": \"\", \"sectors\": 72, \"stack\": 3, \"frame_offsets\": \"\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"lidar\", \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.995, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.24, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 150000, \"validation_episodes\": 128, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.0, \"replay_failures\": 0.0, \"replay_pool\": 2000, \"replay_max\": 3, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"torch_threads\": 1}"
+  settings: "{\"algo\": \"d3qn\", \"reward\": \"paper\", \"seed\": 1, \"total_steps\": 1500000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.0, \"person_margin_m\": 0.0, \"people_min\": 0, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"sectors\": 72, \"stack\": 3, \"frame_offsets\": \"\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"lidar\", \"actions\": \"paper\", \"hidden\": 256, \"conv_channels\": 0, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.995, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.24, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 150000, \"validation_episodes\": 128, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.0, \"replay_failures\": 0.0, \"replay_pool\": 2000, \"replay_max\": 3, \"keep_validated\": false, \"torch_threads\": 1}"
   torch: "2.15.0+cu132"
 export:
   opset: 17
@@ -50,10 +52,10 @@ evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   episodes: 200
   seed_base: 4611686018427387904
   success_rate: 0.0
-  collision_rate: 0.155
-  timeout_rate: 0.845
-  survival_rate: 0.845
-  mean_steps: 443.915
-  mean_min_clearance_m: 0.044900579825043675
+  collision_rate: 0.105
+  timeout_rate: 0.895
+  survival_rate: 0.895
+  mean_steps: 460.955
+  mean_min_clearance_m: 0.06133591562509537
   worlds: "{\"people_max\": 1, \"people_min\": 0, \"static_max\": 7, \"static_min\": 2}"
   command: "build/activeslam_policy_eval --model models/d3qn_avoid.onnx --episodes 200"
