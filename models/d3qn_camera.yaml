@@ -3,7 +3,7 @@
 format: activeslam-policy-1
 name: d3qn_camera
 onnx: d3qn_camera.onnx
-onnx_fnv1a64: "0x34b71fa7ae3277e4"
+onnx_fnv1a64: "0xf03a7c403d5d752a"
 algo: d3qn
 reward: goal
 reward_params:  # see README, Rewards
@@ -34,15 +34,13 @@ actions:  # [v_mps, omega_radps], index = network output
   - [0.2, -0.5235987755982988]
 outputs: 10
 training:
-  built_by: "bash tools/make_models.sh camera"
-  commit: "2b22784"
-  steps: 1500000
-  episodes: 27717
+  steps: 1100000
+  episodes: 20597
   seed: 1
-  wall_time_s: 1213  # training time up to this network
-  selected: "validated every 100000 steps on 200 worlds from seed 2^61 (best.pt: the best of them); this network: step 1500000, score 0.795"
+  wall_time_s: 1847  # training time up to this network
+  selected: "the best of the validation runs every 100000 steps: step 1100000, score 0.790 on 200 worlds from seed 2^61"
   world_seeds: "1 * 10^9 + k, k = 0, 1, ..."
-  settings: "{\"algo\": \"d3qn\", \"reward\": \"goal\", \"seed\": 1, \"total_steps\": 2400000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"person_clearance_safe_m\": 1.0, \"person_clearance_weight\": 0.0, \"collision_margin_m\": 0.0, \"person_margin_m\": 0.0, \"people_min\": 1, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"person_route_half_min_m\": 1.0, \"sectors\": 72, \"stack\": 3, \"frame_offsets\": \"\", \"motion_compensated\": true, \"clip_range_m\": 3.5, \"sensor\": \"camera\", \"actions\": \"paper\", \"hidden\": 256, \"conv_channels\": 0, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.99, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.15, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 200, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"ema_decay\": 0.0, \"replay_failures\": 0.0, \"replay_pool\": 2000, \"replay_max\": 3, \"keep_validated\": false, \"torch_threads\": 1}"
+  settings: "{\"algo\": \"d3qn\", \"reward\": \"goal\", \"seed\": 1, \"total_steps\": 2400000, \"num_envs\": 16, \"collision_penalty\": -10.0, \"progress_weight\": 2.0, \"arrival_bonus\": 10.0, \"step_cost\": -0.01, \"clearance_safe_m\": 0.3, \"clearance_weight\": 5.0, \"collision_margin_m\": 0.0, \"people_min\": 1, \"people_max\": 2, \"person_speed_max_mps\": 0.6, \"init_from\": \"\", \"sectors\": 72, \"stack\": 3, \"motion_compensated\": true, \"sensor\": \"camera\", \"hidden\": 256, \"stream_hidden\": 128, \"buffer_size\": 300000, \"batch_size\": 128, \"learning_rate\": 0.0005, \"gamma\": 0.99, \"n_step\": 3, \"reward_scale\": 0.1, \"learning_starts\": 5000, \"updates_per_vector_step\": 1, \"target_update_steps\": 4000, \"eps_start\": 1.0, \"eps_end\": 0.02, \"eps_fraction\": 0.15, \"max_grad_norm\": 10.0, \"log_every_updates\": 100, \"checkpoint_steps\": 100000, \"validate_steps\": 100000, \"validation_episodes\": 200, \"validation_people_max\": 1, \"lr_final_fraction\": 0.1, \"prioritized\": false, \"per_alpha\": 0.6, \"per_beta_start\": 0.4, \"torch_threads\": 1}"
   torch: "2.15.0+cu132"
 export:
   opset: 17
@@ -52,11 +50,11 @@ export:
 evaluation:  # activeslam_policy_eval (C++, OpenCV DNN, ground-truth pose)
   episodes: 200
   seed_base: 4611686018427387904
-  success_rate: 0.715
-  collision_rate: 0.285
+  success_rate: 0.765
+  collision_rate: 0.235
   timeout_rate: 0.0
-  survival_rate: 0.715
-  mean_steps: 53.88
-  mean_min_clearance_m: 0.23375705152750015
+  survival_rate: 0.765
+  mean_steps: 63.735
+  mean_min_clearance_m: 0.20220983274281024
   worlds: "{\"people_max\": 1, \"people_min\": 0, \"static_max\": 7, \"static_min\": 2}"
   command: "build/activeslam_policy_eval --model models/d3qn_camera.onnx --episodes 200"
