@@ -128,18 +128,17 @@ def eval_shard(tool: str, args: list[str], k: int, n: int) -> str:
             return f.read()
 
 
-def timed_stage(cmd: list[str], log: str | None) -> float:
-    """A pipeline stage: runs cmd (its output to log); its wall time, s."""
-    t0 = time.time()
-    run_command(cmd, log)
-    return time.time() - t0
-
-
 def started_stage(cmd: list[str], log: str | None) -> float:
     """A pipeline stage: runs cmd (its output to log); when it started (time.time())."""
     t0 = time.time()
     run_command(cmd, log)
     return t0
+
+
+def timed_stage(cmd: list[str], log: str | None) -> float:
+    """A pipeline stage: runs cmd (its output to log); its wall time, s."""
+    start = started_stage(cmd, log)
+    return time.time() - start
 
 
 def tool_path(tool: str) -> str:
