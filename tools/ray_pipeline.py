@@ -317,8 +317,7 @@ def record_locked(s: Settings, model: str, stage: str, wall_s: float, how: str):
     elif how != "kept":
         d["stages"][old[0]] = new
     d["machine"] = st["machine"]
-    d["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True,
-                                 text=True).stdout.strip()
+    d["commit"] = st["commit"]
     os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
     with open(path + ".tmp", "w") as f:
         json.dump(d, f, indent=2)

@@ -257,12 +257,13 @@ std::vector<Vec2> start_scan_points() {
 
 std::vector<Vec2> arc_points(const nav::DwaParams& p) {
   std::vector<Vec2> q;
+  const int steps = static_cast<int>(std::lround(p.horizon_s / p.sim_dt_s));
   for (int iv = 0; iv <= p.speed_samples; ++iv)
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double v = p.max_speed_mps * iv / p.speed_samples;
       const double w = -p.max_yaw_rate_radps + 2 * p.max_yaw_rate_radps * iw / (p.yaw_rate_samples - 1);
       double x = 0, y = 0, th = 0;
-      for (int k = 0; k < 15; ++k) {
+      for (int k = 0; k < steps; ++k) {
         x += v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
         y += v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
         th += w * p.sim_dt_s;
