@@ -23,6 +23,13 @@ void advance_on_arc(const DwaParams& p, double v, double w, double& x, double& y
   th += w * p.sim_dt_s;
 }
 
+// How near an arc may come to what stays put: radius + safety, or, for a robot already
+// nearer (pushed there, or a door's jamb it turned in to), no nearer than it is. Otherwise
+// every arc is refused, and the robot turns in place beside the jamb for good.
+double still_keep_distance_m(const std::vector<Vec2>& obs, const DwaParams& p) {
+  return std::min(p.robot_radius_m + p.safety_m, nearest_distance_m(obs, 0.0, 0.0) - p.keep_slack_m);
+}
+
 // The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
 // `steps` steps, stops short of the first step that would bring it within robot radius +
 // safety of what stays put, and holds its place from then on. -infinity when a moving arc
@@ -30,13 +37,14 @@ void advance_on_arc(const DwaParams& p, double v, double w, double& x, double& y
 double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles& moving, const DwaParams& p,
                             double v, double w, int steps) {
   const int n = std::max(steps, static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s)));
+  const double still_keep_m = still_keep_distance_m(obs, p);
   double x = 0, y = 0, th = 0, nearest = std::numeric_limits<double>::infinity();
   bool held = false;
   for (int k = 0; k < n; ++k) {
     if (!held && k < steps) {
       const double nx = x + v * p.sim_dt_s * std::cos(th + 0.5 * w * p.sim_dt_s);
       const double ny = y + v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
-      held = held || nearest_distance_m(obs, nx, ny) <= p.robot_radius_m + p.safety_m;
+      held = held || nearest_distance_m(obs, nx, ny) <= still_keep_m;
       if (!held) x = nx, y = ny, th += w * p.sim_dt_s;
       if (held && v > 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
     }
@@ -111,6 +119,7 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
   Twist best{0.0, target.y >= 0 ? p.max_yaw_rate_radps : -p.max_yaw_rate_radps};
   double best_score = -std::numeric_limits<double>::infinity();
   const double moving_extra = p.moving_safety_m - p.safety_m;
+  const double keep_m = p.robot_radius_m + p.safety_m, still_keep_m = still_keep_distance_m(obs, p);
   const double start_distance = std::hypot(target.x, target.y);
   const bool wait = p.wait_for_movers && p.allow_stop && !moving.points_R.empty();
   Twist best_stop{0.0, 0.0}, best_progress{0.0, 0.0};
@@ -123,31 +132,40 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double w = -p.max_yaw_rate_radps +
                        2 * p.max_yaw_rate_radps * iw / std::max(1, p.yaw_rate_samples - 1);
-      double x = 0, y = 0, th = 0, clearance = std::numeric_limits<double>::infinity();
-      double still_clearance = clearance;
+      // Standing still waits for something to move; where nothing does, it waits for good.
+      if (v == 0.0 && w == 0.0 && moving.points_R.empty()) continue;
+      double x = 0, y = 0, th = 0, still_clearance = std::numeric_limits<double>::infinity();
+      double mover_clearance = still_clearance;  // less moving_extra
+      const auto safe = [&] { return still_clearance > still_keep_m && mover_clearance > keep_m; };
       int k = 0;
-      for (; k < steps && clearance > p.robot_radius_m + p.safety_m; ++k) {
+      for (; k < steps && safe(); ++k) {
         advance_on_arc(p, v, w, x, y, th);
         still_clearance = std::min(still_clearance, nearest_distance_m(obs, x, y));
-        clearance = std::min(clearance, still_clearance);
         if (!moving.points_R.empty()) {
           const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
           // fl(h - c) never decreases with h: the least of them is the least h, less c.
-          clearance = std::min(clearance, nearest_distance_m(now, x, y) - moving_extra);
+          mover_clearance = std::min(mover_clearance, nearest_distance_m(now, x, y) - moving_extra);
         }
       }
       const int moving_steps = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
-      if (!moving.points_R.empty() && clearance > p.robot_radius_m + p.safety_m) {
-        double xs = x, ys = y;  // straight on from the arc's end
-        for (int m = steps; m < moving_steps && clearance > p.robot_radius_m + p.safety_m; ++m, ++k) {
-          xs += v * p.sim_dt_s * std::cos(th);
-          ys += v * p.sim_dt_s * std::sin(th);
+      if (!moving.points_R.empty() && safe()) {
+        // Straight on from the arc's end, up to what stays put and held there: a robot that
+        // crosses a person's path toward a wall waits at the wall, in the person's way.
+        double xs = x, ys = y;
+        bool held = false;
+        for (int m = steps; m < moving_steps && safe(); ++m, ++k) {
+          if (!held && v > 0) {
+            const double nx = xs + v * p.sim_dt_s * std::cos(th), ny = ys + v * p.sim_dt_s * std::sin(th);
+            held = nearest_distance_m(obs, nx, ny) <= still_keep_m;
+            if (!held) xs = nx, ys = ny;
+          }
           const auto& now = moving.points_R[std::min(static_cast<size_t>(m), moving.points_R.size() - 1)];
-          clearance = std::min(clearance, nearest_distance_m(now, xs, ys) - moving_extra);
+          mover_clearance = std::min(mover_clearance, nearest_distance_m(now, xs, ys) - moving_extra);
         }
       }
+      const double clearance = std::min(still_clearance, mover_clearance);
       const double heading_error = std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th));
-      if (clearance <= p.robot_radius_m + p.safety_m) continue;
+      if (!safe()) continue;
       const double score = p.heading_weight * (1.0 - heading_error / kPi) +
                            p.clearance_weight * std::min(1.0, clearance - p.robot_radius_m) +
                            p.speed_weight * v / p.max_speed_mps;

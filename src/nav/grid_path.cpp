@@ -163,4 +163,23 @@ Vec2 lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookah
   return path.back();
 }
 
+Vec2 visible_lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookahead_m,
+                             const std::vector<Vec2>& obstacles, double clearance_m, double min_lookahead_m) {
+  const auto clear = [&](const Vec2& q) {
+    const double len = distance(p, q);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+    for (int i = 1; i <= n; ++i) {
+      const double f = static_cast<double>(i) / n;
+      const Vec2 s{p.x + f * (q.x - p.x), p.y + f * (q.y - p.y)};
+      for (const auto& o : obstacles)
+        if (distance(o, s) < clearance_m) return false;
+    }
+    return true;
+  };
+  Vec2 q = lookahead_point(path, p, lookahead_m);
+  for (int i = 1; !clear(q) && lookahead_m - 0.1 * i >= min_lookahead_m - 1e-9; ++i)
+    q = lookahead_point(path, p, lookahead_m - 0.1 * i);
+  return q;
+}
+
 }  // namespace activeslam::nav

@@ -101,7 +101,9 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
       since_plan_ = 0;
     }
   }
-  const Vec2 target_M = path_.empty() ? in.goal_M : lookahead_point(path_, here, 0.8);
+  const Vec2 target_M = path_.empty() ? in.goal_M
+                                      : visible_lookahead_point(path_, here, 0.8, to_map(pts_R, in.X_MR),
+                                                                p_.dwa.robot_radius_m, 0.4);
   Decision d;
   // Slow down on arrival: at full speed the arcs orbit a goal they cannot turn into.
   DwaParams dwa = p_.dwa;

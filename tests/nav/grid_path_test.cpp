@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "activeslam/nav/dwa.hpp"
@@ -271,6 +272,68 @@ TEST(Dwa, HurriesOutOfTheWayOfAFasterPersonFromBehind) {
   p.escape_max_speed_mps = 0.7;
   p.escape_max_yaw_rate_radps = 1.5;
   EXPECT_GT(overtaken_nearest_m(p), p.robot_radius_m + 0.05);
+}
+
+// A door's jamb at the robot's side, nearer than radius + safety: arcs that come no nearer
+// are driven, where refusing them all left the robot turning in place beside the jamb.
+TEST(Dwa, DrivesAwayFromAJambItIsAlreadyTooCloseTo) {
+  DwaParams p;
+  p.allow_stop = true;
+  std::vector<Vec2> jamb;
+  for (double x = -0.3; x <= 0.05; x += 0.025) jamb.push_back({x, 0.21});
+  ASSERT_LT(0.21, p.robot_radius_m + p.safety_m);
+  const Twist t = dwa_command(jamb, {2.0, -0.3}, p);
+  EXPECT_GT(t.v_mps, 0.2) << t.omega_radps;
+}
+
+// A wall 0.3 m ahead, the target beyond it and nobody about: every moving arc is refused, and
+// standing still, facing the target best, would stand for good; it turns instead.
+TEST(Dwa, NeverStandsStillWhereNothingMoves) {
+  DwaParams p;
+  p.allow_stop = true;
+  p.wait_for_movers = true;
+  std::vector<Vec2> wall;
+  for (double y = -1.0; y <= 1.0; y += 0.05) wall.push_back({0.3, y});
+  const Twist t = dwa_command(wall, {2.0, 0.0}, p);
+  EXPECT_EQ(t.v_mps, 0.0);
+  EXPECT_NE(t.omega_radps, 0.0);
+}
+
+// Straight on toward a wall 0.9 m ahead, a person who reaches the foot of the wall 2.7 s from
+// now: driven through the wall the arc would be past the person's spot by then; stopped at the
+// wall, as it must be, it is in the person's way, and refused.
+TEST(Dwa, ArcsTowardAWallAreHeldThereAgainstMovers) {
+  DwaParams p;
+  std::vector<Vec2> wall;
+  for (double y = -1.5; y <= 1.5; y += 0.05) wall.push_back({0.9, y});
+  const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
+  MovingObstacles person;
+  for (int k = 1; k <= n; ++k)
+    person.points_R.push_back({k >= 27 ? Vec2{0.62, 0.0} : Vec2{0.62, 6.0}});
+  const Twist t = dwa_command(wall, {3.0, 0.0}, p, person);
+  EXPECT_FALSE(t.v_mps == p.max_speed_mps && t.omega_radps == 0.0);
+}
+
+// The lookahead past a jamb, seen across it, is brought back along the path until the line
+// to it clears the jamb by the robot's radius; without a jamb it stays where it was.
+TEST(GridPath, VisibleLookaheadStopsShortOfCuttingACorner) {
+  // Along y = 0 to x = 1, then up x = 1: a corner at (1, 0) with a jamb point just inside it.
+  std::vector<Vec2> path;
+  for (double x = 0.0; x <= 1.0 + 1e-9; x += 0.05) path.push_back({x, 0.0});
+  for (double y = 0.05; y <= 1.0 + 1e-9; y += 0.05) path.push_back({1.0, y});
+  const std::vector<Vec2> jamb{{0.85, 0.15}};
+  const Vec2 far = visible_lookahead_point(path, {0.4, 0.0}, 1.0, {}, 0.17, 0.3);
+  EXPECT_NEAR(far.x, 1.0, 1e-9);
+  EXPECT_NEAR(far.y, 0.4, 1e-9);
+  const Vec2 q = visible_lookahead_point(path, {0.4, 0.0}, 1.0, jamb, 0.17, 0.3);
+  EXPECT_LT(q.y, 0.4 - 1e-9);
+  // The line from the robot to it keeps 0.17 m off the jamb.
+  const double dx = q.x - 0.4, dy = q.y, len = std::hypot(dx, dy);
+  const double f = std::clamp(((0.85 - 0.4) * dx + 0.15 * dy) / (len * len), 0.0, 1.0);
+  EXPECT_GE(std::hypot(0.4 + f * dx - 0.85, f * dy - 0.15), 0.17);
+  // Never nearer than the floor, even where nothing clears.
+  const Vec2 blocked = visible_lookahead_point(path, {0.4, 0.0}, 1.0, {{0.45, 0.0}}, 0.17, 0.3);
+  EXPECT_NEAR(std::hypot(blocked.x - 0.4, blocked.y), 0.3, 1e-6);
 }
 
 }  // namespace

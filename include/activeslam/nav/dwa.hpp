@@ -14,6 +14,9 @@ namespace activeslam::nav {
 struct DwaParams {
   double robot_radius_m = 0.177;
   double safety_m = 0.06;          ///< an arc closer than radius + this to a point is refused
+  /// A robot already within radius + safety_m of a point may drive arcs that come no nearer
+  /// to it than this less than it is now.
+  double keep_slack_m = 0.005;
   double max_speed_mps = 0.4;      ///< the paper's fastest action, for a fair comparison
   double max_yaw_rate_radps = 1.0;
   int speed_samples = 5;
