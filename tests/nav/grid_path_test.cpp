@@ -314,7 +314,7 @@ TEST(Dwa, ArcsTowardAWallAreHeldThereAgainstMovers) {
   EXPECT_FALSE(t.v_mps == p.max_speed_mps && t.omega_radps == 0.0);
 }
 
-// The lookahead past a jamb, seen across it, is brought back along the path until the line
+// The lookahead past a jamb, seen across it, is brought nearer along the path so that the line
 // to it clears the jamb by the robot's radius; without a jamb it stays where it was.
 TEST(GridPath, VisibleLookaheadStopsShortOfCuttingACorner) {
   // Along y = 0 to x = 1, then up x = 1: a corner at (1, 0) with a jamb point just inside it.

@@ -32,7 +32,7 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& grid,
 Vec2 lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookahead_m);
 
 /// lookahead_point, brought nearer along the path (in steps of 0.1 m, to min_lookahead_m at
-/// most) until the straight line from `p` to it passes no nearer than clearance_m to any of
+/// most) so that the straight line from `p` to it passes no nearer than clearance_m to any of
 /// `obstacles`: a target past a door's jamb, seen across the jamb, draws a local planner into
 /// the jamb, where standing still faces the target best.
 Vec2 visible_lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookahead_m,
