@@ -31,13 +31,12 @@ double still_keep_distance_m(const std::vector<Vec2>& obs, const DwaParams& p) {
 }
 
 // The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
-// `steps` steps, stops short of the first step that would bring it within robot radius +
-// safety of what stays put, and holds its place from then on. -infinity when a moving arc
+// `steps` steps, stops short of the first step that would bring it within still_keep_m (see
+// still_keep_distance_m) of what stays put, and holds its place from then on. -infinity when a moving arc
 // would be held within escape_commit_s: the command is driven that long before the next.
 double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles& moving, const DwaParams& p,
-                            double v, double w, int steps) {
+                            double still_keep_m, double v, double w, int steps) {
   const int n = std::max(steps, static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s)));
-  const double still_keep_m = still_keep_distance_m(obs, p);
   double x = 0, y = 0, th = 0, nearest = std::numeric_limits<double>::infinity();
   bool held = false;
   for (int k = 0; k < n; ++k) {
@@ -60,7 +59,7 @@ double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles&
 // sidestep to the corridor's wall and a wait there, never into the wall, and never a freeze
 // in the person's path because every way out ends at a wall within the horizon.
 Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaParams& p,
-                     const MovingObstacles& moving) {
+                     const MovingObstacles& moving, double still_keep_m) {
   const double v_max = p.escape_max_speed_mps > 0 ? p.escape_max_speed_mps : p.max_speed_mps;
   const double w_max = p.escape_max_yaw_rate_radps > 0 ? p.escape_max_yaw_rate_radps : p.max_yaw_rate_radps;
   Twist escape{0.0, target.y >= 0 ? w_max : -w_max};
@@ -71,7 +70,7 @@ Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const Dwa
     const int steps = arc_steps(p, arc_horizon_s(p, v));
     for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
       const double w = -w_max + 2 * w_max * iw / std::max(1, p.yaw_rate_samples - 1);
-      const double clear = held_mover_clearance(obs, moving, p, v, w, steps);
+      const double clear = held_mover_clearance(obs, moving, p, still_keep_m, v, w, steps);
       // The arc's heading at its end, as the main search scores it.
       double x = 0, y = 0, th = 0;
       for (int k = 0; k < steps; ++k) advance_on_arc(p, v, w, x, y, th);
@@ -179,7 +178,7 @@ Twist dwa_command(const std::vector<Vec2>& obs, const Vec2& target, const DwaPar
     }
   }
   if (best_score == -std::numeric_limits<double>::infinity() && !moving.points_R.empty())
-    return escape_command(obs, target, p, moving);
+    return escape_command(obs, target, p, moving, still_keep_m);
   // With people about, an arc that gains little on the target is wandering (round and round
   // a door a person walks through): the best of the arcs that do gain, or waiting where it
   // stands (or turning there), whichever scores higher, lets them pass.

@@ -5,6 +5,8 @@
 #include <limits>
 #include <queue>
 
+#include "activeslam/nav/dwa.hpp"
+
 namespace activeslam::nav {
 
 namespace {
@@ -171,8 +173,7 @@ Vec2 visible_lookahead_point(const std::vector<Vec2>& path, const Vec2& p, doubl
     for (int i = 1; i <= n; ++i) {
       const double f = static_cast<double>(i) / n;
       const Vec2 s{p.x + f * (q.x - p.x), p.y + f * (q.y - p.y)};
-      for (const auto& o : obstacles)
-        if (distance(o, s) < clearance_m) return false;
+      if (nearest_distance_m(obstacles, s.x, s.y) < clearance_m) return false;
     }
     return true;
   };

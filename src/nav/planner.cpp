@@ -94,16 +94,15 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
   const Vec2 here{in.X_MR.x, in.X_MR.y};
   const std::vector<Vec2> pts_R = sensors::scan_points(in.scan, in.X_RL, 3.0);
   if (p_.track_moving) tracker_.update(in.scan, in.X_RL, in.X_MR, in.map);
+  const std::vector<Vec2> pts_M = to_map(pts_R, in.X_MR);
   if (in.map) {
-    const std::vector<Vec2> pts_M = to_map(pts_R, in.X_MR);
     if (path_.empty() || ++since_plan_ >= 5 || path_blocked(path_, pts_M, here, 1.5, 0.25)) {
       if (auto p = plan_grid_path(*in.map, here, in.goal_M, p_.grid, pts_M)) path_ = *p;
       since_plan_ = 0;
     }
   }
   const Vec2 target_M = path_.empty() ? in.goal_M
-                                      : visible_lookahead_point(path_, here, 0.8, to_map(pts_R, in.X_MR),
-                                                                p_.dwa.robot_radius_m, 0.4);
+                                      : visible_lookahead_point(path_, here, 0.8, pts_M, p_.dwa.robot_radius_m, 0.4);
   Decision d;
   // Slow down on arrival: at full speed the arcs orbit a goal they cannot turn into.
   DwaParams dwa = p_.dwa;
