@@ -40,8 +40,10 @@ struct DwaParams {
   double moving_safety_m = 0.25;
   /// Against moving obstacles each arc is followed by driving straight on, to this long: a
   /// sidestep is a turn and then straight, and a person walking at the robot must be seen
-  /// coming sooner than an arc's horizon_s.
-  double moving_horizon_s = 3.0;
+  /// coming sooner than an arc's horizon_s. Waiting is checked as long: a robot that waits in
+  /// a corridor's lane must see the person who walks down it while there is still time to
+  /// get out of the lane (a person and the robot close at 0.9 m/s; 3 s is 2.7 m of corridor).
+  double moving_horizon_s = 5.0;
   /// When every arc is refused, an escape arc must keep clear of what stays put for at
   /// least this long (a control period and a margin): it is driven that long before the
   /// next decision, and then stopped short of the wall it leads to.
