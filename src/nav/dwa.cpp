@@ -23,13 +23,6 @@ void advance_on_arc(const DwaParams& p, double v, double w, double& x, double& y
   th += w * p.sim_dt_s;
 }
 
-// How near an arc may come to what stays put: radius + safety, or, for a robot already
-// nearer (pushed there, or a door's jamb it turned in to), no nearer than it is. Otherwise
-// every arc is refused, and the robot turns in place beside the jamb for good.
-double still_keep_distance_m(const std::vector<Vec2>& obs, const DwaParams& p) {
-  return std::min(p.robot_radius_m + p.safety_m, nearest_distance_m(obs, 0.0, 0.0) - p.keep_slack_m);
-}
-
 // The nearest a mover comes over moving_horizon_s to a robot that drives the arc (v, w) for
 // `steps` steps, stops short of the first step that would bring it within still_keep_m (see
 // still_keep_distance_m) of what stays put, and holds its place from then on. -infinity when a moving arc
@@ -83,6 +76,10 @@ Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const Dwa
 }
 
 }  // namespace
+
+double still_keep_distance_m(const std::vector<Vec2>& obs, const DwaParams& p) {
+  return std::min(p.robot_radius_m + p.safety_m, nearest_distance_m(obs, 0.0, 0.0) - p.keep_slack_m);
+}
 
 // hypot, twenty times dearer than a squared distance, is taken only of the points within a
 // relative 1e-9 of the nearest squared distance. Both are accurate to about 1e-16, so the point

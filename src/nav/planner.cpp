@@ -104,14 +104,48 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
   const Vec2 target_M = path_.empty() ? in.goal_M
                                       : visible_lookahead_point(path_, here, 0.8, pts_M, p_.dwa.robot_radius_m, 0.4);
   Decision d;
+  d.mode = "classical";
+  const bool movers = p_.track_moving && std::any_of(tracker_.tracks().begin(), tracker_.tracks().end(),
+                                                     [](const TrackedObstacle& t) { return t.moving; });
+  if (p_.stuck_window_s > 0) {
+    const int64_t now = in.scan.utime, window_us = std::llround(p_.stuck_window_s * 1e6);
+    if (movers) recent_.clear();  // waiting for a person to pass is progress too
+    if (backup_until_utime_ > now) {
+      const double keep = still_keep_distance_m(pts_R, p_.dwa);
+      const double run = p_.backup_speed_mps * (backup_until_utime_ - now) * 1e-6;
+      bool clear = !movers;
+      for (double s = 0.05; clear && s <= run + 1e-9; s += 0.05)
+        clear = nearest_distance_m(pts_R, -s, 0.0) > keep;
+      if (clear) {
+        d.twist = {-p_.backup_speed_mps, 0.0};
+        return d;
+      }
+      backup_until_utime_ = 0;
+    }
+    if (!movers) {
+      // Keep one position from at or before the window's start: the check spans all of it.
+      while (recent_.size() > 1 && recent_[1].first <= now - window_us) recent_.pop_front();
+      const bool spans = !recent_.empty() && recent_.front().first <= now - window_us;
+      recent_.emplace_back(now, here);
+      if (spans && std::all_of(recent_.begin(), recent_.end(), [&](const auto& r) {
+            return distance(r.second, here) < p_.stuck_progress_m;
+          })) {
+        backup_until_utime_ = now + std::llround(p_.backup_s * 1e6);
+        recent_.clear();
+        path_.clear();
+        d.twist = {-p_.backup_speed_mps, 0.0};
+        if (nearest_distance_m(pts_R, -0.05, 0.0) > still_keep_distance_m(pts_R, p_.dwa)) return d;
+        backup_until_utime_ = 0;
+      }
+    }
+  }
   // Slow down on arrival: at full speed the arcs orbit a goal they cannot turn into.
   DwaParams dwa = p_.dwa;
   dwa.max_speed_mps = std::clamp(0.5 * distance(here, in.goal_M), 0.06, p_.dwa.max_speed_mps);
   const Pose2 X_RM = in.X_MR.inverse();
   std::vector<Vec2> still_R = pts_R;
   MovingObstacles moving;
-  if (p_.track_moving && std::any_of(tracker_.tracks().begin(), tracker_.tracks().end(),
-                                     [](const TrackedObstacle& t) { return t.moving; })) {
+  if (movers) {
     still_R.clear();
     for (const auto& q : still_points_M(pts_R, in.X_MR, tracker_)) still_R.push_back(X_RM.transform(q));
     const int steps = std::max(1, static_cast<int>(std::lround(std::max(dwa.horizon_s, dwa.moving_horizon_s) / dwa.sim_dt_s)));
@@ -125,7 +159,6 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
     }
   }
   d.twist = dwa_command(still_R, X_RM.transform(target_M), dwa, moving);
-  d.mode = "classical";
   return d;
 }
 

@@ -54,6 +54,36 @@ TEST(HybridPlanner, RefusesBadParams) {
   EXPECT_THROW(HybridPlanner(kHybridDefaultModel, p), std::invalid_argument);
 }
 
+// A wall across the open room with a gap of 0.56 m (the robot's diameter + 0.2 m), and the
+// robot just before it, 0.1 m off the gap's centre and facing it: no forward arc clears both
+// jambs by radius + safety, and turning in place faces the goal best.
+sim::Outcome drive_at_gap(const ClassicalParams& p, int* backup_steps) {
+  sim::WorldSpec w = sim::testing::open_room();
+  w.walls = {{{12.0, 0.0}, {12.0, 9.8}, 0.1}, {{12.0, 10.36}, {12.0, 20.0}, 0.1}};
+  w.robot.start = {11.75, 9.98, 0.14};
+  w.goal.position = {14.0, 10.08};
+  w.max_steps = 300;
+  sim::Simulator sim(w, 5);
+  ClassicalPlanner planner(p);
+  *backup_steps = 0;
+  while (!sim.last_result().done()) {
+    const Decision d = planner.decide({sim.scan(), w.lidar.X_RL, sim.ground_truth().X_WR, w.goal.position});
+    *backup_steps += d.twist.v_mps < 0;
+    sim.step({d.twist.v_mps, d.twist.omega_radps});
+  }
+  return sim.last_result().outcome;
+}
+
+TEST(ClassicalPlanner, BacksUpWhenItMakesNoProgressAndThenPassesTheGap) {
+  ClassicalParams off;
+  off.stuck_window_s = 0;
+  int backups = 0;
+  ASSERT_EQ(drive_at_gap(off, &backups), sim::Outcome::kTimeout) << "the fixture is no dead lock";
+  EXPECT_EQ(backups, 0);
+  EXPECT_EQ(drive_at_gap(ClassicalParams{}, &backups), sim::Outcome::kGoal);
+  EXPECT_GT(backups, 0);
+}
+
 // Networks on the wait table whose greedy action is always 10, stop (tests/data/models/make.py).
 const std::string kTestModels = std::string(ACTIVESLAM_TEST_DATA_DIR) + "/models/";
 

@@ -68,6 +68,12 @@ struct MovingObstacles {
 /// distances with hypot only for the nearest few; +infinity for none.
 double nearest_distance_m(const std::vector<Vec2>& points, double x, double y);
 
+/// How near an arc may come to what stays put (`obstacles_R`, robot frame): radius + safety, or,
+/// for a robot already nearer (pushed there, or a door's jamb it turned in to), no nearer than
+/// it is less keep_slack_m. Otherwise every arc is refused, and the robot turns in place beside
+/// the jamb for good.
+double still_keep_distance_m(const std::vector<Vec2>& obstacles_R, const DwaParams& p);
+
 /// obstacles_R: scan points in the robot frame that stay put; target_R: where to go, robot
 /// frame; moving: tracked obstacles' predicted points, checked at each moment of a rollout.
 Twist dwa_command(const std::vector<Vec2>& obstacles_R, const Vec2& target_R, const DwaParams& p = {},

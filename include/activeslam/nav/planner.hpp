@@ -3,9 +3,12 @@
 // estimate and the goal (what a real robot has; never ground truth) and decides a velocity.
 // The modes of activeslam_run are implementations of this interface.
 
+#include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "activeslam/common/enum_names.hpp"
@@ -120,6 +123,15 @@ struct ClassicalParams {
     t.window_s = 0.7;
     return t;
   }();
+  /// A progress check and a back-up, as Nav2's recoveries: with no moving track about, a robot
+  /// whose position has stayed within stuck_progress_m for stuck_window_s (lined up a little
+  /// off a narrow gap's centre, where no forward arc clears the jambs and turning in place faces
+  /// the target best) backs straight up at backup_speed_mps for backup_s, as far as the scan
+  /// behind leaves room, and plans afresh. stuck_window_s 0: off.
+  double stuck_window_s = 5.0;
+  double stuck_progress_m = 0.05;
+  double backup_speed_mps = 0.1;
+  double backup_s = 1.5;
 };
 
 class ClassicalPlanner : public Planner {
@@ -130,6 +142,8 @@ class ClassicalPlanner : public Planner {
     path_.clear();
     since_plan_ = 1 << 20;
     tracker_.reset();
+    recent_.clear();
+    backup_until_utime_ = 0;
   }
   void goal_changed() override {
     path_.clear();
@@ -142,6 +156,8 @@ class ClassicalPlanner : public Planner {
   ObstacleTracker tracker_;
   std::vector<Vec2> path_;
   int since_plan_ = 1 << 20;
+  std::deque<std::pair<int64_t, Vec2>> recent_;  ///< (utime, position) over stuck_window_s
+  int64_t backup_until_utime_ = 0;
 };
 
 struct HybridParams {
