@@ -88,6 +88,17 @@ std::vector<Vec2> still_points_M(const std::vector<Vec2>& pts_R, const Pose2& X_
   return still_M;
 }
 
+constexpr double kBackupStep_m = 0.05;
+
+// Whether backing straight up run_m (checked every kBackupStep_m up to run_m) keeps
+// the robot farther than the DWA's keep distance from every scan point (robot frame).
+bool backup_clear(const std::vector<Vec2>& pts_R, const DwaParams& p, double run_m) {
+  const double keep = still_keep_distance_m(pts_R, p);
+  for (double s = kBackupStep_m; s <= run_m + 1e-9; s += kBackupStep_m)
+    if (!(nearest_distance_m(pts_R, -s, 0.0) > keep)) return false;
+  return true;
+}
+
 }  // namespace
 
 Decision ClassicalPlanner::decide(const PlanInput& in) {
@@ -110,14 +121,10 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
   if (p_.stuck_window_s > 0) {
     const int64_t now = in.scan.utime, window_us = std::llround(p_.stuck_window_s * 1e6);
     if (movers) recent_.clear();  // waiting for a person to pass is progress too
+    const Twist backup{-p_.backup_speed_mps, 0.0};
     if (backup_until_utime_ > now) {
-      const double keep = still_keep_distance_m(pts_R, p_.dwa);
-      const double run = p_.backup_speed_mps * (backup_until_utime_ - now) * 1e-6;
-      bool clear = !movers;
-      for (double s = 0.05; clear && s <= run + 1e-9; s += 0.05)
-        clear = nearest_distance_m(pts_R, -s, 0.0) > keep;
-      if (clear) {
-        d.twist = {-p_.backup_speed_mps, 0.0};
+      if (!movers && backup_clear(pts_R, p_.dwa, p_.backup_speed_mps * (backup_until_utime_ - now) * 1e-6)) {
+        d.twist = backup;
         return d;
       }
       backup_until_utime_ = 0;
@@ -133,8 +140,10 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
         backup_until_utime_ = now + std::llround(p_.backup_s * 1e6);
         recent_.clear();
         path_.clear();
-        d.twist = {-p_.backup_speed_mps, 0.0};
-        if (nearest_distance_m(pts_R, -0.05, 0.0) > still_keep_distance_m(pts_R, p_.dwa)) return d;
+        if (backup_clear(pts_R, p_.dwa, kBackupStep_m)) {
+          d.twist = backup;
+          return d;
+        }
         backup_until_utime_ = 0;
       }
     }

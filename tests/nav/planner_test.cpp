@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <stdexcept>
 
 #include "../sim/test_worlds.hpp"
@@ -23,17 +24,24 @@ sim::WorldSpec crossing() {
   return w;
 }
 
-sim::Outcome drive(const HybridParams& p, std::string* collided_with) {
-  const sim::WorldSpec w = crossing();
-  sim::Simulator sim(w, 3);
-  HybridPlanner planner(kHybridDefaultModel, p);
+// One episode of `w` driven by `planner` on the true pose and with no map (what is under test
+// is the planner, not SLAM); `on_command` sees every command.
+template <class OnCommand>
+sim::StepResult drive_on_truth(const sim::WorldSpec& w, std::uint64_t seed, Planner& planner, OnCommand on_command) {
+  sim::Simulator sim(w, seed);
   while (!sim.last_result().done()) {
-    // Ground truth for the pose and no map: what is under test is following, not SLAM.
     const Decision d = planner.decide({sim.scan(), w.lidar.X_RL, sim.ground_truth().X_WR, w.goal.position});
+    on_command(d.twist);
     sim.step({d.twist.v_mps, d.twist.omega_radps});
   }
-  *collided_with = sim.last_result().collided_with;
-  return sim.last_result().outcome;
+  return sim.last_result();
+}
+
+sim::Outcome drive(const HybridParams& p, std::string* collided_with) {
+  HybridPlanner planner(kHybridDefaultModel, p);
+  const sim::StepResult r = drive_on_truth(crossing(), 3, planner, [](const Twist&) {});
+  *collided_with = r.collided_with;
+  return r.outcome;
 }
 
 TEST(HybridPlanner, RolloutCheckLetsACrossingPersonPass) {
@@ -63,15 +71,9 @@ sim::Outcome drive_at_gap(const ClassicalParams& p, int* backup_steps) {
   w.robot.start = {11.75, 9.98, 0.14};
   w.goal.position = {14.0, 10.08};
   w.max_steps = 300;
-  sim::Simulator sim(w, 5);
   ClassicalPlanner planner(p);
   *backup_steps = 0;
-  while (!sim.last_result().done()) {
-    const Decision d = planner.decide({sim.scan(), w.lidar.X_RL, sim.ground_truth().X_WR, w.goal.position});
-    *backup_steps += d.twist.v_mps < 0;
-    sim.step({d.twist.v_mps, d.twist.omega_radps});
-  }
-  return sim.last_result().outcome;
+  return drive_on_truth(w, 5, planner, [&](const Twist& t) { *backup_steps += t.v_mps < 0; }).outcome;
 }
 
 TEST(ClassicalPlanner, BacksUpWhenItMakesNoProgressAndThenPassesTheGap) {
