@@ -17,7 +17,7 @@ limits:
   max_accel_mps2: 1.0      # |dv/dt|, m/s^2, speeding up and slowing down
   max_alpha_radps2: 3.0    # |domega/dt|, rad/s^2
 safety:
-  robot_radius_m: 0.177    # the footprint (Kobuki base)
+  robot_radius_m: 0.177    # the footprint (Kobuki base): the safety filter and every planner
   stop_distance_m: 0.15    # never drive toward a return this close to the footprint
   goal_tolerance_m: 0.3    # this close to the goal: arrived, stand still until a new GOAL
 planner:

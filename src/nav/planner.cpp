@@ -378,6 +378,8 @@ std::string default_model(PlannerMode mode, sensors::SensorKind sensor) {
 }
 
 std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
+  if (!(p.robot_radius_m > 0 && p.robot_radius_m < 2.0))
+    throw std::invalid_argument("planner: robot_radius_m must be in (0, 2) m, not " + std::to_string(p.robot_radius_m));
   const std::string model = p.model.empty() ? default_model(p.mode, p.sensor) : p.model;
   if (p.sensor == sensors::SensorKind::kCamera) {
     if (p.mode != PlannerMode::kD3qn)
@@ -390,8 +392,17 @@ std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
                             "; camera mode needs a camera-trained network such as d3qn_camera");
     return planner;
   }
+  // The footprint. A*'s lethal band keeps its margin over the radius (its default is the
+  // default radius's, the DWA's).
+  const double r = p.robot_radius_m;
+  GridPathParams grid;
+  grid.lethal_m += r - DwaParams{}.robot_radius_m;
   switch (p.mode) {
-    case PlannerMode::kGoalSeeker: return std::make_unique<GoalSeekerPlanner>(p.seeker);
+    case PlannerMode::kGoalSeeker: {
+      GoalSeekerParams seeker = p.seeker;
+      seeker.robot_radius_m = r;
+      return std::make_unique<GoalSeekerPlanner>(seeker);
+    }
     case PlannerMode::kD3qn: {
       auto planner = std::make_unique<D3qnPlanner>(model);
       if (planner->card().sensor != sensors::SensorKind::kLidar)
@@ -400,15 +411,26 @@ std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
                               "; run it with --sensor " + to_string(planner->card().sensor));
       return planner;
     }
-    case PlannerMode::kClassical: return std::make_unique<ClassicalPlanner>();
-    case PlannerMode::kHybrid: return std::make_unique<HybridPlanner>(model, p.hybrid);
+    case PlannerMode::kClassical: {
+      ClassicalParams classical;
+      classical.dwa.robot_radius_m = r;
+      classical.grid = grid;
+      return std::make_unique<ClassicalPlanner>(classical);
+    }
+    case PlannerMode::kHybrid: {
+      HybridParams hybrid = p.hybrid;
+      hybrid.robot_radius_m = r;
+      return std::make_unique<HybridPlanner>(model, hybrid, grid);
+    }
     case PlannerMode::kExplore: {
       if (p.explore.drive != PlannerMode::kHybrid && p.explore.drive != PlannerMode::kClassical)
         throw std::invalid_argument(std::string("explore mode drives with hybrid or classical, not '") +
                                     to_string(p.explore.drive) + "'");
       PlannerParams drive = p;
       drive.mode = p.explore.drive;
-      return std::make_unique<ExplorePlanner>(p.explore, make_planner(drive));
+      ExploreParams explore = p.explore;
+      explore.explorer.robot_radius_m = r;
+      return std::make_unique<ExplorePlanner>(explore, make_planner(drive));
     }
   }
   throw std::logic_error("make_planner: a planner mode without a planner");

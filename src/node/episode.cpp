@@ -18,11 +18,10 @@
 namespace activeslam::node {
 
 NavParams nav_params_for(const sim::WorldSpec& world, NavParams p) {
-  p.planner.seeker.robot_radius_m = world.robot.radius_m;
+  p.planner.robot_radius_m = world.robot.radius_m;
   p.odometry_noise = world.odometry;
   p.X_RL = world.lidar.X_RL;
   p.slam.max_insert_distance_m = world.lidar.range_max_m;
-  p.planner.explore.explorer.robot_radius_m = world.robot.radius_m;
   p.planner.explore.explorer.sensor_range_m = world.lidar.range_max_m;
   return p;
 }

@@ -29,6 +29,7 @@ NavParams robot_nav_params(const RobotConfig& cfg) {
   params.planner.mode = cfg.mode;
   params.planner.model = cfg.model;
   params.planner.explore = cfg.explore;
+  params.planner.robot_radius_m = cfg.safety.robot_radius_m;  // the footprint plans as the filter guards
   params.seed = cfg.seed;
   params.X_RL = cfg.X_RL;
   params.stale_timeout_s = cfg.stale_timeout_s;

@@ -86,6 +86,34 @@ TEST(ClassicalPlanner, BacksUpWhenItMakesNoProgressAndThenPassesTheGap) {
   EXPECT_GT(backups, 0);
 }
 
+// A robot of 0.3 m radius (0.6 m wide) before a 0.56 m gap it cannot pass: planned with its
+// own footprint it stays clear of the jambs; planned as a Turtlebot2 (0.177 m) it drives in.
+sim::StepResult drive_wide_robot_at_gap(double planned_radius_m) {
+  sim::WorldSpec w = sim::testing::open_room();
+  w.walls = {{{12.0, 0.0}, {12.0, 9.8}, 0.1}, {{12.0, 10.36}, {12.0, 20.0}, 0.1}};
+  w.robot.radius_m = 0.3;
+  w.robot.start = {10.8, 10.08, 0.0};
+  w.goal.position = {14.0, 10.08};
+  w.max_steps = 200;
+  PlannerParams p;
+  p.mode = PlannerMode::kClassical;
+  p.robot_radius_m = planned_radius_m;
+  const auto planner = make_planner(p);
+  return drive_on_truth(w, 5, *planner, [](const Twist&) {});
+}
+
+TEST(MakePlanner, TheClassicalPlannerTakesTheRobotsFootprint) {
+  const sim::StepResult turtlebot = drive_wide_robot_at_gap(0.177);
+  ASSERT_EQ(turtlebot.outcome, sim::Outcome::kCollision) << "the fixture lets the wide robot through";
+  EXPECT_EQ(turtlebot.collided_with.rfind("walls", 0), 0u) << turtlebot.collided_with;
+  const sim::StepResult own = drive_wide_robot_at_gap(0.3);
+  EXPECT_NE(own.outcome, sim::Outcome::kCollision) << own.collided_with;
+  PlannerParams bad;
+  bad.mode = PlannerMode::kClassical;
+  bad.robot_radius_m = 0.0;
+  EXPECT_THROW(make_planner(bad), std::invalid_argument);
+}
+
 // Networks on the wait table whose greedy action is always 10, stop (tests/data/models/make.py).
 const std::string kTestModels = std::string(ACTIVESLAM_TEST_DATA_DIR) + "/models/";
 

@@ -100,6 +100,13 @@ struct Rig {
   }
 };
 
+TEST(RobotController, PlansWithTheFootprintTheSafetyFilterGuards) {
+  RobotConfig cfg;
+  cfg.mode = nav::PlannerMode::kClassical;
+  cfg.safety.robot_radius_m = 0.25;
+  EXPECT_EQ(robot_nav_params(cfg).planner.robot_radius_m, 0.25);
+}
+
 TEST(RobotController, WatchdogStopsUntilFreshInputsThenDrivesToTheGoal) {
   Rig rig("watchdog");
   rig.start();

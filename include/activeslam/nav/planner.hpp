@@ -263,6 +263,11 @@ std::string default_model(PlannerMode mode, sensors::SensorKind sensor);
 
 struct PlannerParams {
   PlannerMode mode = PlannerMode::kGoalSeeker;
+  /// The robot's footprint, a disc: make_planner gives it to every planner (the DWA's arcs,
+  /// A*'s lethal band, the hybrid's rollout check, the goal seeker, the explorer's viewpoints),
+  /// over their own robot_radius_m. Their defaults are the Turtlebot2's; each distance that is
+  /// the radius plus a margin keeps its margin.
+  double robot_radius_m = 0.177;
   /// kCamera: the d3qn mode on a camera-trained network (default d3qn_camera), fed the
   /// pseudo-scan of the predicted depth (SLAM keeps the lidar).
   sensors::SensorKind sensor = sensors::SensorKind::kLidar;
