@@ -150,7 +150,7 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
   }
   // Slow down on arrival: at full speed the arcs orbit a goal they cannot turn into.
   DwaParams dwa = p_.dwa;
-  dwa.max_speed_mps = std::clamp(0.5 * distance(here, in.goal_M), 0.06, p_.dwa.max_speed_mps);
+  dwa.max_speed_mps = std::clamp(0.5 * distance(here, in.goal_M), std::min(0.06, p_.dwa.max_speed_mps), p_.dwa.max_speed_mps);
   const Pose2 X_RM = in.X_MR.inverse();
   std::vector<Vec2> still_R = pts_R;
   MovingObstacles moving;
@@ -380,6 +380,9 @@ std::string default_model(PlannerMode mode, sensors::SensorKind sensor) {
 std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
   if (!(p.robot_radius_m > 0 && p.robot_radius_m < 2.0))
     throw std::invalid_argument("planner: robot_radius_m must be in (0, 2) m, not " + std::to_string(p.robot_radius_m));
+  if (!(p.max_speed_mps > 0 && p.max_yaw_rate_radps > 0))
+    throw std::invalid_argument("planner: max_speed_mps and max_yaw_rate_radps must be > 0, not " +
+                                std::to_string(p.max_speed_mps) + " and " + std::to_string(p.max_yaw_rate_radps));
   const std::string model = p.model.empty() ? default_model(p.mode, p.sensor) : p.model;
   if (p.sensor == sensors::SensorKind::kCamera) {
     if (p.mode != PlannerMode::kD3qn)
@@ -413,7 +416,12 @@ std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
     }
     case PlannerMode::kClassical: {
       ClassicalParams classical;
-      classical.dwa.robot_radius_m = r;
+      DwaParams& dwa = classical.dwa;
+      dwa.robot_radius_m = r;
+      dwa.max_speed_mps = std::min(dwa.max_speed_mps, p.max_speed_mps);
+      dwa.max_yaw_rate_radps = std::min(dwa.max_yaw_rate_radps, p.max_yaw_rate_radps);
+      dwa.escape_max_speed_mps = std::min(dwa.escape_max_speed_mps, p.max_speed_mps);
+      dwa.escape_max_yaw_rate_radps = std::min(dwa.escape_max_yaw_rate_radps, p.max_yaw_rate_radps);
       classical.grid = grid;
       return std::make_unique<ClassicalPlanner>(classical);
     }

@@ -19,6 +19,8 @@ namespace activeslam::node {
 
 NavParams nav_params_for(const sim::WorldSpec& world, NavParams p) {
   p.planner.robot_radius_m = world.robot.radius_m;
+  p.planner.max_speed_mps = world.robot.max_speed_mps;
+  p.planner.max_yaw_rate_radps = world.robot.max_yaw_rate_radps;
   p.odometry_noise = world.odometry;
   p.X_RL = world.lidar.X_RL;
   p.slam.max_insert_distance_m = world.lidar.range_max_m;

@@ -29,7 +29,10 @@ NavParams robot_nav_params(const RobotConfig& cfg) {
   params.planner.mode = cfg.mode;
   params.planner.model = cfg.model;
   params.planner.explore = cfg.explore;
-  params.planner.robot_radius_m = cfg.safety.robot_radius_m;  // the footprint plans as the filter guards
+  // The planner plans with the footprint and the limits the safety filter holds it to.
+  params.planner.robot_radius_m = cfg.safety.robot_radius_m;
+  params.planner.max_speed_mps = cfg.safety.max_v_mps;
+  params.planner.max_yaw_rate_radps = cfg.safety.max_omega_radps;
   params.seed = cfg.seed;
   params.X_RL = cfg.X_RL;
   params.stale_timeout_s = cfg.stale_timeout_s;

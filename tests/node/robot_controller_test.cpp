@@ -100,11 +100,16 @@ struct Rig {
   }
 };
 
-TEST(RobotController, PlansWithTheFootprintTheSafetyFilterGuards) {
+TEST(RobotController, PlansWithTheFootprintAndLimitsTheSafetyFilterGuards) {
   RobotConfig cfg;
   cfg.mode = nav::PlannerMode::kClassical;
   cfg.safety.robot_radius_m = 0.25;
-  EXPECT_EQ(robot_nav_params(cfg).planner.robot_radius_m, 0.25);
+  cfg.safety.max_v_mps = 0.3;
+  cfg.safety.max_omega_radps = 0.8;
+  const NavParams params = robot_nav_params(cfg);
+  EXPECT_EQ(params.planner.robot_radius_m, 0.25);
+  EXPECT_EQ(params.planner.max_speed_mps, 0.3);
+  EXPECT_EQ(params.planner.max_yaw_rate_radps, 0.8);
 }
 
 TEST(RobotController, WatchdogStopsUntilFreshInputsThenDrivesToTheGoal) {

@@ -268,6 +268,11 @@ struct PlannerParams {
   /// over their own robot_radius_m. Their defaults are the Turtlebot2's; each distance that is
   /// the radius plus a margin keeps its margin.
   double robot_radius_m = 0.177;
+  /// The robot's limits, |v| and |omega|: the classical DWA samples its arcs, and its escape
+  /// steps aside from a person, no faster (below its own 0.4 m/s, 1 rad/s cruising and 0.7 m/s,
+  /// 1.5 rad/s escape), so that what it predicts is what the robot can drive.
+  double max_speed_mps = 0.7;
+  double max_yaw_rate_radps = 3.14;
   /// kCamera: the d3qn mode on a camera-trained network (default d3qn_camera), fed the
   /// pseudo-scan of the predicted depth (SLAM keeps the lidar).
   sensors::SensorKind sensor = sensors::SensorKind::kLidar;
