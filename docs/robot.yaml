@@ -11,13 +11,13 @@ lidar_mount: [0.0, 0.0, 0.0]   # X_RL: the lidar in base_link, [x_m, y_m, yaw_ra
 start_pose: [0.0, 0.0, 0.0]    # X_MR at start, defining the map frame, unless a driver sends
                                # INITIAL_POSE before the first SCAN (only the first counts)
 limits:
-  max_v_mps: 0.4           # |v|, m/s (the paper's top speed; a Kobuki does 0.7); the planners plan
-                           # within these (classical steps aside from a person at up to 0.7 m/s, 1.5 rad/s)
+  max_v_mps: 0.4           # |v|, m/s (the paper's top speed; a Kobuki does 0.7): classical and goal_seeker
+                           # plan within these; the safety filter clamps the networks' action tables
   max_omega_radps: 1.0     # |omega|, rad/s
   max_accel_mps2: 1.0      # |dv/dt|, m/s^2, speeding up and slowing down
   max_alpha_radps2: 3.0    # |domega/dt|, rad/s^2
 safety:
-  robot_radius_m: 0.177    # the footprint (Kobuki base): the safety filter and every planner
+  robot_radius_m: 0.177    # the footprint (Kobuki base), at most 2 m: the safety filter and every planner
   stop_distance_m: 0.15    # never drive toward a return this close to the footprint
   goal_tolerance_m: 0.3    # this close to the goal: arrived, stand still until a new GOAL
 planner:

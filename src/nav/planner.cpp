@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "activeslam/common/config_error.hpp"
+#include "activeslam/common/footprint.hpp"
 
 namespace activeslam::nav {
 
@@ -378,8 +379,9 @@ std::string default_model(PlannerMode mode, sensors::SensorKind sensor) {
 }
 
 std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
-  if (!(p.robot_radius_m > 0 && p.robot_radius_m < 2.0))
-    throw std::invalid_argument("planner: robot_radius_m must be in (0, 2) m, not " + std::to_string(p.robot_radius_m));
+  if (!(p.robot_radius_m > 0 && p.robot_radius_m <= kMaxRobotRadius_m))
+    throw std::invalid_argument("planner: robot_radius_m must be in (0, " + std::to_string(kMaxRobotRadius_m) +
+                                "] m, not " + std::to_string(p.robot_radius_m));
   if (!(p.max_speed_mps > 0 && p.max_yaw_rate_radps > 0))
     throw std::invalid_argument("planner: max_speed_mps and max_yaw_rate_radps must be > 0, not " +
                                 std::to_string(p.max_speed_mps) + " and " + std::to_string(p.max_yaw_rate_radps));
@@ -404,6 +406,8 @@ std::unique_ptr<Planner> make_planner(const PlannerParams& p) {
     case PlannerMode::kGoalSeeker: {
       GoalSeekerParams seeker = p.seeker;
       seeker.robot_radius_m = r;
+      seeker.max_speed_mps = std::min(seeker.max_speed_mps, p.max_speed_mps);
+      seeker.max_yaw_rate_radps = std::min(seeker.max_yaw_rate_radps, p.max_yaw_rate_radps);
       return std::make_unique<GoalSeekerPlanner>(seeker);
     }
     case PlannerMode::kD3qn: {

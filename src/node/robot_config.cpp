@@ -1,8 +1,10 @@
 #include "activeslam/node/robot_config.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 #include "../common/yaml_reader.hpp"
+#include "activeslam/common/footprint.hpp"
 
 namespace activeslam::node {
 
@@ -13,6 +15,12 @@ namespace {
 std::string relative_to(const std::string& p, const std::string& base_dir) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
   return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+std::string fmt_m(double v) {
+  std::ostringstream o;
+  o << v << " m";
+  return o.str();
 }
 
 }  // namespace
@@ -48,6 +56,8 @@ RobotConfig parse_robot_config(const std::string& text, const std::string& sourc
     common::MapReader s = r.map("safety");
     s.expect_keys({"robot_radius_m", "stop_distance_m", "goal_tolerance_m"});
     c.safety.robot_radius_m = s.positive("robot_radius_m", c.safety.robot_radius_m);
+    if (c.safety.robot_radius_m > kMaxRobotRadius_m)
+      s.fail(s.field("robot_radius_m"), "must be <= " + fmt_m(kMaxRobotRadius_m), s.get("robot_radius_m"));
     c.safety.stop_distance_m = s.non_negative("stop_distance_m", c.safety.stop_distance_m);
     c.goal_tolerance_m = s.positive("goal_tolerance_m", c.goal_tolerance_m);
   }

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "activeslam/common/footprint.hpp"
 #include "shapes.hpp"
 
 namespace activeslam::sim {
@@ -89,7 +90,8 @@ void validate_world(const WorldSpec& w) {
   require(w.room.wall_thickness_m > 0, "room.wall_thickness_m", "must be > 0",
           fmt(w.room.wall_thickness_m));
   const auto& rb = w.robot;
-  require(rb.radius_m > 0, "robot.radius_m", "must be > 0", fmt(rb.radius_m));
+  require(rb.radius_m > 0 && rb.radius_m <= kMaxRobotRadius_m, "robot.radius_m",
+          "must be in (0, " + fmt(kMaxRobotRadius_m) + "]", fmt(rb.radius_m));
   require(rb.max_speed_mps > 0, "robot.max_speed_mps", "must be > 0", fmt(rb.max_speed_mps));
   require(rb.max_yaw_rate_radps > 0, "robot.max_yaw_rate_radps", "must be > 0",
           fmt(rb.max_yaw_rate_radps));

@@ -118,27 +118,30 @@ TEST(MakePlanner, TheClassicalPlannerTakesTheRobotsFootprint) {
 
 // Held to limits below its cruising speed and turn rate, the classical planner never commands
 // more than they allow, and still drives.
-TEST(MakePlanner, TheClassicalPlannerKeepsToTheRobotsLimits) {
-  const auto fastest = [](double max_speed_mps, double max_yaw_rate_radps) {
-    PlannerParams p;
-    p.mode = PlannerMode::kClassical;
-    p.max_speed_mps = max_speed_mps;
-    p.max_yaw_rate_radps = max_yaw_rate_radps;
-    const auto planner = make_planner(p);
-    Twist most{0.0, 0.0};
-    drive_on_truth(crossing(), 3, *planner, [&](const Twist& t) {
-      most.v_mps = std::max(most.v_mps, std::abs(t.v_mps));
-      most.omega_radps = std::max(most.omega_radps, std::abs(t.omega_radps));
-    });
-    return most;
-  };
-  const Twist free = fastest(0.7, 3.14);
-  ASSERT_GT(free.v_mps, 0.3) << "the fixture never drives faster than the limits under test";
-  ASSERT_GT(free.omega_radps, 0.5);
-  const Twist held = fastest(0.3, 0.5);
-  EXPECT_LE(held.v_mps, 0.3);
-  EXPECT_LE(held.omega_radps, 0.5);
-  EXPECT_GT(held.v_mps, 0.0);
+TEST(MakePlanner, TheClassicalPlannerAndTheGoalSeekerKeepToTheRobotsLimits) {
+  for (const PlannerMode mode : {PlannerMode::kClassical, PlannerMode::kGoalSeeker}) {
+    SCOPED_TRACE(to_string(mode));
+    const auto fastest = [mode](double max_speed_mps, double max_yaw_rate_radps) {
+      PlannerParams p;
+      p.mode = mode;
+      p.max_speed_mps = max_speed_mps;
+      p.max_yaw_rate_radps = max_yaw_rate_radps;
+      const auto planner = make_planner(p);
+      Twist most{0.0, 0.0};
+      drive_on_truth(crossing(), 3, *planner, [&](const Twist& t) {
+        most.v_mps = std::max(most.v_mps, std::abs(t.v_mps));
+        most.omega_radps = std::max(most.omega_radps, std::abs(t.omega_radps));
+      });
+      return most;
+    };
+    const Twist free = fastest(0.7, 3.14);
+    ASSERT_GT(free.v_mps, 0.3) << "the fixture never drives faster than the limits under test";
+    ASSERT_GT(free.omega_radps, 0.5);
+    const Twist held = fastest(0.3, 0.5);
+    EXPECT_LE(held.v_mps, 0.3);
+    EXPECT_LE(held.omega_radps, 0.5);
+    EXPECT_GT(held.v_mps, 0.0);
+  }
 }
 
 // Networks on the wait table whose greedy action is always 10, stop (tests/data/models/make.py).

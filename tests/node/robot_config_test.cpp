@@ -118,6 +118,7 @@ TEST(RobotConfig, RefusesBadSettingsByName) {
   refused("planner: {explore: {home: true}}\n", "unknown key 'home'");
   refused("planner: {explore: {return_home: maybe}}\n", "planner.explore.return_home");
   refused("safety: {stop_distance_m: .nan}\n", "safety.stop_distance_m");
+  refused("safety: {robot_radius_m: 2.5}\n", "safety.robot_radius_m");
   refused("map: {save_period_s: 0}\n", "map.save_period_s");
   refused("channels: {scan: LIDAR, odom: LIDAR}\n", "is also the");
   refused("channels: {scan: \"\"}\n", "channels.scan");

@@ -146,6 +146,9 @@ TEST(WorldFile, NegativeOrZeroSizes) {
   expect_error(replace(kGood, "alpha: [0.05, 0.01, 0.05, 0.01]", "alpha: [0.05, -0.01, 0.05, 0.01]"),
                "odometry.alpha[1]", "-0.01");
   expect_error(replace(kGood, "max_steps: 500", "max_steps: 0"), "max_steps", "0");
+  // Larger than any planner takes: refused here, naming the file, not when the planner starts.
+  expect_error(replace(kGood, "start: [0.8, 0.8, 0.785]}", "start: [0.8, 0.8, 0.785], radius_m: 2.5}"),
+               "robot.radius_m", "2.5");
 }
 
 TEST(WorldFile, StartOrGoalInsideAnObstacleOrOutsideTheRoom) {

@@ -270,7 +270,9 @@ struct PlannerParams {
   double robot_radius_m = 0.177;
   /// The robot's limits, |v| and |omega|: the classical DWA samples its arcs, and its escape
   /// steps aside from a person, no faster (below its own 0.4 m/s, 1 rad/s cruising and 0.7 m/s,
-  /// 1.5 rad/s escape), so that what it predicts is what the robot can drive.
+  /// 1.5 rad/s escape), nor the goal seeker (0.4 m/s, 1.2 rad/s), so that what they predict is
+  /// what the robot can drive. The hybrid's and d3qn's action tables are the networks' own; the
+  /// safety filter clamps them on the robot.
   double max_speed_mps = 0.7;
   double max_yaw_rate_radps = 3.14;
   /// kCamera: the d3qn mode on a camera-trained network (default d3qn_camera), fed the
