@@ -115,7 +115,7 @@ activeslam_module(slam DEPS sensors common
   SOURCES src/slam/dead_reckoning.cpp src/slam/rbpf_slam.cpp src/slam/rawlog.cpp
           src/slam/scan_noise.cpp src/slam/grid_insertion.cpp
           src/slam/resampling.cpp src/slam/grid_matching.cpp src/slam/grid_refine.cpp
-          src/slam/rbpf_builder.cpp
+          src/slam/rbpf_builder.cpp src/slam/proposal.cpp
   PRIVATE mrpt::slam Eigen3::Eigen yaml-cpp)
 activeslam_module(policy DEPS sensors common
   SOURCES src/policy/observation.cpp src/policy/actions.cpp src/policy/q_policy.cpp

@@ -41,6 +41,7 @@ add_executable(activeslam_tests
   slam/resampling_test.cpp
   slam/grid_matching_test.cpp
   slam/grid_refine_test.cpp
+  slam/proposal_test.cpp
   drivers/kobuki_test.cpp
   drivers/rplidar_test.cpp
   drivers/serial_port_test.cpp

@@ -68,8 +68,7 @@ int main(int argc, char** argv) {
     // Recorded datasets step farther between scans than the 0.2 s control period, their
     // odometry is worse than the simulated Turtlebot's, and nobody plans on the map while it
     // is built: the scan matching and map insertion of MRPT's own rbpf-slam configurations,
-    // and twice the particles (docs/slam.md says how the count was chosen), each particle's
-    // ICP pose refined on its grid (more accurate, at 2.3x an update's time). A bag keeps the
+    // and twice the particles (docs/slam.md says how the count was chosen). A bag keeps the
     // settings activeslam_run and activeslam_robot use on the Turtlebot.
     params.particles = 60;
     params.max_step_translation_m = 3.0;
@@ -78,7 +77,6 @@ int main(int argc, char** argv) {
     params.icp_threshold_ang_rad = 5.0 * kPi / 180;
     params.icp_max_iterations = 60;
     params.icp_decimation = 5;
-    params.icp_refine_iterations = 10;
     params.insert_lin_m = 2.0;
     params.insert_ang_rad = 30.0 * kPi / 180;
   }

@@ -96,6 +96,15 @@ void RbpfBuilder::predict_and_update_optimal_grid(const mrpt::obs::CActionCollec
   local_points.insertionOptions.isPlanarMap = true;
   sf.insertObservationsInto(local_points);
   mrpt::math::CVectorDouble rnd;
+  // The scan's information, the same for every particle in its own frame, and the motion
+  // model's covariance of the increment, in the frame of the pose it starts from.
+  mrpt::math::CMatrixDouble33 scan_info_R, motion_cov_R;
+  if (proposal_.from_scan) {
+    if (!movement) throw std::logic_error("RbpfBuilder: the proposal from the scan needs odometry");
+    scan_info_R = scan_information(local_points, proposal_.decimation, proposal_.sigma_m, proposal_.max_gap_m);
+    CPose2D increment;
+    movement->poseChange->getCovarianceAndMean(motion_cov_R, increment);
+  }
   size_t i = 0;
   for (auto it = mapPDF.m_particles.begin(); it != mapPDF.m_particles.end(); ++it, ++i) {
     const CPose3D last_pose(it->d->robotPath.back());
@@ -106,6 +115,14 @@ void RbpfBuilder::predict_and_update_optimal_grid(const mrpt::obs::CActionCollec
     icp_estimate.copyFrom(
         *icp.Align(grid.get(), &local_points, CPose2D(initial_estimate), icp_info));
     icp_estimate.mean = refine_pose_on_grid(*grid, local_points, icp_estimate.mean, refinement_);
+    if (proposal_.from_scan) {
+      PoseGaussian motion;
+      motion.mean = CPose2D(initial_estimate);
+      motion.cov = turn_covariance(motion_cov_R, CPose2D(last_pose).phi());
+      const PoseGaussian g = fuse_with_motion(icp_estimate.mean, scan_info_R, motion);
+      icp_estimate.mean = g.mean;
+      icp_estimate.cov = g.cov;
+    }
     // As in MRPT, the Gaussian is taken before a poor match would fall back to odometry, so the
     // fallback never reaches the sample (gate() in rbpf_slam.cpp holds such particles).
     mrpt::poses::CPose3DPDFGaussian final_gauss(icp_estimate);

@@ -120,7 +120,7 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
                  "motion_min_phi_rad", "min_valid_fraction", "max_step_translation_m",
                  "max_step_rotation_rad", "icp_max_iterations", "icp_threshold_dist_m",
                  "icp_threshold_ang_rad", "icp_smallest_threshold_dist_m", "icp_decimation",
-                 "icp_skip_covariance", "icp_refine_iterations", "noise_from_scans", "gate_sigmas", "gate_min_xy_m",
+                 "icp_skip_covariance", "icp_refine_iterations", "proposal", "noise_from_scans", "gate_sigmas", "gate_min_xy_m",
                  "gate_min_phi_rad", "max_map_side_m", "fit_distance_m", "divergence_fit",
                  "divergence_updates"});
   p.particles = r.integer("particles", p.particles, 1, 10000);
@@ -165,6 +165,7 @@ RbpfParams parse_rbpf_params(const std::string& yaml_text, const std::string& so
   p.icp_decimation = r.integer("icp_decimation", p.icp_decimation, 1, 1000);
   p.icp_skip_covariance = r.boolean("icp_skip_covariance", p.icp_skip_covariance);
   p.icp_refine_iterations = r.integer("icp_refine_iterations", p.icp_refine_iterations, 0, 1000);
+  p.proposal = read_enum("proposal", p.proposal, kProposalNames);
   p.noise_from_scans = r.boolean("noise_from_scans", p.noise_from_scans);
   p.gate_sigmas = r.non_negative("gate_sigmas", p.gate_sigmas);
   p.gate_min_xy_m = r.non_negative("gate_min_xy_m", p.gate_min_xy_m);
@@ -224,6 +225,10 @@ struct RbpfSlam::Impl {
   // noise_from_scans: the running median of the scans' noise, and the settings it implies.
   std::vector<double> noise_samples;
   void apply_noise(double scan_sigma, const RbpfParams& base, Stats& stats);
+  void set_proposal() {
+    builder->set_proposal(
+        {p.proposal == Proposal::kScan && p.algorithm == FilterAlgorithm::kOptimal, p.lf_std_hit_m, p.lf_decimation, 0.5});
+  }
   // The motion gate: a particle whose scan match took it farther from its odometry
   // prediction than the motion model allows keeps the prediction. Returns how many did.
   std::uint64_t gate(const Pose2& motion);
@@ -277,7 +282,9 @@ void RbpfSlam::Impl::build_filter() {
   icp.thresholdAng = p.icp_threshold_ang_rad;
   icp.smallestThresholdDist = p.icp_smallest_threshold_dist_m;
   icp.corresponding_points_decimation = static_cast<uint32_t>(p.icp_decimation);
-  icp.skip_cov_calculation = p.icp_skip_covariance;
+  // The scan's proposal does not read ICP's covariance: no need to work it out.
+  icp.skip_cov_calculation = p.icp_skip_covariance || (p.proposal == Proposal::kScan &&
+                                                       p.algorithm == FilterAlgorithm::kOptimal);
 
   motion.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
   motion.gaussianModel.a1 = p.motion_xy_per_m;
@@ -290,6 +297,7 @@ void RbpfSlam::Impl::build_filter() {
   mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(seed, 5)));
   builder = std::make_unique<RbpfBuilder>(o);
   builder->set_refinement({p.icp_refine_iterations, p.resolution_m, 2.0 * kPi / 180});
+  set_proposal();
   // MRPT's particle filter logs every fallback to odometry on the console; keep it quiet.
   builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
   mrpt::poses::CPosePDFGaussian x0(CPose2D(X_FR0.x, X_FR0.y, X_FR0.yaw));
@@ -318,6 +326,7 @@ void RbpfSlam::Impl::apply_noise(double scan_sigma, const RbpfParams& base, Stat
   auto& icp = builder->mapPDF.options.icp_params;
   icp.smallestThresholdDist = p.icp_smallest_threshold_dist_m;
   icp.thresholdDist = p.icp_threshold_dist_m;
+  set_proposal();
   for (size_t i = 0; i < builder->mapPDF.particlesCount(); ++i) {
     auto& lo = grid_of(i)->likelihoodOptions;
     lo.LF_stdHit = static_cast<float>(p.lf_std_hit_m);

@@ -121,6 +121,7 @@ TEST(RbpfSlam, TheDocumentedSettingsFileIsTheDefaults) {
   EXPECT_DOUBLE_EQ(f.icp_threshold_dist_m, d.icp_threshold_dist_m);
   EXPECT_EQ(f.icp_decimation, d.icp_decimation);
   EXPECT_EQ(f.icp_refine_iterations, d.icp_refine_iterations);
+  EXPECT_EQ(f.proposal, d.proposal);
   EXPECT_EQ(f.lf_decimation, d.lf_decimation);
   EXPECT_DOUBLE_EQ(f.lf_std_hit_m, d.lf_std_hit_m);
   EXPECT_DOUBLE_EQ(f.motion_xy_per_m, d.motion_xy_per_m);
@@ -160,6 +161,8 @@ TEST(RbpfSlam, SettingsAreStrict) {
   expect_error("resolution_m: .nan\n", "resolution_m");
   expect_error("resample_ess: 2\n", "resample_ess");
   expect_error("icp_skip_covariance: maybe\n", "icp_skip_covariance");
+  expect_error("proposal: gaussian\n", "expected scan or icp");
+  EXPECT_EQ(parse_rbpf_params("proposal: icp\n", "s.yaml").proposal, Proposal::kIcp);
   expect_error("particles: [\n", "malformed YAML");
   EXPECT_THROW(load_rbpf_params("/nonexistent/slam.yaml"), ConfigError);
 }

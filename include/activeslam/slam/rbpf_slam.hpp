@@ -24,6 +24,15 @@ inline constexpr common::EnumNames<FilterAlgorithm, 3> kFilterAlgorithmNames{
      {FilterAlgorithm::kAuxiliary, "auxiliary"}}};
 inline const char* to_string(FilterAlgorithm a) { return common::enum_name(kFilterAlgorithmNames, a); }
 
+/// The Gaussian the optimal proposal draws each particle from.
+enum class Proposal {
+  kScan,  ///< the scan's own geometry round the match, times the motion model round the odometry
+  kIcp,   ///< MRPT's: ICP's pose and its finite-difference covariance
+};
+inline constexpr common::EnumNames<Proposal, 2> kProposalNames{
+    {{Proposal::kScan, "scan"}, {Proposal::kIcp, "icp"}}};
+inline const char* to_string(Proposal p) { return common::enum_name(kProposalNames, p); }
+
 enum class Resampling { kMultinomial, kResidual, kStratified, kSystematic };
 inline constexpr common::EnumNames<Resampling, 4> kResamplingNames{
     {{Resampling::kMultinomial, "multinomial"},
@@ -49,12 +58,17 @@ struct RbpfParams {
   double icp_threshold_ang_rad = 0.0026;     ///< its growth with range, rad
   double icp_smallest_threshold_dist_m = 0.1;
   int icp_decimation = 5;                    ///< correspondences: every n-th point (MRPT: 5)
-  bool icp_skip_covariance = false;          ///< MRPT's finite-difference covariance
+  bool icp_skip_covariance = false;          ///< MRPT's finite-difference covariance (kIcp only)
   /// Steps refining ICP's pose on the grid's interpolated occupancy, which locates a wall
   /// within a cell where ICP's cell centres do not (0: ICP's pose as it is). A refinement
-  /// that moves more than one cell or 2 degrees is refused. Off here, where it would make an
-  /// update 2.3x longer (BM_SlamUpdate/30); activeslam_rawlog runs 10.
-  int icp_refine_iterations = 0;
+  /// that moves more than one cell or 2 degrees is refused.
+  int icp_refine_iterations = 10;
+  /// kScan: each particle is drawn from the product of two Gaussians, the scan's round its
+  /// matched pose (each lf_decimation-th point lf_std_hit_m off its surface, as the
+  /// likelihood field weighs it) and the motion model's round the odometry's prediction; a
+  /// corridor's walls then hold a particle across it and the odometry along it. kIcp:
+  /// MRPT's finite-difference covariance of ICP, 3 cm and 0.6 degrees whatever the scan sees.
+  Proposal proposal = Proposal::kScan;
   // Likelihood field (Thrun) for weighting particles.
   double lf_std_hit_m = 0.05;
   double lf_max_corr_m = 0.3;
