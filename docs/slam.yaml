@@ -17,7 +17,7 @@ icp_threshold_ang_rad: 0.0026  # its growth with range, rad
 icp_smallest_threshold_dist_m: 0.1
 icp_decimation: 5              # use every n-th point for correspondences
 icp_skip_covariance: false
-icp_refine_iterations: 10      # refine ICP's pose on the interpolated grid (0: off)
+icp_refine_iterations: 10      # refine ICP's pose on the interpolated grid, every icp_decimation-th point (0: off)
 proposal: scan                 # scan (the scan's geometry times the motion model) | icp (MRPT's)
 lf_std_hit_m: 0.05             # likelihood field: std of a hit, m
 lf_max_corr_m: 0.3             # farthest correspondence, m

@@ -3,6 +3,7 @@
 #include <mrpt/math/CMatrixFixed.h>
 #include <mrpt/math/wrap2pi.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -21,7 +22,7 @@ struct NormalEquations {
 };
 
 NormalEquations linearise(const COccupancyGridMap2D& g, const mrpt::maps::CPointsMap& points_R,
-                          const CPose2D& X_MR) {
+                          const CPose2D& X_MR, int point_step) {
   const auto& x_R = points_R.getPointsBufferRef_x();
   const auto& y_R = points_R.getPointsBufferRef_y();
   const double res = g.getResolution(), x0 = g.getXMin(), y0 = g.getYMin();
@@ -33,7 +34,7 @@ NormalEquations linearise(const COccupancyGridMap2D& g, const mrpt::maps::CPoint
   };
   const double c = std::cos(X_MR.phi()), s = std::sin(X_MR.phi());
   NormalEquations e;
-  for (size_t k = 0; k < x_R.size(); ++k) {
+  for (size_t k = 0; k < x_R.size(); k += static_cast<size_t>(std::max(1, point_step))) {
     const double px = x_R[k], py = y_R[k];
     const double wx = X_MR.x() + c * px - s * py, wy = X_MR.y() + s * px + c * py;
     // Cell (i, j)'s centre is at (x0 + (i + 0.5) res, y0 + (j + 0.5) res).
@@ -67,7 +68,7 @@ CPose2D refine_pose_on_grid(const COccupancyGridMap2D& grid, const mrpt::maps::C
                             const CPose2D& start, const GridRefinement& params) {
   if (params.iterations <= 0) return start;
   CPose2D X = start;
-  NormalEquations e = linearise(grid, points_R, X);
+  NormalEquations e = linearise(grid, points_R, X, params.point_step);
   if (e.on_grid < 20) return start;
   double lambda = 1e-3;
   for (int it = 0; it < params.iterations; ++it) {
@@ -78,7 +79,7 @@ CPose2D refine_pose_on_grid(const COccupancyGridMap2D& grid, const mrpt::maps::C
     std::array<double, 3> d{};
     for (int a = 0; a < 3; ++a) d[a] = A_inv(a, 0) * e.b[0] + A_inv(a, 1) * e.b[1] + A_inv(a, 2) * e.b[2];
     const CPose2D Y(X.x() + d[0], X.y() + d[1], X.phi() + d[2]);
-    NormalEquations f = linearise(grid, points_R, Y);
+    NormalEquations f = linearise(grid, points_R, Y, params.point_step);
     if (f.cost < e.cost) {
       X = Y;
       e = f;

@@ -12,6 +12,7 @@ struct GridRefinement {
   int iterations = 10;        ///< Levenberg-Marquardt steps; 0 leaves the start as it is
   double max_shift_m = 0.05;  ///< a result further than this from the start is refused ...
   double max_turn_rad = 0.035;  ///< ... and one turned further than this
+  int point_step = 1;         ///< every n-th scan point
 };
 
 // The pose X_MR near `start` at which the scan's points (`points_R`, in the robot's frame) fall

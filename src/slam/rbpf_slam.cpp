@@ -296,7 +296,10 @@ void RbpfSlam::Impl::build_filter() {
   // MRPT draws from one global generator: seed it from the run's seed.
   mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(mix_seed(seed, 5)));
   builder = std::make_unique<RbpfBuilder>(o);
-  builder->set_refinement({p.icp_refine_iterations, p.resolution_m, 2.0 * kPi / 180});
+  // Refined on the points ICP pairs (every icp_decimation-th): over 50 episodes of
+  // floor_plan_20x15 the mean ATE is 7.2 cm unrefined, 5.7 cm so and 5.3 cm on every point,
+  // which makes an update twice as long as this (BM_SlamUpdate/30).
+  builder->set_refinement({p.icp_refine_iterations, p.resolution_m, 2.0 * kPi / 180, p.icp_decimation});
   set_proposal();
   // MRPT's particle filter logs every fallback to odometry on the console; keep it quiet.
   builder->mapPDF.setVerbosityLevel(mrpt::system::LVL_ERROR);
