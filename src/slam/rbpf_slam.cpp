@@ -225,9 +225,14 @@ struct RbpfSlam::Impl {
   // noise_from_scans: the running median of the scans' noise, and the settings it implies.
   std::vector<double> noise_samples;
   void apply_noise(double scan_sigma, const RbpfParams& base, Stats& stats);
+  // The scan's proposal replaces MRPT's in the optimal proposal only.
+  bool draws_from_scan() const { return p.proposal == Proposal::kScan && p.algorithm == FilterAlgorithm::kOptimal; }
   void set_proposal() {
-    builder->set_proposal(
-        {p.proposal == Proposal::kScan && p.algorithm == FilterAlgorithm::kOptimal, p.lf_std_hit_m, p.lf_decimation, 0.5});
+    RbpfBuilder::Proposal q;
+    q.from_scan = draws_from_scan();
+    q.sigma_m = p.lf_std_hit_m;
+    q.decimation = p.lf_decimation;
+    builder->set_proposal(q);
   }
   // The motion gate: a particle whose scan match took it farther from its odometry
   // prediction than the motion model allows keeps the prediction. Returns how many did.
@@ -283,8 +288,7 @@ void RbpfSlam::Impl::build_filter() {
   icp.smallestThresholdDist = p.icp_smallest_threshold_dist_m;
   icp.corresponding_points_decimation = static_cast<uint32_t>(p.icp_decimation);
   // The scan's proposal does not read ICP's covariance: no need to work it out.
-  icp.skip_cov_calculation = p.icp_skip_covariance || (p.proposal == Proposal::kScan &&
-                                                       p.algorithm == FilterAlgorithm::kOptimal);
+  icp.skip_cov_calculation = p.icp_skip_covariance || draws_from_scan();
 
   motion.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
   motion.gaussianModel.a1 = p.motion_xy_per_m;

@@ -67,7 +67,8 @@ struct RbpfParams {
   /// matched pose (each lf_decimation-th point lf_std_hit_m off its surface, as the
   /// likelihood field weighs it) and the motion model's round the odometry's prediction; a
   /// corridor's walls then hold a particle across it and the odometry along it. kIcp:
-  /// MRPT's finite-difference covariance of ICP, 3 cm and 0.6 degrees whatever the scan sees.
+  /// MRPT's finite-difference covariance of ICP, 2.5-3.5 cm and 0.4-0.8 degrees whatever the scan
+  /// sees (floor_plan_20x15).
   Proposal proposal = Proposal::kScan;
   // Likelihood field (Thrun) for weighting particles.
   double lf_std_hit_m = 0.05;
