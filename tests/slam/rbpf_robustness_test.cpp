@@ -158,6 +158,50 @@ TEST(RbpfSlam, ScansThatStopFittingTheMapAreADivergence) {
   EXPECT_GT(slam.stats().unfit_scans, 0u);  // the room's map was not painted over
 }
 
+// Each update's particles, about their mean: across a corridor and along it, m.
+struct Spread {
+  double across_m = 0.0, along_m = 0.0;
+};
+// A robot drives 3 m straight down the middle of a 40 x 1.5 m corridor whose ends the 12 m
+// lidar never sees: the walls fix each particle across the corridor and say nothing along it.
+Spread corridor_spread(Proposal proposal) {
+  sim::WorldSpec w = world("four_static");
+  w.room = {40.0, 1.5, 0.1};
+  w.obstacles.clear();
+  w.robot.start = {20.0, 0.75, 0.0};
+  w.goal.position = {30.0, 0.75};
+  RbpfParams p;
+  p.proposal = proposal;
+  RbpfSlam slam(p, 1);
+  slam.initialize(w.robot.start);
+  sim::Simulator sim(w, 1);
+  Spread worst;
+  for (int k = 0; k < 15; ++k) {
+    slam.update(sim.scan(), sim.odometry());
+    sim.step({0.5, 0.0});
+    const auto poses = slam.particle_poses();
+    double mx = 0, my = 0;
+    for (const auto& q : poses) mx += q.x / poses.size(), my += q.y / poses.size();
+    double sx = 0, sy = 0;
+    for (const auto& q : poses) sx += (q.x - mx) * (q.x - mx) / poses.size(), sy += (q.y - my) * (q.y - my) / poses.size();
+    worst.across_m = std::max(worst.across_m, std::sqrt(sy));
+    worst.along_m = std::max(worst.along_m, std::sqrt(sx));
+  }
+  return worst;
+}
+
+// The filter draws its particles from the scan's Gaussian times the odometry's: held to the
+// walls across the corridor, spread by the motion model along it; MRPT's proposal scatters them
+// by ICP's covariance every way.
+TEST(RbpfSlam, ParticlesAreDrawnFromTheScanAcrossACorridorAndTheOdometryAlongIt) {
+  const Spread scan = corridor_spread(Proposal::kScan);
+  const Spread icp = corridor_spread(Proposal::kIcp);
+  // Measured: scan 5 mm across, 46 mm along; ICP's 12 and 20 mm.
+  EXPECT_GT(scan.along_m, 4 * scan.across_m) << scan.along_m << " " << scan.across_m;
+  EXPECT_LT(icp.along_m, 2.5 * icp.across_m) << icp.along_m << " " << icp.across_m;
+  EXPECT_LT(scan.across_m, 0.6 * icp.across_m) << scan.across_m << " " << icp.across_m;
+}
+
 TEST(RbpfSlam, AGridCoversItsRoomAndNeverGrowsPastItsLimit) {
   sim::WorldSpec w = world("four_static");
   for (double limit : {400.0, 4.0}) {
