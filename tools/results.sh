@@ -184,7 +184,9 @@ case $cmd in
   rerun)
     episode_options "$@"
     [ -n "$mode" ] || { echo "results.sh: rerun needs --mode M" >&2; exit 2; }
-    "$PY" tools/results.py --list-evals | grep -q " $mode " \
+    # grep reads the whole list: -q stops at the first match, and with PYTHONUNBUFFERED the
+    # writer then dies of the closed pipe, which pipefail reports as no match.
+    "$PY" tools/results.py --list-evals | grep " $mode " > /dev/null \
       || { echo "results.sh: rerun --mode $mode: no evaluation shows that mode" >&2; exit 2; }
     [ -x "$BUILD/activeslam_eval" ] || { echo "results.sh: $BUILD/activeslam_eval is missing; build first: bash tools/build.sh" >&2; exit 2; }
     source tools/stamp.sh
