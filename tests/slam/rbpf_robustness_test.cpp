@@ -158,7 +158,8 @@ TEST(RbpfSlam, ScansThatStopFittingTheMapAreADivergence) {
   EXPECT_GT(slam.stats().unfit_scans, 0u);  // the room's map was not painted over
 }
 
-// Each update's particles, about their mean: across a corridor and along it, m.
+// The particles' largest spread about their mean over the updates, across a corridor and along
+// it (standard deviations, m).
 struct Spread {
   double across_m = 0.0, along_m = 0.0;
 };
