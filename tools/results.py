@@ -972,6 +972,10 @@ def explore(root):
                 pi += ei["path_to_95_coverage_m"]
                 an += en["ate_rmse_m"]
                 ai += ei["ate_rmse_m"]
+        # The pose-uncertainty term at work: loop closures the information strategy chose.
+        closing = [e.get("explore_loop_closures", 0) for w in ij["worlds"] for e in w["per_episode"]]
+        loops = (f"The information strategy chose {sum(closing)} loop closures, in "
+                 f"{sum(1 for c in closing if c > 0)} of its {len(closing)} episodes.")
         ratio = (f"{pi / pn:.2f}x ({pi / pairs:.1f} m against {pn / pairs:.1f} m), mean ATE "
                  f"{ai / pairs:.3f} m against {an / pairs:.3f} m, over {pairs} episodes" if pairs else
                  "no episode reached 95% with both")
@@ -992,7 +996,7 @@ def explore(root):
             "",
             "Multi-room worlds where every episode reached 95% coverage with map precision >= 0.95, "
             "ATE <= 5 cm and no static collision: " + "; ".join(held) + ". Information's path to 95% "
-            "over nearest's, on the episodes both reached it: " + ratio + ".",
+            "over nearest's, on the episodes both reached it: " + ratio + ". " + loops,
             "",
             f"![coverage and map precision over time, seed {seed}](img/explore_coverage_{sd}.png)",
             "",
