@@ -973,7 +973,7 @@ def explore(root):
                 an += en["ate_rmse_m"]
                 ai += ei["ate_rmse_m"]
         # The pose-uncertainty term at work: loop closures the information strategy chose.
-        closing = [e.get("explore_loop_closures", 0) for w in ij["worlds"] for e in w["per_episode"]]
+        closing = [e["explore_loop_closures"] for w in ij["worlds"] for e in w["per_episode"]]
         loops = (f"The information strategy chose {sum(closing)} loop closures, in "
                  f"{sum(1 for c in closing if c > 0)} of its {len(closing)} episodes.")
         ratio = (f"{pi / pn:.2f}x ({pi / pairs:.1f} m against {pn / pairs:.1f} m), mean ATE "
