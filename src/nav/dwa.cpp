@@ -38,7 +38,7 @@ double held_mover_clearance(const std::vector<Vec2>& obs, const MovingObstacles&
       const double ny = y + v * p.sim_dt_s * std::sin(th + 0.5 * w * p.sim_dt_s);
       held = held || nearest_distance_m(obs, nx, ny) <= still_keep_m;
       if (!held) x = nx, y = ny, th += w * p.sim_dt_s;
-      if (held && v > 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
+      if (held && v != 0 && k * p.sim_dt_s < p.escape_commit_s - 1e-9) return -std::numeric_limits<double>::infinity();
     }
     const auto& now = moving.points_R[std::min(static_cast<size_t>(k), moving.points_R.size() - 1)];
     nearest = std::min(nearest, nearest_distance_m(now, x, y));
@@ -58,20 +58,30 @@ Twist escape_command(const std::vector<Vec2>& obs, const Vec2& target, const Dwa
   Twist escape{0.0, target.y >= 0 ? w_max : -w_max};
   double escape_clear = -std::numeric_limits<double>::infinity();
   double escape_score = -std::numeric_limits<double>::infinity();
-  for (int iv = p.allow_stop ? 0 : 1; iv <= p.speed_samples; ++iv) {
-    const double v = v_max * iv / p.speed_samples;
-    const int steps = arc_steps(p, arc_horizon_s(p, v));
-    for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
-      const double w = -w_max + 2 * w_max * iw / std::max(1, p.yaw_rate_samples - 1);
-      const double clear = held_mover_clearance(obs, moving, p, still_keep_m, v, w, steps);
-      // The arc's heading at its end, as the main search scores it.
-      double x = 0, y = 0, th = 0;
-      for (int k = 0; k < steps; ++k) advance_on_arc(p, v, w, x, y, th);
-      const double s = 1.0 - std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th)) / kPi;
-      if (clear > escape_clear + 1e-9 || (clear > escape_clear - 1e-9 && s > escape_score))
-        escape_clear = clear, escape_score = s, escape = {v, w};
+  const auto search = [&](int iv_from, int iv_to) {
+    for (int iv = iv_from; iv <= iv_to; ++iv) {
+      if (iv == 0 && !p.allow_stop) continue;
+      const double v = iv < 0 ? p.escape_reverse_speed_mps * iv / p.speed_samples : v_max * iv / p.speed_samples;
+      const int steps = arc_steps(p, arc_horizon_s(p, std::abs(v)));
+      for (int iw = 0; iw < p.yaw_rate_samples; ++iw) {
+        const double w = -w_max + 2 * w_max * iw / std::max(1, p.yaw_rate_samples - 1);
+        const double clear = held_mover_clearance(obs, moving, p, still_keep_m, v, w, steps);
+        // The arc's heading at its end, as the main search scores it.
+        double x = 0, y = 0, th = 0;
+        for (int k = 0; k < steps; ++k) advance_on_arc(p, v, w, x, y, th);
+        const double s = 1.0 - std::abs(wrap_angle(std::atan2(target.y - y, target.x - x) - th)) / kPi;
+        if (clear > escape_clear + 1e-9 || (clear > escape_clear - 1e-9 && s > escape_score))
+          escape_clear = clear, escape_score = s, escape = {v, w};
+      }
     }
-  }
+  };
+  search(0, p.speed_samples);
+  // Backing off only where every way forward, and waiting, comes within safety_m of a mover:
+  // backing keeps farthest from a person over the horizon almost always, and a robot that backs
+  // off whenever it can gives up the ground it must win back (at a door a person walks back and
+  // forth through, it never gets through).
+  if (p.escape_reverse_speed_mps > 0 && escape_clear < p.robot_radius_m + p.safety_m)
+    search(-p.speed_samples, -1);
   return escape;
 }
 

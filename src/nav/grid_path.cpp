@@ -42,7 +42,8 @@ std::vector<float> distance_cells(const std::vector<char>& occ, int w, int h) {
 
 std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, const Vec2& start,
                                                 const Vec2& goal, const GridPathParams& P,
-                                                const std::vector<Vec2>& extra) {
+                                                const std::vector<Vec2>& extra,
+                                                const std::vector<MoverPrediction>& movers) {
   if (g.width <= 0 || g.height <= 0) return std::nullopt;
   {
     // A goal beyond what the map has seen yet (a large floor) lies in unknown space, which
@@ -74,7 +75,7 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
       for (int y = 0; y < g.height; ++y)
         std::copy_n(g.cells.begin() + static_cast<std::ptrdiff_t>(y) * g.width, g.width,
                     big.cells.begin() + static_cast<std::ptrdiff_t>(y + below) * big.width + left);
-      return plan_grid_path(big, start, goal, P, extra);
+      return plan_grid_path(big, start, goal, P, extra, movers);
     }
   }
   const int w = g.width, h = g.height;
@@ -100,10 +101,40 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
     if (d < P.inflation_m) return P.inflation_cost * (P.inflation_m - d) / (P.inflation_m - P.lethal_m);
     return 0.0;
   };
+  // Each cell's earliest time a mover's band reaches it, and which mover's.
+  std::vector<float> mover_t;
+  std::vector<int> mover_of;
+  std::vector<Vec2> heading;
+  if (P.mover_horizon_s > 0 && !movers.empty()) {
+    mover_t.assign(occ.size(), std::numeric_limits<float>::infinity());
+    mover_of.assign(occ.size(), -1);
+    const int band = static_cast<int>(std::ceil(P.mover_band_m / r));
+    for (size_t m = 0; m < movers.size(); ++m) {
+      const Vec2 v = movers[m].velocity_M_mps;
+      const double speed = std::hypot(v.x, v.y);
+      heading.push_back(speed > 0 ? Vec2{v.x / speed, v.y / speed} : Vec2{0.0, 0.0});
+      if (!(speed > 0)) continue;
+      const double dt = r / speed;
+      for (double t = 0; t <= P.mover_horizon_s + 1e-9; t += dt) {
+        const Vec2 c{movers[m].position_M.x + v.x * t, movers[m].position_M.y + v.y * t};
+        const int cx = static_cast<int>(std::floor((c.x - g.origin_x_m) / r));
+        const int cy = static_cast<int>(std::floor((c.y - g.origin_y_m) / r));
+        if (cx < 0 || cy < 0 || cx >= w || cy >= h || occ[static_cast<size_t>(cy) * w + cx]) break;
+        for (int y = std::max(0, cy - band); y <= std::min(h - 1, cy + band); ++y)
+          for (int x = std::max(0, cx - band); x <= std::min(w - 1, cx + band); ++x) {
+            const double ex = g.origin_x_m + (x + 0.5) * r - c.x, ey = g.origin_y_m + (y + 0.5) * r - c.y;
+            const size_t j = static_cast<size_t>(y) * w + x;
+            if (ex * ex + ey * ey <= P.mover_band_m * P.mover_band_m && t < mover_t[j])
+              mover_t[j] = static_cast<float>(t), mover_of[j] = static_cast<int>(m);
+          }
+      }
+    }
+  }
   int sx, sy, gx, gy;
   if (!cell(start, sx, sy) || !cell(goal, gx, gy)) return std::nullopt;
   const size_t s = static_cast<size_t>(sy) * w + sx, t = static_cast<size_t>(gy) * w + gx;
   std::vector<double> cost(occ.size(), std::numeric_limits<double>::infinity());
+  std::vector<double> length(mover_t.empty() ? 0 : occ.size(), 0.0);  // of the path to each cell, m
   std::vector<int> parent(occ.size(), -1);
   using Item = std::pair<double, size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
@@ -126,9 +157,16 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
         if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
         const size_t j = static_cast<size_t>(ny) * w + nx;
         const double len = (dx && dy ? 1.41421356 : 1.0) * r;
-        const double c = cost[i] + len * (1.0 + step_cost(j));
+        double extra_cost = 0.0;
+        if (!mover_t.empty() && mover_of[j] >= 0) {
+          const Vec2 u = heading[static_cast<size_t>(mover_of[j])];
+          const bool against = (dx * u.x + dy * u.y) < -0.5 * std::hypot(dx, dy);
+          if (against && length[i] / P.mover_robot_speed_mps + P.mover_margin_s >= mover_t[j]) extra_cost = P.mover_cost;
+        }
+        const double c = cost[i] + len * (1.0 + step_cost(j) + extra_cost);
         if (c < cost[j]) {
           cost[j] = c;
+          if (!length.empty()) length[j] = length[i] + len;
           parent[j] = static_cast<int>(i);
           open.push({c + heuristic(j), j});
         }

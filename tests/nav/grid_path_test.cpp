@@ -75,6 +75,77 @@ TEST(GridPath, AGoalBeyondTheGridIsPlannedToThroughUnknownSpace) {
   EXPECT_TRUE(plan_grid_path(g, {1.0, 1.0}, {-3.0, -2.0}));
 }
 
+// Two 1.5 m corridors (y 0-1.5 and 4.5-6) joined at both ends (x 0-1.5 and 8.5-10) round a
+// solid block: from (2, 0.75) to (8, 0.75) the south corridor is 6 m, the way round 13 m.
+slam::OccupancyGrid corridor_loop() {
+  slam::OccupancyGrid g;
+  g.resolution_m = 0.05;
+  g.width = 200;
+  g.height = 120;
+  g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const bool border = x == 0 || y == 0 || x == g.width - 1 || y == g.height - 1;
+      const bool block = x >= 30 && x < 170 && y >= 30 && y < 90;
+      if (border || block) g.cells[static_cast<size_t>(y * g.width + x)] = 100;
+    }
+  return g;
+}
+
+double highest_y(const std::vector<Vec2>& path) {
+  double top = 0;
+  for (const auto& p : path) top = std::max(top, p.y);
+  return top;
+}
+
+TEST(GridPath, APersonWalkingDownTheCorridorAtTheRobotSendsItTheOtherWayRound) {
+  const auto g = corridor_loop();
+  const Vec2 start{2.0, 0.75}, goal{8.0, 0.75};
+  const auto free_path = plan_grid_path(g, start, goal);
+  ASSERT_TRUE(free_path);
+  EXPECT_LT(highest_y(*free_path), 1.5);  // straight down the south corridor
+  // Head-on, 4 m ahead: the robot would meet the person in the corridor.
+  const auto head_on = plan_grid_path(g, start, goal, {}, {}, {{{6.0, 0.75}, {-0.4, 0.0}}});
+  ASSERT_TRUE(head_on);
+  EXPECT_GT(highest_y(*head_on), 4.5);  // round through the north corridor
+  // Walking the same way, ahead of the robot: followed.
+  const auto ahead = plan_grid_path(g, start, goal, {}, {}, {{{4.0, 0.75}, {0.4, 0.0}}});
+  ASSERT_TRUE(ahead);
+  EXPECT_LT(highest_y(*ahead), 1.5);
+  // The same person with the band off.
+  GridPathParams off;
+  off.mover_horizon_s = 0;
+  const auto ignored = plan_grid_path(g, start, goal, off, {}, {{{6.0, 0.75}, {-0.4, 0.0}}});
+  ASSERT_TRUE(ignored);
+  EXPECT_LT(highest_y(*ignored), 1.5);
+}
+
+// In an open room: a person walking at the robot is passed to the side, well clear of the
+// line they walk; one crossing the robot's way, or walking it ahead of the robot, is not
+// planned round (the DWA lets the crossing one pass).
+TEST(GridPath, InTheOpenAPersonWalkingAtTheRobotIsPassedToTheSide) {
+  slam::OccupancyGrid g;
+  g.resolution_m = 0.05;
+  g.width = 120;
+  g.height = 80;
+  g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
+  const Vec2 start{0.5, 2.0}, goal{5.5, 2.0};
+  const auto off_line = [](const std::vector<Vec2>& path) {
+    double most = 0;
+    for (const auto& p : path) most = std::max(most, std::abs(p.y - 2.0));
+    return most;
+  };
+  const auto head_on = plan_grid_path(g, start, goal, {}, {}, {{{4.5, 2.0}, {-0.4, 0.0}}});
+  ASSERT_TRUE(head_on);
+  EXPECT_GT(off_line(*head_on), 0.8);
+  const auto crossing = plan_grid_path(g, start, goal, {}, {}, {{{3.0, 0.5}, {0.0, 0.4}}});
+  ASSERT_TRUE(crossing);
+  EXPECT_LT(off_line(*crossing), 0.1);
+  const auto ahead = plan_grid_path(g, start, goal, {}, {}, {{{2.0, 2.0}, {0.4, 0.0}}});
+  ASSERT_TRUE(ahead);
+  EXPECT_LT(off_line(*ahead), 0.1);
+}
+
 TEST(GridPath, LookaheadWalksAlongThePath) {
   const std::vector<Vec2> path{{0, 0}, {1, 0}, {1, 1}};
   const Vec2 p = lookahead_point(path, {0.1, 0.05}, 1.5);
@@ -272,6 +343,54 @@ TEST(Dwa, HurriesOutOfTheWayOfAFasterPersonFromBehind) {
   p.escape_max_speed_mps = 0.7;
   p.escape_max_yaw_rate_radps = 1.5;
   EXPECT_GT(overtaken_nearest_m(p), p.robot_radius_m + 0.05);
+}
+
+// A person who does not react walks at the robot from 0.95 m ahead (centre to centre), 0.1 m
+// off its line, at 0.53 m/s, in a 2.2 m corridor; the target lies beyond the person. The lane is
+// left soonest by backing off to the side: a forward escape must first turn its back to the
+// person, and is caught while it turns.
+double faced_nearest_m(const DwaParams& p) {
+  const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
+  std::vector<Vec2> walls;
+  for (double x = -4.0; x <= 6.0; x += 0.05) walls.push_back({x, 1.1}), walls.push_back({x, -1.1});
+  const auto person = [](double t_s) { return Vec2{0.95 - 0.53 * t_s, 0.1}; };
+  double x = 0, y = 0, th = 0, nearest = 1e9;
+  for (int step = 0; step < 20; ++step) {
+    const double t_s = step * 0.2;
+    const Pose2 X_RW = Pose2{x, y, th}.inverse();
+    std::vector<Vec2> walls_R;
+    for (const auto& w : walls) walls_R.push_back(X_RW.transform(w));
+    MovingObstacles moving;
+    for (int k = 1; k <= n; ++k) {
+      moving.points_R.emplace_back();
+      const Vec2 c = person(t_s + k * p.sim_dt_s);
+      for (double a = -1.2; a <= 1.21; a += 0.4)  // the arc of its disc that faces the robot
+        moving.points_R.back().push_back(X_RW.transform(Vec2{c.x - 0.25 * std::cos(a), c.y + 0.25 * std::sin(a)}));
+    }
+    const Twist c = dwa_command(walls_R, X_RW.transform(Vec2{5.0, 0.0}), p, moving);
+    for (int k = 0; k < 2; ++k) {
+      x += c.v_mps * p.sim_dt_s * std::cos(th + 0.5 * c.omega_radps * p.sim_dt_s);
+      y += c.v_mps * p.sim_dt_s * std::sin(th + 0.5 * c.omega_radps * p.sim_dt_s);
+      th += c.omega_radps * p.sim_dt_s;
+      const Vec2 q = person(t_s + (k + 1) * p.sim_dt_s);
+      nearest = std::min(nearest, std::hypot(q.x - x, q.y - y) - 0.25);
+    }
+    EXPECT_LT(std::abs(y), 1.1 - p.robot_radius_m) << "into the wall at step " << step;
+  }
+  return nearest;
+}
+
+TEST(Dwa, BacksOffToTheSideFromAPersonWalkingAtIt) {
+  DwaParams p;
+  p.allow_stop = true;
+  p.wait_for_movers = true;
+  p.escape_max_speed_mps = 0.7;
+  p.escape_max_yaw_rate_radps = 1.5;
+  const double forward = faced_nearest_m(p);
+  p.escape_reverse_speed_mps = 0.7;
+  const double backing = faced_nearest_m(p);
+  EXPECT_LT(forward, p.robot_radius_m) << "a forward escape was enough";
+  EXPECT_GT(backing, p.robot_radius_m + 0.05);
 }
 
 // A door's jamb at the robot's side, nearer than radius + safety: arcs that come no nearer

@@ -53,6 +53,11 @@ struct DwaParams {
   /// crossing, only by moving faster than it cruises.
   double escape_max_speed_mps = 0.0;
   double escape_max_yaw_rate_radps = 0.0;
+  /// When every forward escape arc, and waiting, comes within safety_m of a mover, the escape
+  /// also tries arcs backwards up to this speed (0: never): a person walking at a robot that
+  /// faces them is got out of the way of soonest by backing off to the side, where a forward
+  /// escape must first turn round.
+  double escape_reverse_speed_mps = 0.0;
   double heading_weight = 1.0;
   double clearance_weight = 0.5;   ///< per metre of clearance, counted up to 1 m
   double speed_weight = 0.4;

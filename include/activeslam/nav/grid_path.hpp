@@ -18,6 +18,24 @@ struct GridPathParams {
   double inflation_m = 0.55;      ///< cost falls from lethal to 0 over this distance
   double lethal_cost = 200.0;     ///< per metre, on top of the distance
   double inflation_cost = 4.0;    ///< per metre at the lethal edge, falling linearly to 0
+  /// People walking at the robot: each mover's straight walk over mover_horizon_s (stopped by
+  /// the first obstacle) sweeps a band mover_band_m either side. A step into the band against
+  /// the walker's heading (more than 120 degrees from it), taken when the walker is less than
+  /// mover_margin_s from getting there or already past (the robot's time is its path so far
+  /// at mover_robot_speed_mps), costs mover_cost per metre more: a corridor a person walks
+  /// down toward the robot is left for another way round, where one crossing it, or walked
+  /// the same way, or reached well ahead of the person, is not (0 s: off).
+  double mover_horizon_s = 10.0;
+  double mover_band_m = 0.8;       ///< a person's radius plus what the DWA keeps from one
+  double mover_cost = 50.0;        ///< per metre, on top of the distance
+  double mover_robot_speed_mps = 0.3;
+  double mover_margin_s = 3.0;
+};
+
+/// A walking person as the tracker sees it, map frame.
+struct MoverPrediction {
+  Vec2 position_M;
+  Vec2 velocity_M_mps;
 };
 
 /// Extra points to treat as obstacles (e.g. the current scan, for people the map lacks).
@@ -26,7 +44,8 @@ struct GridPathParams {
 /// with unknown cells (1 m beyond them).
 std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& grid, const Vec2& start,
                                                 const Vec2& goal, const GridPathParams& params = {},
-                                                const std::vector<Vec2>& extra_obstacles = {});
+                                                const std::vector<Vec2>& extra_obstacles = {},
+                                                const std::vector<MoverPrediction>& movers = {});
 
 /// The point `lookahead_m` along `path` past its point closest to `p`.
 Vec2 lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookahead_m);

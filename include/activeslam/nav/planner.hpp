@@ -108,9 +108,15 @@ struct ClassicalParams {
     d.wait_for_movers = true;
     d.escape_max_speed_mps = 0.7;  // the Kobuki's top speed
     d.escape_max_yaw_rate_radps = 1.5;
+    d.escape_reverse_speed_mps = 0.7;
     return d;
   }();
   bool track_moving = true;        ///< false: every return is treated as standing still
+  /// Waiting (DwaParams::wait_for_movers) lets a person cross the robot's way. A person
+  /// walking at the robot (it lies ahead of them, within GridPathParams::mover_band_m of the
+  /// line they walk) is not waited for: they would walk into it. The best arc drives instead,
+  /// along the path the A* plans out of their way.
+  bool wait_in_walkers_way = false;
   /// A person can stop or turn round: for this long into each rollout a moving track's
   /// returns are also checked where they are now, beside where its velocity carries them.
   double moving_hold_s = 1.0;
