@@ -390,8 +390,11 @@ def suite(root):
             continue
         t = need(read_json(root, rel), rel, "mode", "seed", "episodes_per_world", "overall", "commit")
         o = t["overall"]
+        worlds = need(t, rel, "worlds")["worlds"]
+        missed = ", ".join(f"`{w['world']}` {pct(w['success_rate'])}" for w in worlds if w["success_rate"] < 1)
         tests.append(f"`{m}` {pct(o['success_rate'])} ({pct(o['collision_static_rate'])} / "
-                     f"{pct(o['collision_person_rate'])} collisions, SPL {fixed(o['spl'], 2)}; seed {t['seed']}, "
+                     f"{pct(o['collision_person_rate'])} collisions, SPL {fixed(o['spl'], 2)}; below 100%: "
+                     f"{missed or 'none'}; seed {t['seed']}, "
                      f"{t['episodes_per_world']} per world, commit `{t['commit']}`, `{rel}`)")
     if tests:
         out += ["", "On a held-out seed of the same worlds (`build/activeslam_eval --suite worlds/benchmark "
