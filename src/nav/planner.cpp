@@ -107,11 +107,11 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
   const std::vector<Vec2> pts_R = sensors::scan_points(in.scan, in.X_RL, 3.0);
   if (p_.track_moving) tracker_.update(in.scan, in.X_RL, in.X_MR, in.map);
   const std::vector<Vec2> pts_M = to_map(pts_R, in.X_MR);
+  std::vector<MoverPrediction> walkers;
+  for (const auto& t : tracker_.tracks())
+    if (t.moving && t.has_velocity) walkers.push_back({t.centre_M, t.velocity_M_mps});
   if (in.map) {
     if (path_.empty() || ++since_plan_ >= 5 || path_blocked(path_, pts_M, here, 1.5, 0.25)) {
-      std::vector<MoverPrediction> walkers;
-      for (const auto& t : tracker_.tracks())
-        if (t.moving && t.has_velocity) walkers.push_back({t.centre_M, t.velocity_M_mps});
       if (auto p = plan_grid_path(*in.map, here, in.goal_M, p_.grid, pts_M, walkers)) path_ = *p;
       since_plan_ = 0;
     }
@@ -155,11 +155,10 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
   // Slow down on arrival: at full speed the arcs orbit a goal they cannot turn into.
   DwaParams dwa = p_.dwa;
   if (!p_.wait_in_walkers_way)
-    for (const auto& t : tracker_.tracks()) {
-      if (!t.moving || !t.has_velocity) continue;
-      const double speed = std::hypot(t.velocity_M_mps.x, t.velocity_M_mps.y);
-      const double ux = t.velocity_M_mps.x / speed, uy = t.velocity_M_mps.y / speed;
-      const double ax = here.x - t.centre_M.x, ay = here.y - t.centre_M.y;
+    for (const auto& wk : walkers) {
+      const double speed = std::hypot(wk.velocity_M_mps.x, wk.velocity_M_mps.y);
+      const double ux = wk.velocity_M_mps.x / speed, uy = wk.velocity_M_mps.y / speed;
+      const double ax = here.x - wk.position_M.x, ay = here.y - wk.position_M.y;
       if (ax * ux + ay * uy > 0 && std::abs(ay * ux - ax * uy) < p_.grid.mover_band_m) dwa.wait_for_movers = false;
     }
   dwa.max_speed_mps = std::clamp(0.5 * distance(here, in.goal_M), std::min(0.06, p_.dwa.max_speed_mps), p_.dwa.max_speed_mps);

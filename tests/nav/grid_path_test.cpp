@@ -300,15 +300,18 @@ TEST(Dwa, StepsAsideForAPersonWalkingDownTheCorridorAtIt) {
   EXPECT_GT(nearest, p.robot_radius_m) << "the robot waited in the person's path";
 }
 
-// A person who does not react comes up from behind at 0.7 m/s, nearly on the robot's line in a
-// 2.4 m corridor, 0.31 m behind it, disc to disc. At the cruising 0.4 m/s and 1 rad/s no arc
-// gets the robot out of the way in time; at the escape's limits (the base's 0.7 m/s, 1.5 rad/s)
-// the sidestep clears it.
-double overtaken_nearest_m(const DwaParams& p) {
+// A robot at the origin facing +x in a straight corridor (walls at y = +-half_width_m from
+// x_from_m to x_to_m), a person who does not react walking with centre person(t_s), the target
+// at (target_x_m, 0): the DWA decides 20 times, each command driven 0.4 s. Returns how near the
+// person came (robot centre to the person's disc), and checks the robot never ran into a wall.
+template <class Person>
+double corridor_nearest_m(const DwaParams& p, double x_from_m, double x_to_m, double half_width_m,
+                          const Person& person, double target_x_m) {
   const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
   std::vector<Vec2> walls;
-  for (double x = -3.0; x <= 10.0; x += 0.05) walls.push_back({x, 1.2}), walls.push_back({x, -1.2});
-  const auto person = [](double t_s) { return Vec2{-0.74 + 0.7 * t_s, -0.06}; };
+  for (double x = x_from_m; x <= x_to_m; x += 0.05)
+    walls.push_back({x, half_width_m}), walls.push_back({x, -half_width_m});
+  const double facing = person(0.0).x < 0 ? 1.0 : -1.0;  // the side of its disc toward the robot
   double x = 0, y = 0, th = 0, nearest = 1e9;
   for (int step = 0; step < 20; ++step) {
     const double t_s = step * 0.2;
@@ -320,9 +323,9 @@ double overtaken_nearest_m(const DwaParams& p) {
       moving.points_R.emplace_back();
       const Vec2 c = person(t_s + k * p.sim_dt_s);
       for (double a = -1.2; a <= 1.21; a += 0.4)  // the arc of its disc that faces the robot
-        moving.points_R.back().push_back(X_RW.transform(Vec2{c.x + 0.25 * std::cos(a), c.y + 0.25 * std::sin(a)}));
+        moving.points_R.back().push_back(X_RW.transform(Vec2{c.x + facing * 0.25 * std::cos(a), c.y + 0.25 * std::sin(a)}));
     }
-    const Twist c = dwa_command(walls_R, X_RW.transform(Vec2{10.0, 0.0}), p, moving);
+    const Twist c = dwa_command(walls_R, X_RW.transform(Vec2{target_x_m, 0.0}), p, moving);
     for (int k = 0; k < 2; ++k) {
       x += c.v_mps * p.sim_dt_s * std::cos(th + 0.5 * c.omega_radps * p.sim_dt_s);
       y += c.v_mps * p.sim_dt_s * std::sin(th + 0.5 * c.omega_radps * p.sim_dt_s);
@@ -330,9 +333,17 @@ double overtaken_nearest_m(const DwaParams& p) {
       const Vec2 q = person(t_s + (k + 1) * p.sim_dt_s);
       nearest = std::min(nearest, std::hypot(q.x - x, q.y - y) - 0.25);
     }
-    EXPECT_LT(std::abs(y), 1.2 - p.robot_radius_m) << "into the wall at step " << step;
+    EXPECT_LT(std::abs(y), half_width_m - p.robot_radius_m) << "into the wall at step " << step;
   }
   return nearest;
+}
+
+// A person who does not react comes up from behind at 0.7 m/s, nearly on the robot's line in a
+// 2.4 m corridor, 0.31 m behind it, disc to disc. At the cruising 0.4 m/s and 1 rad/s no arc
+// gets the robot out of the way in time; at the escape's limits (the base's 0.7 m/s, 1.5 rad/s)
+// the sidestep clears it.
+double overtaken_nearest_m(const DwaParams& p) {
+  return corridor_nearest_m(p, -3.0, 10.0, 1.2, [](double t_s) { return Vec2{-0.74 + 0.7 * t_s, -0.06}; }, 10.0);
 }
 
 TEST(Dwa, HurriesOutOfTheWayOfAFasterPersonFromBehind) {
@@ -350,34 +361,7 @@ TEST(Dwa, HurriesOutOfTheWayOfAFasterPersonFromBehind) {
 // left soonest by backing off to the side: a forward escape must first turn its back to the
 // person, and is caught while it turns.
 double faced_nearest_m(const DwaParams& p) {
-  const int n = static_cast<int>(std::lround(p.moving_horizon_s / p.sim_dt_s));
-  std::vector<Vec2> walls;
-  for (double x = -4.0; x <= 6.0; x += 0.05) walls.push_back({x, 1.1}), walls.push_back({x, -1.1});
-  const auto person = [](double t_s) { return Vec2{0.95 - 0.53 * t_s, 0.1}; };
-  double x = 0, y = 0, th = 0, nearest = 1e9;
-  for (int step = 0; step < 20; ++step) {
-    const double t_s = step * 0.2;
-    const Pose2 X_RW = Pose2{x, y, th}.inverse();
-    std::vector<Vec2> walls_R;
-    for (const auto& w : walls) walls_R.push_back(X_RW.transform(w));
-    MovingObstacles moving;
-    for (int k = 1; k <= n; ++k) {
-      moving.points_R.emplace_back();
-      const Vec2 c = person(t_s + k * p.sim_dt_s);
-      for (double a = -1.2; a <= 1.21; a += 0.4)  // the arc of its disc that faces the robot
-        moving.points_R.back().push_back(X_RW.transform(Vec2{c.x - 0.25 * std::cos(a), c.y + 0.25 * std::sin(a)}));
-    }
-    const Twist c = dwa_command(walls_R, X_RW.transform(Vec2{5.0, 0.0}), p, moving);
-    for (int k = 0; k < 2; ++k) {
-      x += c.v_mps * p.sim_dt_s * std::cos(th + 0.5 * c.omega_radps * p.sim_dt_s);
-      y += c.v_mps * p.sim_dt_s * std::sin(th + 0.5 * c.omega_radps * p.sim_dt_s);
-      th += c.omega_radps * p.sim_dt_s;
-      const Vec2 q = person(t_s + (k + 1) * p.sim_dt_s);
-      nearest = std::min(nearest, std::hypot(q.x - x, q.y - y) - 0.25);
-    }
-    EXPECT_LT(std::abs(y), 1.1 - p.robot_radius_m) << "into the wall at step " << step;
-  }
-  return nearest;
+  return corridor_nearest_m(p, -4.0, 6.0, 1.1, [](double t_s) { return Vec2{0.95 - 0.53 * t_s, 0.1}; }, 5.0);
 }
 
 TEST(Dwa, BacksOffToTheSideFromAPersonWalkingAtIt) {
