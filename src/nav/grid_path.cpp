@@ -43,7 +43,8 @@ std::vector<float> distance_cells(const std::vector<char>& occ, int w, int h) {
 std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, const Vec2& start,
                                                 const Vec2& goal, const GridPathParams& P,
                                                 const std::vector<Vec2>& extra,
-                                                const std::vector<MoverPrediction>& movers) {
+                                                const std::vector<MoverPrediction>& movers,
+                                                const std::vector<Vec2>& current) {
   if (g.width <= 0 || g.height <= 0) return std::nullopt;
   {
     // A goal beyond what the map has seen yet (a large floor) lies in unknown space, which
@@ -75,7 +76,7 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
       for (int y = 0; y < g.height; ++y)
         std::copy_n(g.cells.begin() + static_cast<std::ptrdiff_t>(y) * g.width, g.width,
                     big.cells.begin() + static_cast<std::ptrdiff_t>(y + below) * big.width + left);
-      return plan_grid_path(big, start, goal, P, extra, movers);
+      return plan_grid_path(big, start, goal, P, extra, movers, current);
     }
   }
   const int w = g.width, h = g.height;
@@ -109,17 +110,13 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
     mover_t.assign(occ.size(), std::numeric_limits<float>::infinity());
     mover_of.assign(occ.size(), -1);
     const int band = static_cast<int>(std::ceil(P.mover_band_m / r));
-    for (size_t m = 0; m < movers.size(); ++m) {
-      const Vec2 v = movers[m].velocity_M_mps;
-      const double speed = std::hypot(v.x, v.y);
-      heading.push_back(speed > 0 ? Vec2{v.x / speed, v.y / speed} : Vec2{0.0, 0.0});
-      if (!(speed > 0)) continue;
-      const double dt = r / speed;
+    // Mover m's walk at velocity v, up to the horizon or the first obstacle.
+    const auto sweep = [&](size_t m, const Vec2& v, double dt) {
       for (double t = 0; t <= P.mover_horizon_s + 1e-9; t += dt) {
         const Vec2 c{movers[m].position_M.x + v.x * t, movers[m].position_M.y + v.y * t};
         const int cx = static_cast<int>(std::floor((c.x - g.origin_x_m) / r));
         const int cy = static_cast<int>(std::floor((c.y - g.origin_y_m) / r));
-        if (cx < 0 || cy < 0 || cx >= w || cy >= h || occ[static_cast<size_t>(cy) * w + cx]) break;
+        if (cx < 0 || cy < 0 || cx >= w || cy >= h || occ[static_cast<size_t>(cy) * w + cx]) return;
         for (int y = std::max(0, cy - band); y <= std::min(h - 1, cy + band); ++y)
           for (int x = std::max(0, cx - band); x <= std::min(w - 1, cx + band); ++x) {
             const double ex = g.origin_x_m + (x + 0.5) * r - c.x, ey = g.origin_y_m + (y + 0.5) * r - c.y;
@@ -128,8 +125,26 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
               mover_t[j] = static_cast<float>(t), mover_of[j] = static_cast<int>(m);
           }
       }
+    };
+    const int steps = P.mover_heading_spread_rad > 0 ? std::max(1, P.mover_heading_steps) : 0;
+    for (size_t m = 0; m < movers.size(); ++m) {
+      const Vec2 v = movers[m].velocity_M_mps;
+      const double speed = std::hypot(v.x, v.y);
+      heading.push_back(speed > 0 ? Vec2{v.x / speed, v.y / speed} : Vec2{0.0, 0.0});
+      if (!(speed > 0)) continue;
+      for (int k = -steps; k <= steps; ++k) {
+        const double turn = steps ? P.mover_heading_spread_rad * k / steps : 0.0;
+        sweep(m, {v.x * std::cos(turn) - v.y * std::sin(turn), v.x * std::sin(turn) + v.y * std::cos(turn)}, r / speed);
+      }
     }
   }
+  // The extra cost per metre of a step into cell j along (dx, dy), taken `so_far_m` along the path.
+  const auto mover_cost = [&](size_t j, double dx, double dy, double so_far_m) {
+    if (mover_t.empty() || mover_of[j] < 0) return 0.0;
+    const Vec2 u = heading[static_cast<size_t>(mover_of[j])];
+    const bool against = (dx * u.x + dy * u.y) < -0.5 * std::hypot(dx, dy);
+    return against && so_far_m / P.mover_robot_speed_mps + P.mover_margin_s >= mover_t[j] ? P.mover_cost : 0.0;
+  };
   int sx, sy, gx, gy;
   if (!cell(start, sx, sy) || !cell(goal, gx, gy)) return std::nullopt;
   const size_t s = static_cast<size_t>(sy) * w + sx, t = static_cast<size_t>(gy) * w + gx;
@@ -157,13 +172,7 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
         if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
         const size_t j = static_cast<size_t>(ny) * w + nx;
         const double len = (dx && dy ? 1.41421356 : 1.0) * r;
-        double extra_cost = 0.0;
-        if (!mover_t.empty() && mover_of[j] >= 0) {
-          const Vec2 u = heading[static_cast<size_t>(mover_of[j])];
-          const bool against = (dx * u.x + dy * u.y) < -0.5 * std::hypot(dx, dy);
-          if (against && length[i] / P.mover_robot_speed_mps + P.mover_margin_s >= mover_t[j]) extra_cost = P.mover_cost;
-        }
-        const double c = cost[i] + len * (1.0 + step_cost(j) + extra_cost);
+        const double c = cost[i] + len * (1.0 + step_cost(j) + mover_cost(j, dx, dy, length.empty() ? 0.0 : length[i]));
         if (c < cost[j]) {
           cost[j] = c;
           if (!length.empty()) length[j] = length[i] + len;
@@ -172,7 +181,30 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
         }
       }
   }
+  // The current path, on from its point nearest the start, costed as A* costs a path: it is
+  // kept unless the new one costs keep_path_cost less.
+  std::optional<double> current_cost;
+  size_t current_from = 0;
+  if (!current.empty() && P.keep_path_cost > 0) {
+    for (size_t k = 1; k < current.size(); ++k)
+      if (distance(current[k], start) < distance(current[current_from], start)) current_from = k;
+    double c = 0.0, so_far = 0.0;
+    Vec2 prev = start;
+    for (size_t k = current_from; k < current.size(); ++k) {
+      const double len = distance(prev, current[k]);
+      int cx, cy;
+      if (len > 0 && cell(current[k], cx, cy)) {
+        const size_t j = static_cast<size_t>(cy) * w + cx;
+        c += len * (1.0 + step_cost(j) + mover_cost(j, current[k].x - prev.x, current[k].y - prev.y, so_far));
+      }
+      so_far += len;
+      prev = current[k];
+    }
+    current_cost = c;
+  }
   if (parent[t] < 0 && t != s) return std::nullopt;
+  if (current_cost && *current_cost < cost[t] + P.keep_path_cost)
+    return std::vector<Vec2>(current.begin() + static_cast<std::ptrdiff_t>(current_from), current.end());
   std::vector<Vec2> path;
   for (long i = static_cast<long>(t); i >= 0; i = parent[static_cast<size_t>(i)]) {
     path.push_back({g.origin_x_m + (i % w + 0.5) * r, g.origin_y_m + (i / w + 0.5) * r});

@@ -32,11 +32,11 @@ bool on_occupied(const slam::OccupancyGrid& map, const Vec2& q_M, int pct) {
 }  // namespace
 
 ObstacleTracker::ObstacleTracker(const ObstacleTrackerParams& p) : p_(p) {
-  if (!(p.range_max_m > 0 && p.segment_gap_m > 0 && p.max_width_m > 0 && p.min_points >= 1 &&
+  if (!(p.range_max_m > 0 && p.segment_gap_m > 0 && p.segment_gap_beams >= 0 && p.max_width_m > 0 && p.min_points >= 1 &&
         p.gate_m > 0 && p.window_s > 0 && p.min_span_s > 0 && p.min_span_s <= p.window_s &&
         p.lost_s > 0 && p.moving_speed_mps >= 0 && p.structure_occupied_pct > 50 &&
         p.structure_occupied_pct <= 100 && p.structure_fraction > 0 && p.structure_fraction <= 1))
-    throw std::invalid_argument("ObstacleTrackerParams: distances and times must be > 0, "
+    throw std::invalid_argument("ObstacleTrackerParams: distances and times must be > 0, segment_gap_beams >= 0, "
                                 "min_points >= 1, min_span_s <= window_s, "
                                 "structure_occupied_pct in (50, 100], structure_fraction in (0, 1]");
 }
@@ -76,7 +76,9 @@ const std::vector<TrackedObstacle>& ObstacleTracker::update(const sensors::Laser
   const bool full_circle = n > 2 && n * std::abs(scan.angle_increment_rad) > 2 * kPi - 1e-6;
   auto usable = [&](size_t i) { return std::isfinite(range[i]); };
   auto joined = [&](size_t i, size_t j) {
-    return usable(i) && usable(j) && distance(pt[i], pt[j]) < p_.segment_gap_m;
+    if (!usable(i) || !usable(j)) return false;
+    const double spacing_m = std::min(range[i], range[j]) * std::abs(scan.angle_increment_rad);
+    return distance(pt[i], pt[j]) < std::max(p_.segment_gap_m, p_.segment_gap_beams * spacing_m);
   };
 
   // Runs of neighbouring returns; on a full circle a run may wrap past the last beam.

@@ -112,7 +112,7 @@ Decision ClassicalPlanner::decide(const PlanInput& in) {
     if (t.moving && t.has_velocity) walkers.push_back({t.centre_M, t.velocity_M_mps});
   if (in.map) {
     if (path_.empty() || ++since_plan_ >= 5 || path_blocked(path_, pts_M, here, 1.5, 0.25)) {
-      if (auto p = plan_grid_path(*in.map, here, in.goal_M, p_.grid, pts_M, walkers)) path_ = *p;
+      if (auto p = plan_grid_path(*in.map, here, in.goal_M, p_.grid, pts_M, walkers, path_)) path_ = *p;
       since_plan_ = 0;
     }
   }

@@ -120,6 +120,74 @@ TEST(GridPath, APersonWalkingDownTheCorridorAtTheRobotSendsItTheOtherWayRound) {
   EXPECT_LT(highest_y(*ignored), 1.5);
 }
 
+// A person 7.5 m down the corridor walks at the robot, their heading measured 10 degrees off
+// (it points into the corridor's wall): the walk swept along the headings either side of it
+// still runs down the corridor toward the robot, where along the measured heading alone it
+// ends at the wall before it reaches the robot's way.
+TEST(GridPath, AWalkersHeadingMeasuredOffStillCostsTheCorridorTheyWalk) {
+  const auto g = corridor_loop();
+  const Vec2 start{2.0, 0.75}, goal{6.0, 0.75};
+  const double off = 10.0 * kPi / 180;
+  const std::vector<MoverPrediction> walker{{{9.5, 0.75}, {-0.4 * std::cos(off), 0.4 * std::sin(off)}}};
+  const auto swept = plan_grid_path(g, start, goal, {}, {}, walker);
+  ASSERT_TRUE(swept);
+  EXPECT_GT(highest_y(*swept), 4.5);  // round through the north corridor
+  GridPathParams measured_only;
+  measured_only.mover_heading_spread_rad = 0;
+  const auto straight = plan_grid_path(g, start, goal, measured_only, {}, walker);
+  ASSERT_TRUE(straight);
+  EXPECT_LT(highest_y(*straight), 1.5);
+}
+
+// Two ways round a block, the south one 0.4 m shorter. A replan given the path being driven
+// (the north one) keeps it, on from its point nearest the robot; without the hysteresis it
+// takes the shorter; a person walking down the north corridor at the robot sends it south.
+TEST(GridPath, AReplanKeepsThePathBeingDrivenUnlessAnotherIsClearlyCheaper) {
+  slam::OccupancyGrid g;
+  g.resolution_m = 0.05;
+  g.width = 200;
+  g.height = 124;
+  g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const bool border = x == 0 || y == 0 || x == g.width - 1 || y == g.height - 1;
+      const bool block = x >= 30 && x < 170 && y >= 32 && y < 94;
+      if (border || block) g.cells[static_cast<size_t>(y * g.width + x)] = 100;
+    }
+  const Vec2 start{1.0, 3.0}, goal{9.0, 3.0};
+  // The path's y halfway along the block: south below it, north above.
+  const auto way_round = [](const std::vector<Vec2>& path) {
+    Vec2 mid = path.front();
+    for (const auto& p : path)
+      if (std::abs(p.x - 5.0) < std::abs(mid.x - 5.0)) mid = p;
+    return mid.y;
+  };
+  const auto shortest = plan_grid_path(g, start, goal);
+  ASSERT_TRUE(shortest);
+  ASSERT_LT(way_round(*shortest), 1.6);  // south
+  // The north way, as the robot drives it (planned while a person walked the south corridor).
+  const auto north = plan_grid_path(g, start, goal, {}, {}, {{{6.0, 0.8}, {-0.4, 0.0}}});
+  ASSERT_TRUE(north);
+  ASSERT_GT(way_round(*north), 4.7);
+  const Vec2 on_north = (*north)[north->size() / 4];
+  const auto kept = plan_grid_path(g, on_north, goal, {}, {}, {}, *north);
+  ASSERT_TRUE(kept);
+  EXPECT_GT(way_round(*kept), 4.7);
+  EXPECT_LT(distance(kept->front(), on_north), 0.06);  // on from where the robot is
+  EXPECT_LT(kept->size(), north->size());
+  const auto kept_at_start = plan_grid_path(g, start, goal, {}, {}, {}, *north);
+  ASSERT_TRUE(kept_at_start);
+  EXPECT_GT(way_round(*kept_at_start), 4.7);
+  GridPathParams no_hysteresis;
+  no_hysteresis.keep_path_cost = 0;
+  const auto fresh = plan_grid_path(g, start, goal, no_hysteresis, {}, {}, *north);
+  ASSERT_TRUE(fresh);
+  EXPECT_LT(way_round(*fresh), 1.6);
+  const auto walked_at = plan_grid_path(g, start, goal, {}, {}, {{{6.0, 5.4}, {-0.4, 0.0}}}, *north);
+  ASSERT_TRUE(walked_at);
+  EXPECT_LT(way_round(*walked_at), 1.6);
+}
+
 // In an open room: a person walking at the robot is passed to the side, well clear of the
 // line they walk; one crossing the robot's way, or walking it ahead of the robot, is not
 // planned round (the DWA lets the crossing one pass).

@@ -134,6 +134,41 @@ TEST(ObstacleTracker, ClassicalTrackerSeesATurnWithinHalfASecond) {
   EXPECT_LT(worst_speed_error, 0.15);
 }
 
+// The classical planner tracks a person 7 m off, where one degree between beams is 0.12 m:
+// its returns are joined by their spacing at that range. With the fixed gap alone they
+// fall apart into single returns, too few for an object.
+TEST(ObstacleTracker, ClassicalTrackerFollowsAPersonSevenMetresOff) {
+  sim::WorldSpec w = sim::testing::open_room(12.0);
+  w.lidar.noise_std_m = 0.01;
+  w.obstacles = {sim::testing::person({{17.0, 7.0}, {17.0, 13.0}}, 0.5, sim::PathMode::kPingPong)};
+  const auto followed = [&](const ObstacleTrackerParams& p) {
+    sim::Simulator sim(w, 3);
+    ObstacleTracker tracker(p);
+    int found = 0, checked = 0;
+    for (int k = 0; k < 100; ++k) {
+      sim.step({0.0, 0.0});
+      const auto& gt = sim.ground_truth();
+      const Vec2 c{gt.obstacles[0].X_WO.x, gt.obstacles[0].X_WO.y};
+      const auto& tracks = tracker.update(sim.scan(), w.lidar.X_RL, gt.X_WR);
+      if (k < 5 || std::min(std::abs(c.y - 7.0), std::abs(c.y - 13.0)) < 0.6) continue;
+      ++checked;
+      for (const auto& t : tracks)
+        if (t.moving && distance(t.centre_M, c) < 0.35 && std::abs(t.velocity_M_mps.y) > 0.3) {
+          ++found;
+          break;
+        }
+    }
+    EXPECT_GT(checked, 60);
+    return static_cast<double>(found) / checked;
+  };
+  const ObstacleTrackerParams classical = ClassicalParams().tracker;
+  ASSERT_GE(classical.range_max_m, 7.5);
+  EXPECT_GE(followed(classical), 0.9);
+  ObstacleTrackerParams fixed_gap = classical;
+  fixed_gap.segment_gap_beams = 0;
+  EXPECT_LE(followed(fixed_gap), 0.1);
+}
+
 sensors::LaserScan ring_scan(double range_m, std::int64_t utime) {
   return test::ring_scan(360, static_cast<float>(range_m), utime);
 }

@@ -136,10 +136,10 @@ TEST(MakePlanner, TheClassicalPlannerAndTheGoalSeekerKeepToTheRobotsLimits) {
     };
     const Twist free = fastest(0.7, 3.14);
     ASSERT_GT(free.v_mps, 0.3) << "the fixture never drives faster than the limits under test";
-    ASSERT_GT(free.omega_radps, 0.5);
-    const Twist held = fastest(0.3, 0.5);
+    ASSERT_GT(free.omega_radps, 0.3);
+    const Twist held = fastest(0.3, 0.3);
     EXPECT_LE(held.v_mps, 0.3);
-    EXPECT_LE(held.omega_radps, 0.5);
+    EXPECT_LE(held.omega_radps, 0.3);
     EXPECT_GT(held.v_mps, 0.0);
   }
 }

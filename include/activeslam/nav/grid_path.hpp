@@ -30,6 +30,17 @@ struct GridPathParams {
   double mover_cost = 50.0;        ///< per metre, on top of the distance
   double mover_robot_speed_mps = 0.3;
   double mover_margin_s = 3.0;
+  /// The walk is swept along headings up to this either side of the measured one, in
+  /// mover_heading_steps steps each side (0: the measured heading only): a heading measured
+  /// over a second of noisy returns is off by tens of degrees, and a straight walk along it
+  /// runs into a corridor's wall where the person walks on down the corridor.
+  double mover_heading_spread_rad = 0.35;
+  int mover_heading_steps = 2;
+  /// Given the path being driven, a replan keeps it (on from its point nearest the start)
+  /// unless the new path costs this much less (in metres of free travel; 0: always the new
+  /// one): two ways round that cost about the same, each in turn a little less as a walker's
+  /// measured velocity wavers, would have the robot turn back and forth between them.
+  double keep_path_cost = 3.0;
 };
 
 /// A walking person as the tracker sees it, map frame.
@@ -45,7 +56,8 @@ struct MoverPrediction {
 std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& grid, const Vec2& start,
                                                 const Vec2& goal, const GridPathParams& params = {},
                                                 const std::vector<Vec2>& extra_obstacles = {},
-                                                const std::vector<MoverPrediction>& movers = {});
+                                                const std::vector<MoverPrediction>& movers = {},
+                                                const std::vector<Vec2>& current_path = {});
 
 /// The point `lookahead_m` along `path` past its point closest to `p`.
 Vec2 lookahead_point(const std::vector<Vec2>& path, const Vec2& p, double lookahead_m);

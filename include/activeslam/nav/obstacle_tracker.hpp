@@ -18,6 +18,10 @@ namespace activeslam::nav {
 struct ObstacleTrackerParams {
   double range_max_m = 4.0;         ///< returns beyond this are not clustered
   double segment_gap_m = 0.12;      ///< neighbouring returns farther apart start a new cluster
+  /// ... or, where more, farther apart than this many times the beams' spacing at the nearer
+  /// one's range (0: off): at 8 m one degree is 0.14 m, and a person's returns must still join
+  /// (an adaptive breakpoint, Borges & Aldon 2004).
+  double segment_gap_beams = 0.0;
   double max_width_m = 0.8;         ///< wider clusters (walls, furniture) are never tracked
   int min_points = 3;               ///< fewer returns than this are noise
   double foreground_m = 0.02;       ///< a cluster's neighbours must be this much farther

@@ -122,11 +122,14 @@ struct ClassicalParams {
   double moving_hold_s = 1.0;
   /// Velocities over 0.7 s: a person who turns round at the end of a corridor reads
   /// as walking back within two scans, where a one-second window reads them as walking away,
-  /// or standing, for four, while they walk into the robot.
+  /// or standing, for four, while they walk into the robot. People are followed up to 8 m
+  /// off: one walking down a corridor at the robot is seen while another way is still open.
   ObstacleTrackerParams tracker = [] {
     ObstacleTrackerParams t;
     t.min_span_s = 0.2;
     t.window_s = 0.7;
+    t.range_max_m = 8.0;
+    t.segment_gap_beams = 2.0;
     return t;
   }();
   /// A progress check and a back-up, as Nav2's recoveries: with no moving track about, a robot
