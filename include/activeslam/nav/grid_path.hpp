@@ -52,7 +52,9 @@ struct MoverPrediction {
 /// Extra points to treat as obstacles (e.g. the current scan, for people the map lacks).
 /// Returns waypoints from start to goal in the map frame (cell centres, then the goal), or
 /// nothing when no path exists. Start and goal outside the grid are taken in by growing it
-/// with unknown cells (1 m beyond them).
+/// with unknown cells (1 m beyond them). `current_path`: the path being driven
+/// (GridPathParams::keep_path_cost), costed to its own end: a caller whose goal has moved on
+/// passes none (ClassicalPlanner::goal_changed).
 std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& grid, const Vec2& start,
                                                 const Vec2& goal, const GridPathParams& params = {},
                                                 const std::vector<Vec2>& extra_obstacles = {},
