@@ -181,16 +181,16 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
         }
       }
   }
+  if (parent[t] < 0 && t != s) return std::nullopt;
   // The current path, on from its point nearest the start, costed as A* costs a path: it is
   // kept unless the new one costs keep_path_cost less.
-  std::optional<double> current_cost;
-  size_t current_from = 0;
   if (!current.empty() && P.keep_path_cost > 0) {
+    size_t from = 0;
     for (size_t k = 1; k < current.size(); ++k)
-      if (distance(current[k], start) < distance(current[current_from], start)) current_from = k;
+      if (distance(current[k], start) < distance(current[from], start)) from = k;
     double c = 0.0, so_far = 0.0;
     Vec2 prev = start;
-    for (size_t k = current_from; k < current.size(); ++k) {
+    for (size_t k = from; k < current.size(); ++k) {
       const double len = distance(prev, current[k]);
       int cx, cy;
       if (len > 0 && cell(current[k], cx, cy)) {
@@ -200,11 +200,8 @@ std::optional<std::vector<Vec2>> plan_grid_path(const slam::OccupancyGrid& g, co
       so_far += len;
       prev = current[k];
     }
-    current_cost = c;
+    if (c < cost[t] + P.keep_path_cost) return std::vector<Vec2>(current.begin() + static_cast<std::ptrdiff_t>(from), current.end());
   }
-  if (parent[t] < 0 && t != s) return std::nullopt;
-  if (current_cost && *current_cost < cost[t] + P.keep_path_cost)
-    return std::vector<Vec2>(current.begin() + static_cast<std::ptrdiff_t>(current_from), current.end());
   std::vector<Vec2> path;
   for (long i = static_cast<long>(t); i >= 0; i = parent[static_cast<size_t>(i)]) {
     path.push_back({g.origin_x_m + (i % w + 0.5) * r, g.origin_y_m + (i / w + 0.5) * r});

@@ -10,13 +10,19 @@
 namespace activeslam::nav {
 namespace {
 
-// A 4 x 3 m grid at 5 cm, all free, with a wall across x = 2 m from y = 0 to y = 2.2 m.
-slam::OccupancyGrid walled_room() {
+// A grid at 5 cm of width x height cells, all free.
+slam::OccupancyGrid free_grid(int width, int height) {
   slam::OccupancyGrid g;
   g.resolution_m = 0.05;
-  g.width = 80;
-  g.height = 60;
+  g.width = width;
+  g.height = height;
   g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
+  return g;
+}
+
+// A 4 x 3 m grid at 5 cm, all free, with a wall across x = 2 m from y = 0 to y = 2.2 m.
+slam::OccupancyGrid walled_room() {
+  slam::OccupancyGrid g = free_grid(80, 60);
   for (int y = 0; y < 44; ++y)
     for (int x = 39; x <= 40; ++x) g.cells[static_cast<size_t>(y * g.width + x)] = 100;
   return g;
@@ -75,22 +81,22 @@ TEST(GridPath, AGoalBeyondTheGridIsPlannedToThroughUnknownSpace) {
   EXPECT_TRUE(plan_grid_path(g, {1.0, 1.0}, {-3.0, -2.0}));
 }
 
-// Two 1.5 m corridors (y 0-1.5 and 4.5-6) joined at both ends (x 0-1.5 and 8.5-10) round a
-// solid block: from (2, 0.75) to (8, 0.75) the south corridor is 6 m, the way round 13 m.
-slam::OccupancyGrid corridor_loop() {
-  slam::OccupancyGrid g;
-  g.resolution_m = 0.05;
-  g.width = 200;
-  g.height = 120;
-  g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
+// A 10 m wide room at 5 cm, `height` cells high, walled round, with a solid block from
+// x = 1.5 to 8.5 m over rows [block_from, block_to).
+slam::OccupancyGrid block_loop(int height, int block_from, int block_to) {
+  slam::OccupancyGrid g = free_grid(200, height);
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x) {
       const bool border = x == 0 || y == 0 || x == g.width - 1 || y == g.height - 1;
-      const bool block = x >= 30 && x < 170 && y >= 30 && y < 90;
+      const bool block = x >= 30 && x < 170 && y >= block_from && y < block_to;
       if (border || block) g.cells[static_cast<size_t>(y * g.width + x)] = 100;
     }
   return g;
 }
+
+// Two 1.5 m corridors (y 0-1.5 and 4.5-6) joined at both ends (x 0-1.5 and 8.5-10) round a
+// solid block: from (2, 0.75) to (8, 0.75) the south corridor is 6 m, the way round 13 m.
+slam::OccupancyGrid corridor_loop() { return block_loop(120, 30, 90); }
 
 double highest_y(const std::vector<Vec2>& path) {
   double top = 0;
@@ -143,17 +149,7 @@ TEST(GridPath, AWalkersHeadingMeasuredOffStillCostsTheCorridorTheyWalk) {
 // (the north one) keeps it, on from its point nearest the robot; without the hysteresis it
 // takes the shorter; a person walking down the north corridor at the robot sends it south.
 TEST(GridPath, AReplanKeepsThePathBeingDrivenUnlessAnotherIsClearlyCheaper) {
-  slam::OccupancyGrid g;
-  g.resolution_m = 0.05;
-  g.width = 200;
-  g.height = 124;
-  g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
-  for (int y = 0; y < g.height; ++y)
-    for (int x = 0; x < g.width; ++x) {
-      const bool border = x == 0 || y == 0 || x == g.width - 1 || y == g.height - 1;
-      const bool block = x >= 30 && x < 170 && y >= 32 && y < 94;
-      if (border || block) g.cells[static_cast<size_t>(y * g.width + x)] = 100;
-    }
+  const auto g = block_loop(124, 32, 94);  // corridors y 0-1.6 and 4.7-6.2
   const Vec2 start{1.0, 3.0}, goal{9.0, 3.0};
   // The path's y halfway along the block: south below it, north above.
   const auto way_round = [](const std::vector<Vec2>& path) {
@@ -192,11 +188,7 @@ TEST(GridPath, AReplanKeepsThePathBeingDrivenUnlessAnotherIsClearlyCheaper) {
 // line they walk; one crossing the robot's way, or walking it ahead of the robot, is not
 // planned round (the DWA lets the crossing one pass).
 TEST(GridPath, InTheOpenAPersonWalkingAtTheRobotIsPassedToTheSide) {
-  slam::OccupancyGrid g;
-  g.resolution_m = 0.05;
-  g.width = 120;
-  g.height = 80;
-  g.cells.assign(static_cast<size_t>(g.width * g.height), 0);
+  const auto g = free_grid(120, 80);
   const Vec2 start{0.5, 2.0}, goal{5.5, 2.0};
   const auto off_line = [](const std::vector<Vec2>& path) {
     double most = 0;
